@@ -1,0 +1,67 @@
+cmake_minimum_required(VERSION 3.20)
+project(cartpend VERSION 0.1.0 LANGUAGES C)
+
+# C11, one strict warning set for every target (see STYLE.md), warning-free.
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+
+option(CARTPEND_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(CARTPEND_WERROR "Treat warnings as errors" ON)
+option(CARTPEND_WITH_OSMESA "Build the OSMesa render back end" ON)
+option(CARTPEND_WITH_EGL "Build the EGL (surfaceless) render back end" ON)
+
+add_library(cp_warnings INTERFACE)
+target_compile_options(cp_warnings INTERFACE
+  -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wstrict-prototypes
+  -Wmissing-prototypes -Wformat=2 -Wundef -Wcast-qual -Wvla)
+if(CARTPEND_WERROR)
+  target_compile_options(cp_warnings INTERFACE -Werror)
+endif()
+target_compile_definitions(cp_warnings INTERFACE _XOPEN_SOURCE=700)
+if(CARTPEND_SANITIZE)
+  target_compile_options(cp_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  target_link_options(cp_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+
+find_package(PkgConfig REQUIRED)
+find_package(Threads REQUIRED)
+find_package(LAPACK REQUIRED)
+pkg_check_modules(YAML REQUIRED IMPORTED_TARGET yaml-0.1)
+
+# SUNDIALS 6.x (Debian 12): CVODE(S), KINSOL, dense linear solver.
+find_library(SUNDIALS_CVODES sundials_cvodes REQUIRED)
+find_library(SUNDIALS_KINSOL sundials_kinsol REQUIRED)
+find_library(SUNDIALS_NVEC sundials_nvecserial REQUIRED)
+find_library(SUNDIALS_SUNMAT sundials_sunmatrixdense REQUIRED)
+find_library(SUNDIALS_SUNLS sundials_sunlinsoldense REQUIRED)
+find_library(SUNDIALS_NLS sundials_sunnonlinsolnewton REQUIRED)
+add_library(cp_sundials INTERFACE)
+target_link_libraries(cp_sundials INTERFACE ${SUNDIALS_CVODES} ${SUNDIALS_KINSOL}
+  ${SUNDIALS_SUNLS} ${SUNDIALS_SUNMAT} ${SUNDIALS_NLS} ${SUNDIALS_NVEC} m)
+
+# Version and git commit, baked in for provenance.
+execute_process(COMMAND git rev-parse --short=12 HEAD
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE CP_GIT_COMMIT
+  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT CP_GIT_COMMIT)
+  set(CP_GIT_COMMIT "unknown")
+endif()
+configure_file(src/version.h.in ${CMAKE_BINARY_DIR}/generated/version.h @ONLY)
+
+enable_testing()
+set(CP_TEST_DATA ${CMAKE_SOURCE_DIR}/tests/data)
+
+# Each pipeline stage lives in its own fragment: it builds a static library
+# cp_<stage> and that stage's tests.  The core (case files, model, simulation)
+# comes first; the others may depend on it.
+include(cmake/core.cmake)
+foreach(stage analysis plot render report)
+  if(EXISTS ${CMAKE_SOURCE_DIR}/cmake/${stage}.cmake)
+    include(cmake/${stage}.cmake)
+  endif()
+endforeach()
+include(cmake/app.cmake)

@@ -1,0 +1,26 @@
+# core: file utilities, linear algebra, model equations (cp_util), then case
+# files and simulation (cp_core).
+pkg_check_modules(NETTLE REQUIRED IMPORTED_TARGET nettle)
+add_library(cp_util STATIC src/util/fs.c src/util/log.c src/model.c src/linalg.c)
+target_include_directories(cp_util PUBLIC src src/util ${CMAKE_BINARY_DIR}/generated)
+target_link_libraries(cp_util PUBLIC cp_warnings PkgConfig::NETTLE ${LAPACK_LIBRARIES} Threads::Threads m)
+
+add_library(cp_core STATIC src/case.c src/sim.c)
+target_link_libraries(cp_core PUBLIC cp_util cp_sundials PkgConfig::YAML)
+
+# test helper: tiny assertion macros shared by every test program
+add_library(cp_testlib INTERFACE)
+target_include_directories(cp_testlib INTERFACE tests)
+
+# cp_add_test(name libs...): tests/<name>.c linked with libs, run by ctest.
+function(cp_add_test name)
+  add_executable(${name} tests/${name}.c)
+  target_link_libraries(${name} PRIVATE ${ARGN} cp_testlib cp_warnings)
+  target_compile_definitions(${name} PRIVATE CP_TEST_DATA="${CP_TEST_DATA}"
+    CP_SOURCE_DIR="${CMAKE_SOURCE_DIR}" CP_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  add_test(NAME ${name} COMMAND ${name})
+endfunction()
+
+cp_add_test(test_model cp_util)
+cp_add_test(test_case cp_core)
+cp_add_test(test_sim cp_core)

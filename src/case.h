@@ -1,0 +1,158 @@
+/* case.h: case file (YAML) -> read-only case descriptions (cp_case).
+ *
+ * A case file holds one parameter set, or a sweep: any scalar key given as
+ * a list expands into one case per value (several list keys: their product),
+ * named "<name>-<key>=<value>".  The cases of one file form a group, which
+ * the report and the figures treat together (the paper's Figs 2-5 overlay
+ * three cases each).  Parameters may be given physically (SI), in the
+ * paper's figure form (omega1, omega2, c1, c2 with M, m, f), or directly
+ * dimensionless; cp_case always carries the dimensionless set of eq. (5). */
+#ifndef CP_CASE_H
+#define CP_CASE_H
+
+#include <stddef.h>
+
+#include "model.h"
+
+#define CP_NAME_MAX 128
+#define CP_TEXT_MAX 2048
+#define CP_PATH_MAX 1024
+#define CP_MAX_WARN 16
+
+typedef enum { CP_GIVEN_PHYSICAL = 0, CP_GIVEN_PAPER = 1, CP_GIVEN_DIMLESS = 2 } cp_given;
+typedef enum { CP_METHOD_ADAMS = 0, CP_METHOD_BDF = 1 } cp_method;
+
+/* Physical parameter set (SI); valid when case.physical != 0. */
+typedef struct {
+  double M, m;       /* kg: cart, link */
+  double l;          /* m: link length */
+  double k;          /* N/m: spring */
+  double b1;         /* N s/m: cart damper */
+  double b2;         /* N m s: hinge damper */
+  double F;          /* N: force amplitude F* */
+  double Omega;      /* rad/s: forcing frequency */
+  double g;          /* m/s^2 */
+  /* derived */
+  double J, I;       /* kg, kg m^2: M + m, m l^2/3 */
+  double omega1;     /* rad/s: sqrt(k/J), time unit tau = omega1 t */
+  double omega2;     /* rad/s: sqrt(3g/2l) */
+} cp_physical;
+
+/* Slow-flow / frequency-response analysis options. */
+typedef struct {
+  int enabled;            /* run the analysis stage */
+  double sigma1_min;      /* detuning range p = 1 + sigma1 */
+  double sigma1_max;
+  int sigma1_points;      /* samples of the range (default 201) */
+  double sigma2;          /* internal detuning, 1 = K + sigma2 (paper: free) */
+  double eps;             /* small parameter for the MMS scaling (default: from mu) */
+  double a0, b0;          /* slow-flow initial amplitudes (default: from the IC) */
+  double phase1_0, phase2_0; /* slow-flow initial modified phases theta1, theta2 (rad) */
+  int exact;              /* shoot periodic orbits of the full equations */
+  int sweeps;             /* up/down sweeps in time as a cross-check */
+} cp_analysis_opts;
+
+/* Animation and still-frame options. */
+typedef struct {
+  int enabled;
+  int width, height;      /* pixels */
+  double fps;             /* frames per second of physical time (or per unit tau) */
+  int time_in_tau;        /* 1: window and fps are in tau; 0: in seconds */
+  double t_start, t_end;  /* frame window */
+  double still_at;        /* time of the still (same unit); <0: none */
+  int msaa;               /* samples (1 = off) */
+  int overlay;            /* draw the text overlay */
+  double x_scale;         /* exaggerate the cart displacement in the picture */
+  double cam_eye[3], cam_target[3]; /* metres, scene units */
+  double fov_deg;         /* <=0: orthographic */
+  double ortho_height;    /* metres visible vertically when orthographic */
+  double bg[3], cart_rgb[3], link_rgb[3], spring_rgb[3], arrow_rgb[3]; /* 0..1 */
+  int png_level;          /* zlib level 0..9 */
+  int png_filter;         /* 0 none, 1 sub, 2 up, 3 avg, 4 paeth, 5 all */
+  long max_frames;        /* refuse more unless forced */
+  int force;              /* allow past max_frames */
+  char backend[16];       /* "osmesa", "egl" or "" (auto / CARTPEND_GL) */
+} cp_anim_opts;
+
+/* Figure options. */
+typedef struct {
+  int enabled;
+  char formats[32];       /* comma list of png,svg,pdf */
+  double width_mm;        /* figure width */
+  double height_mm;       /* 0: from aspect */
+  double font_pt;
+  double dpi;
+  double windows[2];      /* tau windows of the time histories (paper: 100, 200) */
+} cp_plot_opts;
+
+/* One read-only case. */
+typedef struct {
+  char name[CP_NAME_MAX];       /* unique, file-name safe */
+  char group[CP_NAME_MAX];      /* the case file's name */
+  char title[CP_TEXT_MAX];
+  char description[CP_TEXT_MAX];
+  char label[CP_NAME_MAX];      /* legend label, e.g. "ω1 = 2.5 s⁻¹" */
+  char source[CP_PATH_MAX];     /* case file path */
+  char sweep_key[64];           /* key that varies in the group ("" if none) */
+  double sweep_value;
+
+  cp_given given;
+  int physical;                 /* physical parameters known (given or derived) */
+  cp_physical phys;
+  cp_params par;                /* dimensionless set actually integrated */
+  cp_model model;
+
+  double y0[4];                 /* xi, xi', th, th' at tau0 */
+  double tau0, tau1;            /* integration window */
+  double dtau;                  /* output spacing */
+  cp_method method;
+  double rtol, atol;
+  long max_steps;               /* CVODE mxstep */
+
+  cp_analysis_opts analysis;
+  cp_anim_opts anim;
+  cp_plot_opts plot;
+
+  int nwarn;
+  char warn[CP_MAX_WARN][256];  /* load-time warnings (e.g. mu*alpha != 3/2) */
+} cp_case;
+
+/* All cases of one file. */
+typedef struct {
+  char name[CP_NAME_MAX];
+  char path[CP_PATH_MAX];
+  char sha256[65];              /* of the file's bytes, for provenance and caching */
+  int ncase;
+  cp_case *cases;               /* owned */
+} cp_group;
+
+/* Fill every option with its default (the file then overrides). */
+void case_defaults(cp_case *c);
+
+/* Derive the dimensionless set and physical values from what was given;
+ * checks consistency.  Returns 0 or -1 with a message in err. */
+int case_derive(cp_case *c, char *err, size_t errsz);
+
+/* Read a case file into a group.  On error returns -1 with
+ * "file:line:col: message" in err and leaves g empty.
+ * Caller owns g; free with group_free. */
+int case_load(const char *path, cp_group *g, char *err, size_t errsz);
+
+/* Release a group's cases (accepts an empty group). */
+void group_free(cp_group *g);
+
+/* Add a warning to a case (ignored past CP_MAX_WARN). */
+void case_warn(cp_case *c, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+
+/* epsilon orders for the report: suggested eps and the hat-parameters of (10). */
+typedef struct {
+  double eps;                   /* chosen small parameter */
+  double c1h, c2h, muh, fh;     /* c1/eps, c2/eps, mu/eps, f/eps^2 */
+  double coupling;              /* mu*alpha: the O(1) coupling of (12) */
+  double sigma2_mismatch;       /* |1 - K - sigma2| */
+  double w_lin[2];              /* linear natural frequencies (units of omega1) */
+} cp_scalings;
+
+void case_scalings(const cp_case *c, cp_scalings *s);
+
+#endif
