@@ -39,9 +39,10 @@ find_library(SUNDIALS_NVEC sundials_nvecserial REQUIRED)
 find_library(SUNDIALS_SUNMAT sundials_sunmatrixdense REQUIRED)
 find_library(SUNDIALS_SUNLS sundials_sunlinsoldense REQUIRED)
 find_library(SUNDIALS_NLS sundials_sunnonlinsolnewton REQUIRED)
+find_library(SUNDIALS_NLSFP sundials_sunnonlinsolfixedpoint REQUIRED)
 add_library(cp_sundials INTERFACE)
 target_link_libraries(cp_sundials INTERFACE ${SUNDIALS_CVODES} ${SUNDIALS_KINSOL}
-  ${SUNDIALS_SUNLS} ${SUNDIALS_SUNMAT} ${SUNDIALS_NLS} ${SUNDIALS_NVEC} m)
+  ${SUNDIALS_SUNLS} ${SUNDIALS_SUNMAT} ${SUNDIALS_NLS} ${SUNDIALS_NLSFP} ${SUNDIALS_NVEC} m)
 
 # Version and git commit, baked in for provenance.
 execute_process(COMMAND git rev-parse --short=12 HEAD
@@ -59,7 +60,7 @@ set(CP_TEST_DATA ${CMAKE_SOURCE_DIR}/tests/data)
 # cp_<stage> and that stage's tests.  The core (case files, model, simulation)
 # comes first; the others may depend on it.
 include(cmake/core.cmake)
-foreach(stage analysis plot render report)
+foreach(stage exact analysis plot render report)
   if(EXISTS ${CMAKE_SOURCE_DIR}/cmake/${stage}.cmake)
     include(cmake/${stage}.cmake)
   endif()

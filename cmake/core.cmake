@@ -5,7 +5,7 @@ add_library(cp_util STATIC src/util/fs.c src/util/log.c src/model.c src/linalg.c
 target_include_directories(cp_util PUBLIC src src/util ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(cp_util PUBLIC cp_warnings PkgConfig::NETTLE ${LAPACK_LIBRARIES} Threads::Threads m)
 
-add_library(cp_core STATIC src/case.c src/sim.c)
+add_library(cp_core STATIC src/case.c src/sim.c src/meta.c)
 target_link_libraries(cp_core PUBLIC cp_util cp_sundials PkgConfig::YAML)
 
 # test helper: tiny assertion macros shared by every test program
@@ -14,6 +14,10 @@ target_include_directories(cp_testlib INTERFACE tests)
 
 # cp_add_test(name libs...): tests/<name>.c linked with libs, run by ctest.
 function(cp_add_test name)
+  if(NOT EXISTS ${CMAKE_SOURCE_DIR}/tests/${name}.c)
+    message(WARNING "tests/${name}.c missing: test ${name} not built")
+    return()
+  endif()
   add_executable(${name} tests/${name}.c)
   target_link_libraries(${name} PRIVATE ${ARGN} cp_testlib cp_warnings)
   target_compile_definitions(${name} PRIVATE CP_TEST_DATA="${CP_TEST_DATA}"

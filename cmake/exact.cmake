@@ -1,0 +1,26 @@
+# exact & continuation: the continuation engine (cont), the corrected slow
+# flow's equilibrium branches (frc), periodic orbits of the full equations by
+# shooting (shoot) and up/down sweeps in time (sweep) -> cp_exact.
+set(CP_EXACT_SRC src/analysis/cont.c)
+foreach(f frc shoot sweep)
+  if(EXISTS ${CMAKE_SOURCE_DIR}/src/analysis/${f}.c)
+    list(APPEND CP_EXACT_SRC src/analysis/${f}.c)
+  endif()
+endforeach()
+add_library(cp_exact STATIC ${CP_EXACT_SRC})
+target_include_directories(cp_exact PUBLIC src src/analysis)
+target_link_libraries(cp_exact PUBLIC cp_util cp_sundials)
+# frc uses the corrected slow flow (cp_slowflow, cmake/analysis.cmake)
+if(EXISTS ${CMAKE_SOURCE_DIR}/cmake/analysis.cmake)
+  target_link_libraries(cp_exact PUBLIC cp_slowflow cp_core)
+endif()
+
+foreach(t test_cont test_frc test_shoot test_sweep)
+  if(EXISTS ${CMAKE_SOURCE_DIR}/tests/${t}.c)
+    cp_add_test(${t} cp_exact)
+  endif()
+endforeach()
+if(EXISTS ${CMAKE_SOURCE_DIR}/bench/bench_exact.c)
+  add_executable(bench_exact bench/bench_exact.c)
+  target_link_libraries(bench_exact PRIVATE cp_exact cp_warnings)
+endif()

@@ -1,0 +1,790 @@
+/* cont.c: pseudo-arclength continuation with fold and bifurcation detection.
+ *
+ * Internally the extended unknown is z = (x, w lam) with w = lam_weight, so
+ * the arclength norm is plain Euclidean in z.  Predictor: z + ds t.
+ * Corrector: Newton on [F(z); t.(z - z_pred)] = 0 (the bordered system).
+ * Tangent at a new point: [F_z; t_prev] t = (0, ..., 0, 1), normalised, which
+ * keeps the orientation.  Test functions for events (signs compared between
+ * successive points, roots located by an Illinois iteration on the step):
+ *   fold:                lam-component of the tangent
+ *   real crossing:       prod(lambda_i)       / prod(m_i - 1)
+ *   Hopf / NS:           prod_{i<j}(l_i+l_j)  / prod_{i<j}(m_i m_j - 1)
+ *   period doubling:     prod(m_i + 1) */
+#include "cont.h"
+
+#include <complex.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "linalg.h"
+
+static void set_err(char *err, size_t errsz, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+static void set_err(char *err, size_t errsz, const char *fmt, ...) {
+  if (!err || errsz == 0) return;
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(err, errsz, fmt, ap);
+  va_end(ap);
+}
+
+void cont_opts_default(cont_opts *o) {
+  o->ds0 = 1e-2;
+  o->ds_min = 1e-8;
+  o->ds_max = 5e-2;
+  o->lam_min = -1e300;
+  o->lam_max = 1e300;
+  o->max_points = 2000;
+  o->dir = 1;
+  o->newton_max = 8;
+  o->newton_fast = 3;
+  o->tol = 1e-10;
+  o->max_turn = 0.3;
+  o->fd_rel = 1e-7;
+  o->lam_weight = 1.0;
+  o->stab_tol = 1e-9;
+  o->locate = 1;
+  o->locate_tol = 1e-9;
+  o->detect_loop = 1;
+}
+
+const char *cont_event_name(cont_event_kind k) {
+  switch (k) {
+    case CONT_EV_FOLD: return "fold";
+    case CONT_EV_BRANCH: return "branch point";
+    case CONT_EV_HOPF: return "Hopf";
+    case CONT_EV_NS: return "Neimark-Sacker";
+    case CONT_EV_PD: return "period doubling";
+  }
+  return "?";
+}
+
+const char *cont_stop_name(cont_stop s) {
+  switch (s) {
+    case CONT_STOP_BOUND: return "bound";
+    case CONT_STOP_MAXPTS: return "max points";
+    case CONT_STOP_LOOP: return "closed loop";
+    case CONT_STOP_FAIL: return "step failure";
+  }
+  return "?";
+}
+
+int cont_classify(cont_spectrum sp, int neig, const double *wr, const double *wi, double tol, int *nunst) {
+  int nu = 0, marginal = 0;
+  for (int i = 0; i < neig; i++) {
+    double g = (sp == CONT_SPEC_FLOQUET) ? hypot(wr[i], wi[i]) - 1.0 : wr[i];
+    if (g > tol)
+      nu++;
+    else if (g >= -tol)
+      marginal++;
+  }
+  if (nunst) *nunst = nu;
+  if (nu > 0) return -1;
+  return marginal ? 0 : 1;
+}
+
+/* ---- workspace and evaluation ---------------------------------------- */
+
+typedef struct {
+  const cont_problem *pb;
+  const cont_opts *o;
+  int n, N;          /* N = n + 1 */
+  double w;          /* lam weight */
+  double *J;         /* n x N Jacobian in x, lam (unscaled) */
+  double *A;         /* N x N bordered matrix */
+  double *r;         /* N right-hand side */
+  double *F;         /* n residual */
+  double *x;         /* n scratch state */
+  double *zt;        /* N scratch */
+  double *wr, *wi, *aux; /* test output */
+  long nres, njac, ntest;
+} ws_t;
+
+static int eval_res(ws_t *ws, const double *z, double *F) {
+  ws->nres++;
+  return ws->pb->res(ws->pb->user, z, z[ws->n] / ws->w, F);
+}
+
+int cont_jac_fd(const cont_problem *pb, const double *x, double lam, double rel, double *J) {
+  int n = pb->n, N = n + 1;
+  double *buf = malloc(sizeof(double) * (size_t)(3 * n + 1));
+  if (!buf) return -1;
+  double *F0 = buf, *F1 = buf + n, *xp = buf + 2 * n;
+  int rc = pb->res(pb->user, x, lam, F0);
+  if (rc != 0) goto done;
+  memcpy(xp, x, sizeof(double) * (size_t)n);
+  for (int j = 0; j < N; j++) {
+    double base = (j < n) ? x[j] : lam;
+    double h = rel * (1.0 + fabs(base));
+    if (j < n) {
+      xp[j] = base + h;
+      rc = pb->res(pb->user, xp, lam, F1);
+      xp[j] = base;
+    } else {
+      rc = pb->res(pb->user, xp, lam + h, F1);
+    }
+    if (rc != 0) goto done;
+    for (int i = 0; i < n; i++) J[i * N + j] = (F1[i] - F0[i]) / h;
+  }
+done:
+  free(buf);
+  return rc;
+}
+
+/* Jacobian (unscaled, into ws->J) and residual (into ws->F) at z. */
+static int eval_jac(ws_t *ws, const double *z) {
+  const cont_problem *pb = ws->pb;
+  double lam = z[ws->n] / ws->w;
+  ws->njac++;
+  if (pb->jac) {
+    int fw = 0;
+    int rc = pb->jac(pb->user, z, lam, ws->J, ws->F, &fw);
+    if (rc != 0) return rc;
+    if (!fw) return eval_res(ws, z, ws->F);
+    ws->nres++;
+    return 0;
+  }
+  ws->nres += ws->n + 2;
+  int rc = cont_jac_fd(pb, z, lam, ws->o->fd_rel, ws->J);
+  if (rc != 0) return rc;
+  return eval_res(ws, z, ws->F);
+}
+
+static double norm_inf(int n, const double *v) {
+  double m = 0.0;
+  for (int i = 0; i < n; i++)
+    if (fabs(v[i]) > m || isnan(v[i])) m = isnan(v[i]) ? INFINITY : fabs(v[i]);
+  return m;
+}
+
+/* bordered matrix [F_x, F_lam/w; t] into ws->A */
+static void build_bordered(ws_t *ws, const double *t) {
+  int n = ws->n, N = ws->N;
+  for (int i = 0; i < n; i++) {
+    for (int j = 0; j < n; j++) ws->A[i * N + j] = ws->J[i * N + j];
+    ws->A[i * N + n] = ws->J[i * N + n] / ws->w;
+  }
+  for (int j = 0; j < N; j++) ws->A[n * N + j] = t[j];
+}
+
+/* Unit tangent at the point whose Jacobian is in ws->J, oriented by tprev:
+ * solve [F_z; tprev] tn = e_N.  Returns 0 or -1 (singular). */
+static int tangent(ws_t *ws, const double *tprev, double *tn) {
+  int N = ws->N;
+  build_bordered(ws, tprev);
+  for (int i = 0; i < N; i++) tn[i] = 0.0;
+  tn[N - 1] = 1.0;
+  if (la_solve(N, ws->A, tn) != 0) return -1;
+  double nn = 0.0;
+  for (int i = 0; i < N; i++) nn += tn[i] * tn[i];
+  nn = sqrt(nn);
+  if (!(nn > 0.0) || !isfinite(nn)) return -1;
+  for (int i = 0; i < N; i++) tn[i] /= nn;
+  return 0;
+}
+
+/* Corrector: from zp, Newton on [F(z); t.(z - zp)] = 0.  On success z holds
+ * the point, ws->J/ws->F its Jacobian and residual, *iters the count. */
+static int correct(ws_t *ws, const double *zp, const double *t, double *z, int *iters) {
+  int n = ws->n, N = ws->N;
+  memcpy(z, zp, sizeof(double) * (size_t)N);
+  double prev = INFINITY;
+  for (int it = 0; it <= ws->o->newton_max; it++) {
+    if (eval_jac(ws, z) != 0) return -1;
+    double fn = norm_inf(n, ws->F);
+    if (!isfinite(fn)) return -1;
+    if (fn <= ws->o->tol) {
+      *iters = it;
+      return 0;
+    }
+    /* diverging: give up early so the step gets shortened */
+    if (it >= 2 && fn > 2.0 * prev) return -1;
+    prev = fn;
+    if (it == ws->o->newton_max) break;
+    build_bordered(ws, t);
+    double border = 0.0;
+    for (int j = 0; j < N; j++) border += t[j] * (z[j] - zp[j]);
+    for (int i = 0; i < n; i++) ws->r[i] = ws->F[i];
+    ws->r[n] = border;
+    if (la_solve(N, ws->A, ws->r) != 0) return -1;
+    for (int j = 0; j < N; j++) z[j] -= ws->r[j];
+  }
+  return -1;
+}
+
+/* Newton at fixed lam (z[n] held): F_x dx = F. */
+static int newton_fixed(ws_t *ws, double *z, int *iters) {
+  int n = ws->n, N = ws->N;
+  double prev = INFINITY;
+  for (int it = 0; it <= ws->o->newton_max; it++) {
+    if (eval_jac(ws, z) != 0) return -1;
+    double fn = norm_inf(n, ws->F);
+    if (!isfinite(fn)) return -1;
+    if (fn <= ws->o->tol) {
+      if (iters) *iters = it;
+      return 0;
+    }
+    if (it >= 3 && fn > 2.0 * prev) return -1;
+    prev = fn;
+    if (it == ws->o->newton_max) break;
+    for (int i = 0; i < n; i++)
+      for (int j = 0; j < n; j++) ws->A[i * n + j] = ws->J[i * N + j];
+    memcpy(ws->r, ws->F, sizeof(double) * (size_t)n);
+    if (la_solve(n, ws->A, ws->r) != 0) return -1;
+    for (int j = 0; j < n; j++) z[j] -= ws->r[j];
+  }
+  return -1;
+}
+
+static int ws_init(ws_t *ws, const cont_problem *pb, const cont_opts *o) {
+  memset(ws, 0, sizeof(*ws));
+  ws->pb = pb;
+  ws->o = o;
+  ws->n = pb->n;
+  ws->N = pb->n + 1;
+  ws->w = (o->lam_weight > 0.0) ? o->lam_weight : 1.0;
+  size_t n = (size_t)pb->n, N = n + 1;
+  size_t ne = (size_t)(pb->neig > 0 ? pb->neig : 1), na = (size_t)(pb->naux > 0 ? pb->naux : 1);
+  ws->J = malloc(sizeof(double) * (n * N + N * N + N + n + n + N + 2 * ne + na));
+  if (!ws->J) return -1;
+  ws->A = ws->J + n * N;
+  ws->r = ws->A + N * N;
+  ws->F = ws->r + N;
+  ws->x = ws->F + n;
+  ws->zt = ws->x + n;
+  ws->wr = ws->zt + N;
+  ws->wi = ws->wr + ne;
+  ws->aux = ws->wi + ne;
+  return 0;
+}
+
+static void ws_free(ws_t *ws) { free(ws->J); }
+
+int cont_newton(const cont_problem *pb, const cont_opts *o, double *x, double lam, int *iters,
+                char *err, size_t errsz) {
+  ws_t ws;
+  if (ws_init(&ws, pb, o) != 0) {
+    set_err(err, errsz, "cont_newton: out of memory");
+    return -1;
+  }
+  double *z = malloc(sizeof(double) * (size_t)ws.N);
+  if (!z) {
+    ws_free(&ws);
+    set_err(err, errsz, "cont_newton: out of memory");
+    return -1;
+  }
+  memcpy(z, x, sizeof(double) * (size_t)pb->n);
+  z[pb->n] = ws.w * lam;
+  int rc = newton_fixed(&ws, z, iters);
+  if (rc == 0)
+    memcpy(x, z, sizeof(double) * (size_t)pb->n);
+  else
+    set_err(err, errsz, "cont_newton: no convergence to %.3g in %d iterations at lam=%.6g (|F|=%.3g)",
+            o->tol, o->newton_max, lam, norm_inf(pb->n, ws.F));
+  free(z);
+  ws_free(&ws);
+  return rc;
+}
+
+/* ---- branch storage ---------------------------------------------------- */
+
+static cont_branch *branch_new(const cont_problem *pb) {
+  cont_branch *b = calloc(1, sizeof(*b));
+  if (!b) return NULL;
+  b->n = pb->n;
+  b->neig = (pb->test && pb->spectrum != CONT_SPEC_NONE) ? pb->neig : 0;
+  b->naux = pb->test ? pb->naux : 0;
+  return b;
+}
+
+void cont_branch_destroy(cont_branch *b) {
+  if (!b) return;
+  for (int i = 0; i < b->nev; i++) free(b->ev[i].x);
+  free(b->ev);
+  free(b->lam);
+  free(b->x);
+  free(b->s);
+  free(b->tlam);
+  free(b->nunst);
+  free(b->stable);
+  free(b->wr);
+  free(b->wi);
+  free(b->aux);
+  free(b);
+}
+
+static int grow(void **p, size_t elem, int cap) {
+  void *q = realloc(*p, elem * (size_t)(cap > 0 ? cap : 1));
+  if (!q) return -1;
+  *p = q;
+  return 0;
+}
+
+static int branch_reserve(cont_branch *b, int need) {
+  if (need <= b->cap) return 0;
+  int cap = b->cap ? 2 * b->cap : 64;
+  while (cap < need) cap *= 2;
+  size_t n = (size_t)b->n, ne = (size_t)b->neig, na = (size_t)b->naux;
+  if (grow((void **)&b->lam, sizeof(double), cap) || grow((void **)&b->x, sizeof(double) * n, cap) ||
+      grow((void **)&b->s, sizeof(double), cap) || grow((void **)&b->tlam, sizeof(double), cap) ||
+      grow((void **)&b->nunst, sizeof(int), cap) || grow((void **)&b->stable, sizeof(int), cap) ||
+      grow((void **)&b->wr, sizeof(double) * (ne ? ne : 1), cap) ||
+      grow((void **)&b->wi, sizeof(double) * (ne ? ne : 1), cap) ||
+      grow((void **)&b->aux, sizeof(double) * (na ? na : 1), cap))
+    return -1;
+  b->cap = cap;
+  return 0;
+}
+
+static int branch_add_event(cont_branch *b, cont_event_kind kind, int index, const double *x, double lam,
+                            double omega, int located) {
+  if (b->nev == b->evcap) {
+    int cap = b->evcap ? 2 * b->evcap : 8;
+    cont_event *e = realloc(b->ev, sizeof(*e) * (size_t)cap);
+    if (!e) return -1;
+    b->ev = e;
+    b->evcap = cap;
+  }
+  cont_event *e = &b->ev[b->nev];
+  e->x = malloc(sizeof(double) * (size_t)b->n);
+  if (!e->x) return -1;
+  memcpy(e->x, x, sizeof(double) * (size_t)b->n);
+  e->kind = kind;
+  e->index = index;
+  e->lam = lam;
+  e->omega = omega;
+  e->located = located;
+  b->nev++;
+  return 0;
+}
+
+/* Evaluate the test callback at z into ws->wr/wi/aux. */
+static int run_test(ws_t *ws, const double *z) {
+  const cont_problem *pb = ws->pb;
+  if (!pb->test) return 0;
+  ws->ntest++;
+  return pb->test(pb->user, z, z[ws->n] / ws->w, ws->wr, ws->wi, ws->aux);
+}
+
+/* Append the point z (scaled) with tangent component tl; runs the test. */
+static int branch_push(ws_t *ws, cont_branch *b, const double *z, double tl) {
+  if (branch_reserve(b, b->np + 1) != 0) return -1;
+  int k = b->np, n = b->n;
+  memcpy(b->x + (size_t)k * (size_t)n, z, sizeof(double) * (size_t)n);
+  b->lam[k] = z[n] / ws->w;
+  b->tlam[k] = tl;
+  if (k == 0) {
+    b->s[k] = 0.0;
+  } else {
+    double d = 0.0;
+    const double *xp = b->x + (size_t)(k - 1) * (size_t)n;
+    for (int i = 0; i < n; i++) d += (z[i] - xp[i]) * (z[i] - xp[i]);
+    double dl = ws->w * (b->lam[k] - b->lam[k - 1]);
+    b->s[k] = b->s[k - 1] + sqrt(d + dl * dl);
+  }
+  b->nunst[k] = -1;
+  b->stable[k] = -2;
+  if (ws->pb->test) {
+    if (run_test(ws, z) != 0) return -2;
+    if (b->neig) {
+      memcpy(b->wr + (size_t)k * (size_t)b->neig, ws->wr, sizeof(double) * (size_t)b->neig);
+      memcpy(b->wi + (size_t)k * (size_t)b->neig, ws->wi, sizeof(double) * (size_t)b->neig);
+      b->stable[k] = cont_classify(ws->pb->spectrum, b->neig, ws->wr, ws->wi, ws->o->stab_tol, &b->nunst[k]);
+    }
+    if (b->naux) memcpy(b->aux + (size_t)k * (size_t)b->naux, ws->aux, sizeof(double) * (size_t)b->naux);
+  }
+  b->np++;
+  return 0;
+}
+
+/* ---- test functions ----------------------------------------------------- */
+
+enum { TF_FOLD = 0, TF_REAL, TF_CPLX, TF_PD, TF_COUNT };
+
+/* Signed test functions of a spectrum: [TF_REAL, TF_CPLX, TF_PD]. */
+static void spectrum_tests(cont_spectrum sp, int m, const double *wr, const double *wi, double out[TF_COUNT]) {
+  double complex pr = 1.0, pc = 1.0, pd = 1.0;
+  for (int i = 0; i < m; i++) {
+    double complex li = wr[i] + I * wi[i];
+    if (sp == CONT_SPEC_FLOQUET) {
+      pr *= (li - 1.0);
+      pd *= (li + 1.0);
+    } else {
+      pr *= li;
+    }
+    for (int j = i + 1; j < m; j++) {
+      double complex lj = wr[j] + I * wi[j];
+      pc *= (sp == CONT_SPEC_FLOQUET) ? (li * lj - 1.0) : (li + lj);
+    }
+  }
+  out[TF_FOLD] = 0.0;
+  out[TF_REAL] = creal(pr);
+  out[TF_CPLX] = creal(pc);
+  out[TF_PD] = (sp == CONT_SPEC_FLOQUET) ? creal(pd) : 1.0;
+}
+
+/* number of unstable eigenvalues with nonzero imaginary part */
+static int unstable_complex(cont_spectrum sp, int m, const double *wr, const double *wi, double tol) {
+  int c = 0;
+  for (int i = 0; i < m; i++) {
+    if (wi[i] == 0.0) continue;
+    double g = (sp == CONT_SPEC_FLOQUET) ? hypot(wr[i], wi[i]) - 1.0 : wr[i];
+    if (g > tol) c++;
+  }
+  return c;
+}
+
+static int sgn(double v) { return (v > 0.0) - (v < 0.0); }
+
+/* Evaluate test function `which` at the point obtained by correcting
+ * zk + h tk (border tk); the corrected point goes to zout. */
+static int tf_at(ws_t *ws, const double *zk, const double *tk, double h, int which, double *zout, double *g) {
+  int N = ws->N, it = 0;
+  for (int i = 0; i < N; i++) ws->zt[i] = zk[i] + h * tk[i];
+  double *zp = malloc(sizeof(double) * (size_t)(2 * N));
+  if (!zp) return -1;
+  memcpy(zp, ws->zt, sizeof(double) * (size_t)N);
+  int rc = correct(ws, zp, tk, zout, &it);
+  if (rc == 0) {
+    if (which == TF_FOLD) {
+      double *tn = zp + N;
+      rc = tangent(ws, tk, tn);
+      if (rc == 0) *g = tn[N - 1];
+    } else {
+      rc = run_test(ws, zout);
+      if (rc == 0) {
+        double v[TF_COUNT];
+        spectrum_tests(ws->pb->spectrum, ws->pb->neig, ws->wr, ws->wi, v);
+        *g = v[which];
+      }
+    }
+  }
+  free(zp);
+  return rc;
+}
+
+/* Locate a root of test function `which` between h = 0 (value g0) and h1
+ * (value g1) by the Illinois method; the point goes to zev.  Returns 1 when
+ * located to tolerance, 0 when only interpolated. */
+static int locate(ws_t *ws, const double *zk, const double *zk1, const double *tk, double h1, double g0,
+                  double g1, int which, double *zev) {
+  int N = ws->N;
+  /* fallback: linear interpolation between the two stored points */
+  double frac = (g0 != g1) ? g0 / (g0 - g1) : 0.5;
+  for (int i = 0; i < N; i++) zev[i] = zk[i] + frac * (zk1[i] - zk[i]);
+  if (!ws->o->locate) return 0;
+  double a = 0.0, b = h1, ga = g0, gb = g1;
+  double *zt = malloc(sizeof(double) * (size_t)N);
+  if (!zt) return 0;
+  int ok = 0, side = 0;
+  for (int it = 0; it < 40; it++) {
+    double h = b - gb * (b - a) / (gb - ga);
+    if (!(h > fmin(a, b) && h < fmax(a, b))) h = 0.5 * (a + b);
+    double g;
+    if (tf_at(ws, zk, tk, h, which, zt, &g) != 0) break;
+    memcpy(zev, zt, sizeof(double) * (size_t)N);
+    if (g == 0.0 || fabs(b - a) < ws->o->locate_tol) {
+      ok = 1;
+      break;
+    }
+    if (sgn(g) == sgn(gb)) {
+      b = h;
+      gb = g;
+      if (side == -1) ga *= 0.5;
+      side = -1;
+    } else {
+      a = h;
+      ga = g;
+      if (side == 1) gb *= 0.5;
+      side = 1;
+    }
+    if (fabs(b - a) < ws->o->locate_tol) {
+      ok = 1;
+      break;
+    }
+  }
+  free(zt);
+  return ok;
+}
+
+/* Critical frequency at an event point: the complex eigenvalue closest to
+ * the imaginary axis (Hopf: its |Im|) or to the unit circle (NS: its angle). */
+static double critical_omega(ws_t *ws, const double *zev, cont_event_kind kind) {
+  if (run_test(ws, zev) != 0) return NAN;
+  double best = INFINITY, om = 0.0;
+  for (int i = 0; i < ws->pb->neig; i++) {
+    if (ws->wi[i] == 0.0) continue;
+    double d = (kind == CONT_EV_NS) ? fabs(hypot(ws->wr[i], ws->wi[i]) - 1.0) : fabs(ws->wr[i]);
+    if (d < best) {
+      best = d;
+      om = (kind == CONT_EV_NS) ? fabs(atan2(ws->wi[i], ws->wr[i])) : fabs(ws->wi[i]);
+    }
+  }
+  return om;
+}
+
+/* Compare points k and k+1 of b (reached from zk with tangent tk and step h)
+ * and record the events between them. */
+static int detect_events(ws_t *ws, cont_branch *b, const double *zk, const double *tk, const double *zk1,
+                         double h) {
+  int k = b->np - 2, N = ws->N;
+  double *zev = malloc(sizeof(double) * (size_t)N);
+  if (!zev) return -1;
+  int rc = 0, fold = 0;
+  /* fold: lam-component of the tangent changes sign */
+  if (sgn(b->tlam[k]) != sgn(b->tlam[k + 1]) && b->tlam[k] != 0.0) {
+    fold = 1;
+    int loc = locate(ws, zk, zk1, tk, h, b->tlam[k], b->tlam[k + 1], TF_FOLD, zev);
+    rc = branch_add_event(b, CONT_EV_FOLD, k, zev, zev[ws->n] / ws->w, 0.0, loc);
+  }
+  if (rc == 0 && b->neig > 0) {
+    int m = b->neig;
+    const double *wr0 = b->wr + (size_t)k * (size_t)m, *wi0 = b->wi + (size_t)k * (size_t)m;
+    const double *wr1 = wr0 + m, *wi1 = wi0 + m;
+    double v0[TF_COUNT], v1[TF_COUNT];
+    spectrum_tests(ws->pb->spectrum, m, wr0, wi0, v0);
+    spectrum_tests(ws->pb->spectrum, m, wr1, wi1, v1);
+    /* real eigenvalue through 0 / multiplier through +1: part of the fold if one lies here */
+    if (!fold && sgn(v0[TF_REAL]) != sgn(v1[TF_REAL]) && b->nunst[k] != b->nunst[k + 1]) {
+      int loc = locate(ws, zk, zk1, tk, h, v0[TF_REAL], v1[TF_REAL], TF_REAL, zev);
+      rc = branch_add_event(b, CONT_EV_BRANCH, k, zev, zev[ws->n] / ws->w, 0.0, loc);
+    }
+    /* complex pair through the axis / circle: the unstable complex count changes */
+    double tol = ws->o->stab_tol;
+    int c0 = unstable_complex(ws->pb->spectrum, m, wr0, wi0, tol);
+    int c1 = unstable_complex(ws->pb->spectrum, m, wr1, wi1, tol);
+    if (rc == 0 && sgn(v0[TF_CPLX]) != sgn(v1[TF_CPLX]) && c0 != c1) {
+      cont_event_kind kind = (ws->pb->spectrum == CONT_SPEC_FLOQUET) ? CONT_EV_NS : CONT_EV_HOPF;
+      int loc = locate(ws, zk, zk1, tk, h, v0[TF_CPLX], v1[TF_CPLX], TF_CPLX, zev);
+      rc = branch_add_event(b, kind, k, zev, zev[ws->n] / ws->w, critical_omega(ws, zev, kind), loc);
+    }
+    if (rc == 0 && ws->pb->spectrum == CONT_SPEC_FLOQUET && sgn(v0[TF_PD]) != sgn(v1[TF_PD])) {
+      int loc = locate(ws, zk, zk1, tk, h, v0[TF_PD], v1[TF_PD], TF_PD, zev);
+      rc = branch_add_event(b, CONT_EV_PD, k, zev, zev[ws->n] / ws->w, 0.0, loc);
+    }
+  }
+  free(zev);
+  return rc;
+}
+
+/* ---- tracing ------------------------------------------------------------ */
+
+/* Trace from the converged z0 (ws->J holds its Jacobian) in direction dir
+ * into b (which receives z0 as its first point).  Returns 0, -1 on memory or
+ * test-callback failure. */
+static int trace_dir(ws_t *ws, const double *z0, const double *J0, int dir, cont_branch *b, cont_stop *stop) {
+  const cont_opts *o = ws->o;
+  int n = ws->n, N = ws->N;
+  size_t nJ = (size_t)n * (size_t)N;
+  double *mem = malloc(sizeof(double) * (size_t)(6 * N));
+  if (!mem) return -1;
+  double *z = mem, *t = mem + N, *zp = mem + 2 * N, *zn = mem + 3 * N, *tn = mem + 4 * N, *t0 = mem + 5 * N;
+  int rc = 0;
+  memcpy(z, z0, sizeof(double) * (size_t)N);
+  memcpy(ws->J, J0, sizeof(double) * nJ);
+
+  /* initial tangent: border with the lam direction; fall back to each x axis */
+  for (int i = 0; i < N; i++) zp[i] = 0.0;
+  zp[n] = 1.0;
+  int ok = (tangent(ws, zp, t) == 0);
+  for (int j = 0; !ok && j < n; j++) {
+    for (int i = 0; i < N; i++) zp[i] = (i == j) ? 1.0 : 0.0;
+    memcpy(ws->J, J0, sizeof(double) * nJ);
+    ok = (tangent(ws, zp, t) == 0);
+  }
+  if (!ok) {
+    *stop = CONT_STOP_FAIL;
+    free(mem);
+    return 0;
+  }
+  if ((t[n] < 0.0) != (dir < 0))
+    for (int i = 0; i < N; i++) t[i] = -t[i];
+  memcpy(t0, t, sizeof(double) * (size_t)N);
+  if (branch_push(ws, b, z, t[n]) != 0) {
+    free(mem);
+    return -1;
+  }
+
+  double ds = o->ds0, wlo = ws->w * o->lam_min, whi = ws->w * o->lam_max;
+  *stop = CONT_STOP_MAXPTS;
+  while (b->np < o->max_points) {
+    int it = 0;
+    for (int i = 0; i < N; i++) zp[i] = z[i] + ds * t[i];
+    int cr = correct(ws, zp, t, zn, &it);
+    if (cr == 0) cr = tangent(ws, t, tn);
+    if (cr == 0) {
+      double dot = 0.0;
+      for (int i = 0; i < N; i++) dot += t[i] * tn[i];
+      if (dot < cos(o->max_turn) && ds > o->ds_min * 2.0) cr = -1;
+    }
+    if (cr != 0) {
+      ds *= 0.5;
+      if (ds < o->ds_min) {
+        *stop = CONT_STOP_FAIL;
+        break;
+      }
+      continue;
+    }
+    /* left the parameter window: finish on the bound */
+    if (zn[n] < wlo || zn[n] > whi) {
+      double bound = (zn[n] < wlo) ? wlo : whi;
+      double fr = (bound - z[n]) / (zn[n] - z[n]);
+      if (fabs(z[n] - bound) > 1e-14 * (1.0 + fabs(bound))) {
+        for (int i = 0; i < N; i++) zp[i] = z[i] + fr * (zn[i] - z[i]);
+        zp[n] = bound;
+        if (newton_fixed(ws, zp, &it) == 0 && tangent(ws, t, tn) == 0) {
+          rc = branch_push(ws, b, zp, tn[n]);
+          if (rc == 0) rc = detect_events(ws, b, z, t, zp, fr * ds);
+        }
+      }
+      *stop = CONT_STOP_BOUND;
+      break;
+    }
+    rc = branch_push(ws, b, zn, tn[n]);
+    if (rc == 0) rc = detect_events(ws, b, z, t, zn, ds);
+    if (rc != 0) break;
+    /* closed curve: back near the start, heading the same way */
+    if (o->detect_loop && b->np > 4) {
+      double d = 0.0, dot = 0.0;
+      for (int i = 0; i < N; i++) {
+        d += (zn[i] - z0[i]) * (zn[i] - z0[i]);
+        dot += tn[i] * t0[i];
+      }
+      if (sqrt(d) < 0.75 * ds && dot > 0.9 && b->s[b->np - 1] > 4.0 * ds) {
+        *stop = CONT_STOP_LOOP;
+        break;
+      }
+    }
+    memcpy(z, zn, sizeof(double) * (size_t)N);
+    memcpy(t, tn, sizeof(double) * (size_t)N);
+    if (it <= o->newton_fast)
+      ds = fmin(1.5 * ds, o->ds_max);
+    else if (it >= o->newton_max - 1)
+      ds = fmax(0.7 * ds, o->ds_min);
+  }
+  free(mem);
+  return rc;
+}
+
+/* Join the reverse of bb (its first point = start) with bf into a new branch. */
+static cont_branch *join(const cont_problem *pb, const cont_branch *bb, const cont_branch *bf) {
+  cont_branch *b = branch_new(pb);
+  if (!b) return NULL;
+  int nb = bb->np, nf = bf->np, n = b->n, ne = b->neig, na = b->naux;
+  if (branch_reserve(b, nb + nf - 1) != 0) {
+    cont_branch_destroy(b);
+    return NULL;
+  }
+  int k = 0;
+  for (int src = 0; src < 2; src++) {
+    const cont_branch *s = src ? bf : bb;
+    int cnt = src ? nf - 1 : nb;
+    for (int j = 0; j < cnt; j++, k++) {
+      int i = src ? j + 1 : nb - 1 - j;
+      b->lam[k] = s->lam[i];
+      memcpy(b->x + (size_t)k * (size_t)n, s->x + (size_t)i * (size_t)n, sizeof(double) * (size_t)n);
+      b->tlam[k] = src ? s->tlam[i] : -s->tlam[i];
+      b->nunst[k] = s->nunst[i];
+      b->stable[k] = s->stable[i];
+      if (ne) {
+        memcpy(b->wr + (size_t)k * (size_t)ne, s->wr + (size_t)i * (size_t)ne, sizeof(double) * (size_t)ne);
+        memcpy(b->wi + (size_t)k * (size_t)ne, s->wi + (size_t)i * (size_t)ne, sizeof(double) * (size_t)ne);
+      }
+      if (na) memcpy(b->aux + (size_t)k * (size_t)na, s->aux + (size_t)i * (size_t)na, sizeof(double) * (size_t)na);
+      b->s[k] = (k == 0) ? 0.0 : b->s[k - 1] + fabs(s->s[i] - s->s[src ? i - 1 : i + 1]);
+    }
+  }
+  b->np = k;
+  /* events: backward ones reversed and re-indexed, then forward ones shifted */
+  for (int e = bb->nev - 1; e >= 0; e--) {
+    const cont_event *ev = &bb->ev[e];
+    if (branch_add_event(b, ev->kind, nb - 2 - ev->index, ev->x, ev->lam, ev->omega, ev->located) != 0) {
+      cont_branch_destroy(b);
+      return NULL;
+    }
+  }
+  for (int e = 0; e < bf->nev; e++) {
+    const cont_event *ev = &bf->ev[e];
+    if (branch_add_event(b, ev->kind, ev->index + nb - 1, ev->x, ev->lam, ev->omega, ev->located) != 0) {
+      cont_branch_destroy(b);
+      return NULL;
+    }
+  }
+  b->stop[0] = bb->stop[0];
+  b->stop[1] = bf->stop[0];
+  return b;
+}
+
+int cont_trace(const cont_problem *pb, const cont_opts *o, const double *x0, double lam0,
+               cont_branch **out, char *err, size_t errsz) {
+  *out = NULL;
+  if (!pb || !pb->res || pb->n < 1) {
+    set_err(err, errsz, "cont_trace: invalid problem");
+    return -1;
+  }
+  ws_t ws;
+  if (ws_init(&ws, pb, o) != 0) {
+    set_err(err, errsz, "cont_trace: out of memory");
+    return -1;
+  }
+  int n = pb->n, N = n + 1, rc = -1;
+  size_t nJ = (size_t)n * (size_t)N;
+  cont_branch *bf = NULL, *bb = NULL;
+  double *z0 = malloc(sizeof(double) * ((size_t)N + nJ));
+  if (!z0) {
+    set_err(err, errsz, "cont_trace: out of memory");
+    goto done;
+  }
+  double *J0 = z0 + N;
+  memcpy(z0, x0, sizeof(double) * (size_t)n);
+  z0[n] = ws.w * lam0;
+  int it = 0;
+  if (newton_fixed(&ws, z0, &it) != 0) {
+    set_err(err, errsz, "cont_trace: first point does not converge at lam=%.6g (|F|=%.3g)", lam0,
+            norm_inf(n, ws.F));
+    goto done;
+  }
+  memcpy(J0, ws.J, sizeof(double) * nJ);
+
+  bf = branch_new(pb);
+  if (!bf) {
+    set_err(err, errsz, "cont_trace: out of memory");
+    goto done;
+  }
+  int d0 = (o->dir < 0) ? -1 : 1;
+  if (trace_dir(&ws, z0, J0, d0, bf, &bf->stop[0]) != 0) {
+    set_err(err, errsz, "cont_trace: out of memory or test callback failed near lam=%.6g",
+            bf->np ? bf->lam[bf->np - 1] : lam0);
+    goto done;
+  }
+  if (o->dir == 0 && bf->stop[0] != CONT_STOP_LOOP) {
+    bb = branch_new(pb);
+    if (!bb || trace_dir(&ws, z0, J0, -1, bb, &bb->stop[0]) != 0) {
+      set_err(err, errsz, "cont_trace: out of memory or test callback failed (backward)");
+      goto done;
+    }
+    cont_branch *j = join(pb, bb, bf);
+    if (!j) {
+      set_err(err, errsz, "cont_trace: out of memory joining the two directions");
+      goto done;
+    }
+    cont_branch_destroy(bf);
+    bf = j;
+  } else {
+    bf->stop[1] = bf->stop[0];
+  }
+  bf->nres = ws.nres;
+  bf->njac = ws.njac;
+  bf->ntest = ws.ntest;
+  *out = bf;
+  bf = NULL;
+  rc = 0;
+done:
+  cont_branch_destroy(bf);
+  cont_branch_destroy(bb);
+  free(z0);
+  ws_free(&ws);
+  return rc;
+}

@@ -1,0 +1,123 @@
+/* main.c: command line -> pipeline.
+ *
+ *   case files -> case_load -> pipeline_run (simulate -> analyse -> frames ->
+ *   figures, per case in parallel) -> report (per group, then the index)
+ */
+#include <getopt.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "case.h"
+#include "log.h"
+#include "pipeline.h"
+#include "version.h"
+
+static void usage(FILE *fp) {
+  fputs(
+      "usage: cartpend [OPTIONS] COMMAND [CASE.yaml ...]\n"
+      "\n"
+      "Simulate, analyse, render and report the damped cart-pendulum of\n"
+      "\"Resonance in the Cart-Pendulum System - An Asymptotic Approach\".\n"
+      "\n"
+      "Commands (each includes the stages before it that it needs):\n"
+      "  simulate   integrate each case with CVODE: trajectory.csv, meta.json\n"
+      "  analyse    + multiple scales, slow flows, steady states, exact response\n"
+      "  plot       + figures (PNG/SVG/PDF and CSV of the plotted data)\n"
+      "  render     + animation frames (PNG) and a still\n"
+      "  run        the whole pipeline and the HTML report (OUT/index.html)\n"
+      "  check      load the case files and report errors, write nothing\n"
+      "\n"
+      "With no CASE argument, the shipped paper cases (cases/paper/*.yaml) are used.\n"
+      "\n"
+      "Options:\n"
+      "  -o, --out DIR        output folder (default: out/paper for the paper cases, else out)\n"
+      "  -j, --jobs N         cases in parallel (default: number of cores)\n"
+      "      --formats LIST   figure formats, e.g. png,svg,pdf (overrides the case files)\n"
+      "      --dpi N          PNG resolution of figures\n"
+      "      --backend NAME   render back end: osmesa or egl (also CARTPEND_GL)\n"
+      "      --no-frames      skip the animation frames (still only)\n"
+      "      --force          recompute cases even when cached results are current\n"
+      "  -q, --quiet          errors only\n"
+      "  -v, --verbose        more detail\n"
+      "  -h, --help           this help\n"
+      "      --version        print the version\n"
+      "\n"
+      "Exit status:\n"
+      "  0  every case succeeded\n"
+      "  1  at least one case failed (the others were still completed)\n"
+      "  2  usage error, or a case file is invalid (nothing was written)\n"
+      "  3  output could not be written (e.g. the report folder)\n",
+      fp);
+}
+
+int main(int argc, char **argv) {
+  pipe_opts o;
+  pipeline_defaults(&o);
+  static const struct option longopts[] = {
+      {"out", required_argument, NULL, 'o'},   {"jobs", required_argument, NULL, 'j'},
+      {"quiet", no_argument, NULL, 'q'},       {"verbose", no_argument, NULL, 'v'},
+      {"help", no_argument, NULL, 'h'},        {"version", no_argument, NULL, 'V'},
+      {"formats", required_argument, NULL, 'F'}, {"dpi", required_argument, NULL, 'D'},
+      {"backend", required_argument, NULL, 'B'}, {"no-frames", no_argument, NULL, 'N'},
+      {"force", no_argument, NULL, 'f'},       {NULL, 0, NULL, 0},
+  };
+  int ch;
+  /* '+': stop at the command word; options may also follow it (re-parsed below) */
+  const char *command = NULL;
+  char **cases = calloc((size_t)argc + 1, sizeof(char *));
+  int ncases = 0;
+  if (!cases) return 2;
+  while (optind < argc) {
+    if ((ch = getopt_long(argc, argv, "+o:j:qvh", longopts, NULL)) != -1) {
+      char *end = NULL;
+      switch (ch) {
+        case 'o': snprintf(o.outdir, sizeof o.outdir, "%s", optarg); o.outdir_given = 1; break;
+        case 'j':
+          o.jobs = (int)strtol(optarg, &end, 10);
+          if (!end || *end || o.jobs < 1 || o.jobs > 256) {
+            fprintf(stderr, "cartpend: --jobs: expected a number 1..256, got '%s'\n", optarg);
+            return 2;
+          }
+          break;
+        case 'q': cp_log_level = 0; break;
+        case 'v': cp_log_level = 2; break;
+        case 'h': usage(stdout); return 0;
+        case 'V': printf("cartpend %s (git %s)\n", CP_VERSION, CP_GIT_COMMIT); return 0;
+        case 'F': snprintf(o.formats, sizeof o.formats, "%s", optarg); break;
+        case 'D':
+          o.dpi = strtod(optarg, &end);
+          if (!end || *end || !(o.dpi >= 10 && o.dpi <= 2400)) {
+            fprintf(stderr, "cartpend: --dpi: expected a number 10..2400, got '%s'\n", optarg);
+            return 2;
+          }
+          break;
+        case 'B': snprintf(o.backend, sizeof o.backend, "%s", optarg); break;
+        case 'N': o.no_frames = 1; break;
+        case 'f': o.force = 1; break;
+        default: usage(stderr); return 2;
+      }
+      continue;
+    }
+    /* a non-option word: the command, then case files */
+    if (!command)
+      command = argv[optind];
+    else
+      cases[ncases++] = argv[optind];
+    optind++;
+  }
+  if (!command) {
+    usage(stderr);
+    free(cases);
+    return 2;
+  }
+  if (pipeline_set_command(&o, command) != 0) {
+    fprintf(stderr, "cartpend: unknown command '%s' (try --help)\n", command);
+    free(cases);
+    return 2;
+  }
+  int rc = pipeline_main(&o, (const char *const *)cases, ncases);
+  free(cases);
+  return rc;
+}

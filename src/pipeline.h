@@ -1,0 +1,32 @@
+/* pipeline.h: case files -> outputs of every stage (simulate, analyse,
+ * frames, figures, report), cases in parallel. */
+#ifndef CP_PIPELINE_H
+#define CP_PIPELINE_H
+
+#include "case.h"
+
+typedef enum { STAGE_CHECK = 0, STAGE_SIMULATE, STAGE_ANALYSE, STAGE_PLOT, STAGE_RENDER, STAGE_RUN } cp_stage;
+
+/* Run-wide options from the command line (override the case files). */
+typedef struct {
+  cp_stage upto;          /* last stage to run */
+  char outdir[1024];
+  int outdir_given;
+  int jobs;               /* worker threads */
+  char formats[32];       /* "" = from the case */
+  double dpi;             /* 0 = from the case */
+  char backend[16];
+  int no_frames;
+  int force;              /* ignore the result cache */
+} pipe_opts;
+
+void pipeline_defaults(pipe_opts *o);
+
+/* Set o->upto from a command word; -1 if unknown. */
+int pipeline_set_command(pipe_opts *o, const char *word);
+
+/* Load every case file (all must be valid, else exit status 2 and nothing
+ * is written), run the stages, return the process exit status. */
+int pipeline_main(pipe_opts *o, const char *const *paths, int npaths);
+
+#endif

@@ -1,0 +1,116 @@
+/* render.h: frame state (cart position, link angle, force, time) -> RGB pixels.
+ *
+ * Off-screen OpenGL 3.3 core rendering of the paper's Fig. 1 in 3D: wall,
+ * spring and dashpot, the cart on its rail, the hinged link and the force
+ * arrow at its lower end, lit and anti-aliased (multisample FBO resolved by
+ * glBlitFramebuffer), with an optional Pango/cairo text overlay.  The
+ * renderer sees only cp_frame, never solver types.
+ *
+ * Shaders are files, looked up at run time in: $CARTPEND_SHADER_DIR, else the
+ * source tree's shaders/ (CP_SOURCE_DIR from version.h, for build-tree runs),
+ * else <install prefix>/share/cartpend/shaders.
+ *
+ * Scene coordinates (m): x along the rail (cart displacement positive to the
+ * right, away from the wall), y up (ground at y = 0), z towards the default
+ * camera.  The link swings in the plane z = const; theta = 0 hangs down,
+ * positive theta swings the lower end towards +x. */
+#ifndef CP_RENDER_H
+#define CP_RENDER_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "case.h"
+
+/* One frame's state, already sampled at the frame time. */
+typedef struct {
+  double X_m;          /* cart displacement, m (scene units, before x_scale) */
+  double theta;        /* link angle from the downward vertical, rad */
+  double force_N;      /* F(t) at the link's lower end, signed (+x) */
+  double force_max_N;  /* |F| that draws the longest arrow (<= 0: no arrow) */
+  double t_s, tau;     /* physical time, s; dimensionless time omega1 t */
+  double xi;           /* X / l, for the overlay */
+  const char *label;   /* case label for the overlay (may be NULL) */
+} cp_frame;
+
+/* Scene geometry.  Fill with render_scene_defaults, then adjust. */
+typedef struct {
+  double l_m;            /* link length, m (sets the scale of everything) */
+  double cart_w_m;       /* cart body along x, m */
+  double cart_h_m;       /* cart body height, m */
+  double cart_d_m;       /* cart body depth (z), m */
+  double spring_rest_m;  /* wall to cart's left face at X = 0, m */
+  double x_scale;        /* drawn cart offset = x_scale * X_m (visibility) */
+  double coils;          /* turns of the spring helix */
+} cp_scene;
+
+/* Default proportions for a link of length l_m (> 0), x_scale 1. */
+void render_scene_defaults(cp_scene *s, double l_m);
+
+/* Suggested animation options (1280x720, 4x MSAA, overlay on, automatic
+ * camera, print-friendly colours, PNG level 1 without filtering). */
+void render_opts_defaults(cp_anim_opts *o);
+
+/* Limits on the picture size, pixels. */
+#define CP_RENDER_MIN_DIM 16
+#define CP_RENDER_MAX_DIM 8192
+
+typedef struct cp_render cp_render;
+
+/* Timings of the last render_frame, seconds. */
+typedef struct {
+  double draw_s;        /* submit and finish the draw, including MSAA resolve */
+  double readback_s;    /* glReadPixels into the caller's buffer */
+  double overlay_s;     /* text overlay */
+} cp_render_times;
+
+/* Create a renderer.  backend: "osmesa", "egl", or "" / NULL for
+ * opts->backend, then $CARTPEND_GL, then OSMesa, then EGL.  Checks the
+ * picture size, the OpenGL version (3.3 core or later), the sample count
+ * and compiles the shaders; camera: cam_eye == cam_target (e.g. both zero)
+ * picks an automatic view of the whole scene.  Returns NULL with the cause in
+ * err.  Caller owns the result; free with render_destroy.  The context is
+ * bound to the calling thread: use the renderer from that thread only. */
+cp_render *render_create(const char *backend, const cp_anim_opts *opts, const cp_scene *scene,
+                         char *err, size_t errsz);
+
+/* Draw one frame into rgb_out (width*height*3 bytes, top row first).
+ * Returns 0, or -1 with the failing call in err. */
+int render_frame(cp_render *r, const cp_frame *f, uint8_t *rgb_out, char *err, size_t errsz);
+
+/* Test mode: 1 draws every part in a flat identification colour (no
+ * lighting, shadow or overlay), see CP_ID_*; 0 restores normal drawing. */
+void render_set_id_mode(cp_render *r, int on);
+
+/* Flat colours of the test mode (sRGB bytes). */
+#define CP_ID_CART 0xff0000u   /* cart body and wheels */
+#define CP_ID_LINK 0x00ff00u   /* the link */
+#define CP_ID_ARROW 0x0000ffu  /* force arrow */
+#define CP_ID_SPRING 0xffff00u /* spring helix */
+#define CP_ID_OTHER 0x808080u  /* wall, rail, dashpot, hinge */
+#define CP_ID_BG 0xffffffu     /* background and ground */
+
+/* Timings of the most recent render_frame. */
+cp_render_times render_last_times(const cp_render *r);
+
+/* Back end actually in use ("osmesa" or "egl") and the GL_RENDERER string. */
+const char *render_backend(const cp_render *r);
+const char *render_gl_renderer(const cp_render *r);
+
+/* Project a scene point (m) to pixel coordinates (x right, y down, origin at
+ * the top-left corner) with the renderer's camera; for tests and labels. */
+void render_project(const cp_render *r, const double p[3], double px[2]);
+
+/* Scene position of the link's hinge at cart displacement X_m (m, before
+ * x_scale) and of the cart body's centre. */
+void render_hinge_pos(const cp_render *r, double X_m, double p[3]);
+void render_cart_center(const cp_render *r, double X_m, double p[3]);
+
+/* Free everything (accepts NULL). */
+void render_destroy(cp_render *r);
+
+/* Directory the shaders are read from (see the header comment); writes it
+ * into out and returns 0, or -1 if none of the candidates holds scene.vert. */
+int render_shader_dir(char *out, size_t outsz);
+
+#endif

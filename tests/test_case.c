@@ -1,0 +1,180 @@
+/* test_case.c: case files: derived parameters, sweeps, and one test per
+ * bad-input class (message with file:line:col, non-zero exit, nothing written). */
+#include <stdlib.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "case.h"
+#include "check.h"
+
+static char tmpdir[256];
+
+static void write_file(const char *path, const char *text) {
+  FILE *fp = fopen(path, "w");
+  if (!fp) {
+    perror(path);
+    exit(1);
+  }
+  fputs(text, fp);
+  fclose(fp);
+}
+
+static const char *case_path(const char *name, const char *text) {
+  static char path[512];
+  snprintf(path, sizeof path, "%s/%s.yaml", tmpdir, name);
+  write_file(path, text);
+  return path;
+}
+
+/* Physical and paper forms both give eq. (5)'s set; mu*alpha = 3/2 always. */
+static void test_derived(void) {
+  char err[1024];
+  cp_group g;
+  const char *p = case_path("phys",
+                            "# physical form\n"
+                            "parameters: {M: 2.0, m: 0.6, l: 0.5, k: 40, b1: 0.2, b2: 0.01, F: 0.3, Omega: 4.0}\n");
+  CHECK_MSG(case_load(p, &g, err, sizeof err) == 0, "%s", err);
+  if (g.ncase == 1) {
+    const cp_case *c = &g.cases[0];
+    double J = 2.6, I = 0.6 * 0.25 / 3, w1 = sqrt(40 / J), w2 = sqrt(3 * 9.81 / (2 * 0.5));
+    CHECK_NEAR(c->par.mu * c->par.alpha, 1.5, 1e-14);
+    CHECK_NEAR(c->par.mu, 0.6 / (2 * J), 1e-15);
+    CHECK_NEAR(c->par.alpha, 3 * J / 0.6, 1e-12);
+    CHECK_NEAR(c->par.K, w2 / w1, 1e-14);
+    CHECK_NEAR(c->par.c1, 0.2 / (J * w1), 1e-15);
+    CHECK_NEAR(c->par.c2, 0.01 / (I * w1), 1e-14);
+    CHECK_NEAR(c->par.f, 0.3 / (J * 0.5 * w1 * w1), 1e-15);
+    CHECK_NEAR(c->par.p, 4.0 / w1, 1e-14);
+    CHECK(c->physical && c->given == CP_GIVEN_PHYSICAL);
+    CHECK(c->nwarn == 0);
+  }
+  group_free(&g);
+
+  /* the paper's form: omega1, omega2, c1, c2 with M, m, f */
+  p = case_path("paper", "parameters: {omega1: 2.5, omega2: 2.1, c1: 0.02, c2: 0.03, M: 1, m: 0.5, f: 0.01, p: 1.02}\n");
+  CHECK_MSG(case_load(p, &g, err, sizeof err) == 0, "%s", err);
+  if (g.ncase == 1) {
+    const cp_case *c = &g.cases[0];
+    CHECK_NEAR(c->par.K, 2.1 / 2.5, 1e-14);
+    CHECK_NEAR(c->par.c1, 0.02, 1e-15);
+    CHECK_NEAR(c->par.c2, 0.03, 1e-15);
+    CHECK_NEAR(c->par.f, 0.01, 1e-15);
+    CHECK_NEAR(c->par.p, 1.02, 1e-15);
+    CHECK_NEAR(c->par.mu * c->par.alpha, 1.5, 1e-14);
+    CHECK_NEAR(c->phys.omega1, 2.5, 1e-14);
+    CHECK_NEAR(c->phys.omega2, 2.1, 1e-14);
+    CHECK_NEAR(c->phys.l, 3 * 9.81 / (2 * 2.1 * 2.1), 1e-14);
+  }
+  group_free(&g);
+
+  /* dimensionless with mu*alpha != 3/2: accepted, with a warning */
+  p = case_path("dimless", "parameters: {mu: 0.05, alpha: 2, K: 0.7}\n");
+  CHECK_MSG(case_load(p, &g, err, sizeof err) == 0, "%s", err);
+  if (g.ncase == 1) {
+    CHECK(g.cases[0].nwarn == 1);
+    CHECK_STR_CONTAINS(g.cases[0].warn[0], "no physical cart-pendulum");
+  }
+  group_free(&g);
+}
+
+static void test_sweep(void) {
+  char err[1024];
+  cp_group g;
+  const char *p = case_path("fig2",
+                            "name: fig2\n"
+                            "parameters:\n"
+                            "  omega1: [2.5, 2.7, 2.8]   # a sweep\n"
+                            "  omega2: 2.1\n  M: 1\n  m: 0.5\n"
+                            "animation: {camera_eye: [0, 1, 3]}   # a vector, not a sweep\n");
+  CHECK_MSG(case_load(p, &g, err, sizeof err) == 0, "%s", err);
+  CHECK(g.ncase == 3);
+  if (g.ncase == 3) {
+    CHECK(!strcmp(g.cases[0].name, "fig2-omega1=2.5"));
+    CHECK(!strcmp(g.cases[2].name, "fig2-omega1=2.8"));
+    CHECK(!strcmp(g.cases[1].group, "fig2"));
+    CHECK_STR_CONTAINS(g.cases[1].label, "2.7");
+    CHECK_NEAR(g.cases[1].par.K, 2.1 / 2.7, 1e-14);
+    CHECK_NEAR(g.cases[2].anim.cam_eye[1], 1.0, 0);
+    CHECK(strlen(g.sha256) == 64);
+  }
+  group_free(&g);
+  /* two sweep keys: their product */
+  p = case_path("two", "parameters: {mu: 0.1, alpha: 15, K: [0.8, 0.9], c1: [0.01, 0.02, 0.03]}\n");
+  CHECK_MSG(case_load(p, &g, err, sizeof err) == 0, "%s", err);
+  CHECK(g.ncase == 6);
+  group_free(&g);
+}
+
+typedef struct {
+  const char *name;
+  const char *text;
+  const char *line_col; /* ":line:col:" expected after the path */
+  const char *msg;      /* expected in the message */
+} bad_case;
+
+static const bad_case BAD[] = {
+    {"unknown", "parameters:\n  mu: 0.1\n  alpha: 15\n  K: 0.9\n  c11: 0.1\n", ":5:3:", "unknown key 'c11' in 'parameters' (did you mean 'c1'?)"},
+    {"unknown_top", "paramters: {mu: 0.1}\n", ":1:1:", "did you mean 'parameters'?"},
+    {"wrongtype", "parameters: {mu: 0.1, alpha: 15, K: fast}\n", ":1:37:", "'K': expected a number, got 'fast'"},
+    {"missing_value", "parameters:\n  mu:\n  alpha: 15\n  K: 0.9\n", ":2:6:", "'mu': missing value"},
+    {"missing_key", "parameters: {mu: 0.1, alpha: 15}\n", ":1:1:", "missing key 'K'"},
+    {"nan", "parameters: {mu: 0.1, alpha: 15, K: .nan}\n", ":1:37:", "must be finite"},
+    {"inf", "parameters: {mu: 0.1, alpha: 15, K: 0.9}\ninitial: {theta: .inf}\n", ":2:18:", "must be finite"},
+    {"neg_mass", "parameters: {M: -1, m: 0.5, l: 0.3, k: 10}\n", ":1:17:", "'M': must be positive"},
+    {"zero_length", "parameters: {M: 1, m: 0.5, l: 0, k: 10}\n", ":1:31:", "'l': must be positive"},
+    {"neg_stiffness", "parameters: {M: 1, m: 0.5, l: 0.3, k: -10}\n", ":1:39:", "'k': must be positive"},
+    {"zero_tol", "parameters: {mu: 0.1, alpha: 15, K: 0.9}\nsolver: {rtol: 0}\n", ":2:16:", "'rtol': must be positive"},
+    {"singular", "parameters: {mu: 0.5, alpha: 4, K: 0.9}\n", ":1:18:", "singular mass matrix"},
+    {"outside", "output: ../../etc\nparameters: {mu: 0.1, alpha: 15, K: 0.9}\n", ":1:9:", "outside the output folder"},
+    {"absolute", "output: /tmp/x\nparameters: {mu: 0.1, alpha: 15, K: 0.9}\n", ":1:9:", "outside the output folder"},
+    {"mixed", "parameters: {mu: 0.1, alpha: 15, K: 0.9, omega1: 2.5}\n", ":1:", "mix the"},
+    {"syntax", "parameters: {mu: 0.1, alpha: [15\n", ":", "YAML syntax error"},
+    {"badenum", "model: tiny\nparameters: {mu: 0.1, alpha: 15, K: 0.9}\n", ":1:8:", "expected 'full' or 'small-angle'"},
+};
+
+/* Each bad input: case_load names file:line:col, and the CLI exits 2 with
+ * nothing written. */
+static void test_bad(void) {
+  for (size_t i = 0; i < sizeof BAD / sizeof BAD[0]; i++) {
+    char err[1024] = "";
+    cp_group g;
+    const char *p = case_path(BAD[i].name, BAD[i].text);
+    int rc = case_load(p, &g, err, sizeof err);
+    CHECK_MSG(rc == -1, "%s: accepted", BAD[i].name);
+    char want[600];
+    snprintf(want, sizeof want, "%s%s", p, BAD[i].line_col);
+    CHECK_STR_CONTAINS(err, want);
+    CHECK_STR_CONTAINS(err, BAD[i].msg);
+    CHECK(g.ncase == 0 && g.cases == NULL);
+
+    /* the command line: exit status 2, message on stderr, no output folder */
+    char out[512], cmd[2048], log[512];
+    snprintf(out, sizeof out, "%s/out_%s", tmpdir, BAD[i].name);
+    snprintf(log, sizeof log, "%s/err_%s.txt", tmpdir, BAD[i].name);
+    snprintf(cmd, sizeof cmd, "%s/cartpend -q simulate -o %s %s 2>%s", CP_BINARY_DIR, out, p, log);
+    int st = system(cmd);
+    CHECK_MSG(WIFEXITED(st) && WEXITSTATUS(st) == 2, "%s: exit status %d", BAD[i].name, WEXITSTATUS(st));
+    struct stat sb;
+    CHECK_MSG(stat(out, &sb) != 0, "%s: output folder was created", BAD[i].name);
+    FILE *fp = fopen(log, "r");
+    char line[1024] = "";
+    if (fp) {
+      if (!fgets(line, sizeof line, fp)) line[0] = '\0';
+      fclose(fp);
+    }
+    CHECK_STR_CONTAINS(line, BAD[i].msg);
+  }
+}
+
+int main(void) {
+  snprintf(tmpdir, sizeof tmpdir, "/tmp/cp_test_case.XXXXXX");
+  if (!mkdtemp(tmpdir)) return 1;
+  test_derived();
+  test_sweep();
+  test_bad();
+  char cmd[300];
+  snprintf(cmd, sizeof cmd, "rm -rf %s", tmpdir);
+  if (system(cmd) != 0) return 1;
+  CHECK_DONE();
+}
