@@ -235,7 +235,10 @@ static void check_logistic(void) {
   for (int e = 0; e < b->nev; e++) {
     if (b->ev[e].kind == CONT_EV_BRANCH) {
       bp++;
-      CHECK_NEAR(b->ev[e].lam, 1.0, 1e-7);
+      /* at a transcritical point the bordered Jacobian is singular and the
+       * corrector may land on the crossing branch: only the bracket is
+       * interpolated there, so the tolerance is the step's, not Newton's */
+      CHECK_NEAR(b->ev[e].lam, 1.0, 1e-3);
     } else if (b->ev[e].kind == CONT_EV_PD) {
       pd++;
       CHECK_NEAR(b->ev[e].lam, 3.0, 1e-7);

@@ -467,36 +467,44 @@ static int tf_at(ws_t *ws, const double *zk, const double *tk, double h, int whi
 
 /* Locate a root of test function `which` between h = 0 (value g0) and h1
  * (value g1) by the Illinois method; the point goes to zev.  Returns 1 when
- * located to tolerance, 0 when only interpolated. */
+ * located to tolerance, 0 when only interpolated (the corrector can fail
+ * close to a branch point, where the bordered Jacobian is singular: then the
+ * tightest bracket found is interpolated linearly). */
 static int locate(ws_t *ws, const double *zk, const double *zk1, const double *tk, double h1, double g0,
                   double g1, int which, double *zev) {
   int N = ws->N;
-  /* fallback: linear interpolation between the two stored points */
-  double frac = (g0 != g1) ? g0 / (g0 - g1) : 0.5;
-  for (int i = 0; i < N; i++) zev[i] = zk[i] + frac * (zk1[i] - zk[i]);
-  if (!ws->o->locate) return 0;
-  double a = 0.0, b = h1, ga = g0, gb = g1;
-  double *zt = malloc(sizeof(double) * (size_t)N);
-  if (!zt) return 0;
+  double *mem = malloc(sizeof(double) * (size_t)(3 * N));
+  if (!mem) {
+    double frac = (g0 != g1) ? g0 / (g0 - g1) : 0.5;
+    for (int i = 0; i < N; i++) zev[i] = zk[i] + frac * (zk1[i] - zk[i]);
+    return 0;
+  }
+  double *za = mem, *zb = mem + N, *zt = mem + 2 * N;
+  memcpy(za, zk, sizeof(double) * (size_t)N);
+  memcpy(zb, zk1, sizeof(double) * (size_t)N);
+  double a = 0.0, b = h1, ga = g0, gb = g1, ga0 = g0, gb0 = g1; /* ga0, gb0: unscaled by Illinois */
   int ok = 0, side = 0;
-  for (int it = 0; it < 40; it++) {
+  for (int it = 0; ws->o->locate && it < 40; it++) {
     double h = b - gb * (b - a) / (gb - ga);
     if (!(h > fmin(a, b) && h < fmax(a, b))) h = 0.5 * (a + b);
     double g;
     if (tf_at(ws, zk, tk, h, which, zt, &g) != 0) break;
-    memcpy(zev, zt, sizeof(double) * (size_t)N);
-    if (g == 0.0 || fabs(b - a) < ws->o->locate_tol) {
+    if (g == 0.0) {
+      memcpy(za, zt, sizeof(double) * (size_t)N);
+      ga0 = 0.0;
       ok = 1;
       break;
     }
     if (sgn(g) == sgn(gb)) {
       b = h;
-      gb = g;
+      gb = gb0 = g;
+      memcpy(zb, zt, sizeof(double) * (size_t)N);
       if (side == -1) ga *= 0.5;
       side = -1;
     } else {
       a = h;
-      ga = g;
+      ga = ga0 = g;
+      memcpy(za, zt, sizeof(double) * (size_t)N);
       if (side == 1) gb *= 0.5;
       side = 1;
     }
@@ -505,7 +513,9 @@ static int locate(ws_t *ws, const double *zk, const double *zk1, const double *t
       break;
     }
   }
-  free(zt);
+  double frac = (ga0 != gb0) ? ga0 / (ga0 - gb0) : 0.5;
+  for (int i = 0; i < N; i++) zev[i] = za[i] + frac * (zb[i] - za[i]);
+  free(mem);
   return ok;
 }
 

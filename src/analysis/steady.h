@@ -62,6 +62,7 @@ typedef enum {
 typedef struct {
   st_event_kind kind;
   int branch;                  /* index into st_diagram.br */
+  int index;                   /* between pt[index] and pt[index+1] (folds: at pt[index]) */
   double sigma1;               /* location (1) */
   double u[4];                 /* state there */
   st_class before, after;      /* classes either side, in branch order */
