@@ -12,3 +12,17 @@ target_include_directories(cp_slowflow PUBLIC src src/analysis)
 target_link_libraries(cp_slowflow PUBLIC cp_util cp_core cp_sundials)
 
 cp_add_test(test_slowflow cp_slowflow)
+cp_add_test(test_steady cp_slowflow)
+
+# benchmark (not a test): quintic steady states on 201 sigma1 points
+add_executable(bench_steady bench/bench_steady.c)
+target_link_libraries(bench_steady PRIVATE cp_slowflow cp_warnings)
+cp_add_test(test_mms cp_slowflow)
+cp_add_test(test_slowflow_mms cp_slowflow)
+
+# the per-case driver: needs the exact periodic responses of cmake/exact.cmake
+if(TARGET cp_exact OR EXISTS ${CMAKE_SOURCE_DIR}/cmake/exact.cmake)
+  add_library(cp_analysis STATIC src/analyse.c)
+  target_link_libraries(cp_analysis PUBLIC cp_slowflow cp_exact cp_core)
+  cp_add_test(test_analyse cp_analysis)
+endif()

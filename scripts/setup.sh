@@ -13,7 +13,9 @@ PKGS=(
   libosmesa6-dev libegl-dev libegl-mesa0 libgl-dev libgles-dev  # off-screen GL back ends
   libpng-dev               # frame encoding
   pngcheck poppler-utils tidy     # tests: PNG validity, PDF fonts, HTML validity
+  libxml2-dev              # figure tests: parse the SVG output as XML
   chromium fonts-dejavu-core      # browser test of the report; deterministic fonts
+  nodejs                   # runs the browser test (tests/browser, Playwright driving chromium)
 
 )
 
@@ -21,14 +23,27 @@ missing=()
 for p in "${PKGS[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")
 done
-if [ ${#missing[@]} -eq 0 ]; then
-  exit 0
+# npm: Debian's own package only where the installed nodejs does not bring one
+command -v npm >/dev/null 2>&1 || missing+=(npm)
+if [ ${#missing[@]} -gt 0 ]; then
+  if [ "$(id -u)" -ne 0 ]; then
+    echo "setup: need root to install: ${missing[*]}" >&2
+    exit 1
+  fi
+  echo "setup: installing ${missing[*]}" >&2
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq >/dev/null
+  apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 fi
-if [ "$(id -u)" -ne 0 ]; then
-  echo "setup: need root to install: ${missing[*]}" >&2
-  exit 1
+
+# The browser test's driver: playwright-core from npm, pinned by
+# tests/browser/package-lock.json.  It drives /usr/bin/chromium; no browser
+# is ever downloaded.  Skipped when already installed at the locked version.
+browser_dir="$(cd "$(dirname "$0")/.." && pwd)/tests/browser"
+want=$(grep -A1 '"node_modules/playwright-core"' "$browser_dir/package-lock.json" |
+  sed -n 's/.*"version": "\(.*\)".*/\1/p')
+have=$(sed -n 's/.*"version": "\(.*\)".*/\1/p' "$browser_dir/node_modules/playwright-core/package.json" 2>/dev/null | head -1 || true)
+if [ -n "$want" ] && [ "$want" != "$have" ]; then
+  echo "setup: installing playwright-core $want into tests/browser/node_modules" >&2
+  (cd "$browser_dir" && PLAYWRIGHT_SKIP_BROWSER_DOWNLOAD=1 npm ci --no-audit --no-fund --loglevel=error >&2)
 fi
-echo "setup: installing ${missing[*]}" >&2
-export DEBIAN_FRONTEND=noninteractive
-apt-get update -qq >/dev/null
-apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null

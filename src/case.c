@@ -48,9 +48,11 @@ void case_defaults(cp_case *c) {
   a->eps = 0.0;
   a->a0 = -1.0; /* <0: from the initial conditions */
   a->b0 = -1.0;
-  a->exact = 1;
-  a->sweeps = 1;
+  a->exact = 0; /* shooting + continuation of the full equations: opt in */
+  a->sweeps = 0; /* slow (integration to steady state per sigma1): opt in */
 
+  /* the renderer's suggested look (render_opts_defaults), animation on:
+   * eye == target selects its automatic camera framing wall, cart and link */
   cp_anim_opts *n = &c->anim;
   n->enabled = 1;
   n->width = 1280;
@@ -60,15 +62,13 @@ void case_defaults(cp_case *c) {
   n->t_start = 0.0;
   n->t_end = 20.0;
   n->still_at = -1.0;
-  n->msaa = 4;
+  n->msaa = 1; /* 1: FXAA after read-back (fast); >= 2: multisampled FBO */
   n->overlay = 1;
   n->x_scale = 1.0;
-  n->cam_eye[0] = 0.0, n->cam_eye[1] = 0.6, n->cam_eye[2] = 3.2;
-  n->cam_target[0] = 0.0, n->cam_target[1] = 0.1, n->cam_target[2] = 0.0;
-  n->fov_deg = 35.0;
-  n->ortho_height = 1.6;
-  double bg[3] = {0.96, 0.96, 0.95}, cart[3] = {0.27, 0.47, 0.67}, link[3] = {0.80, 0.40, 0.20},
-         spring[3] = {0.35, 0.35, 0.38}, arrow[3] = {0.80, 0.15, 0.20};
+  n->fov_deg = 30.0;
+  n->ortho_height = 0.0;
+  double bg[3] = {0.97, 0.97, 0.96}, cart[3] = {0.20, 0.42, 0.72}, link[3] = {0.85, 0.50, 0.15},
+         spring[3] = {0.55, 0.57, 0.60}, arrow[3] = {0.80, 0.12, 0.12};
   memcpy(n->bg, bg, sizeof bg);
   memcpy(n->cart_rgb, cart, sizeof cart);
   memcpy(n->link_rgb, link, sizeof link);
@@ -142,6 +142,8 @@ static const keydef KEYS[] = {
     {"", "label", T_STR, OFF(label), SZ(label), 0, 0, "legend label"},
     {"", "model", T_MODEL, OFF(model), 0, 0, 0, "full | small-angle"},
     {"", "output", T_STR, 0, 0, 0, 0, "output sub-folder (inside OUT)"},
+    {"", "paper_claim", T_STR, OFF(paper_claim), SZ(paper_claim), 0, 0, "what the paper states, for comparison"},
+    {"", "figure_note", T_STR, OFF(figure_note), SZ(figure_note), 0, 0, "caption note (what was assumed)"},
 
     {"parameters", "M", T_NUM, 0, 0, C_POS, G_M, "cart mass, kg"},
     {"parameters", "m", T_NUM, 0, 0, C_POS, G_m, "link mass, kg"},
@@ -203,7 +205,7 @@ static const keydef KEYS[] = {
     {"animation", "camera_eye", T_VEC3, OFF(anim.cam_eye), 0, 0, 0, ""},
     {"animation", "camera_target", T_VEC3, OFF(anim.cam_target), 0, 0, 0, ""},
     {"animation", "fov_deg", T_NUM, OFF(anim.fov_deg), 0, 0, 0, "<= 0: orthographic"},
-    {"animation", "ortho_height", T_NUM, OFF(anim.ortho_height), 0, C_POS, 0, ""},
+    {"animation", "ortho_height", T_NUM, OFF(anim.ortho_height), 0, C_NONNEG, 0, ""},
     {"animation", "background", T_VEC3, OFF(anim.bg), 0, C_UNIT, 0, ""},
     {"animation", "cart_color", T_VEC3, OFF(anim.cart_rgb), 0, C_UNIT, 0, ""},
     {"animation", "link_color", T_VEC3, OFF(anim.link_rgb), 0, C_UNIT, 0, ""},

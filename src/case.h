@@ -93,6 +93,8 @@ typedef struct {
   char description[CP_TEXT_MAX];
   char label[CP_NAME_MAX];      /* legend label, e.g. "ω1 = 2.5 s⁻¹" */
   char source[CP_PATH_MAX];     /* case file path */
+  char paper_claim[CP_TEXT_MAX];/* what the paper states (shown beside our answer) */
+  char figure_note[CP_TEXT_MAX];/* caption note: what was assumed */
   char outdir[CP_PATH_MAX];     /* folder under OUT for this case's files (relative) */
   char sweep_key[64];           /* key that varies in the group ("" if none) */
   double sweep_value;

@@ -1,37 +1,74 @@
-/* pipeline.c: the stages in order, cases in parallel on a small thread pool. */
+/* pipeline.c: the stages in order, cases in parallel on a small thread pool.
+ *
+ *   per case (worker threads):  simulate -> analyse -> frames -> MMS figure
+ *   per group (main thread):    group figures -> report page
+ *   once:                       index, then the report folder swapped in
+ *
+ * `cartpend run` builds everything in the report's staging folder beside OUT
+ * (raw results under OUT/data/) and swaps it in at the end, so a failed or
+ * interrupted run leaves the previous report untouched.  A group whose case
+ * file, program version and options are unchanged is reused from the
+ * previous report by hard links instead of being recomputed. */
 #include "pipeline.h"
 
 #include <glob.h>
+#include <math.h>
 #include <pthread.h>
 #include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 #include <unistd.h>
 
+#include "analyse.h"
+#include "anim.h"
+#include "figures.h"
 #include "fs.h"
 #include "log.h"
 #include "meta.h"
+#include "report.h"
+#include "report_params.h"
 #include "sim.h"
 #include "version.h"
+
+#define MAX_FIGS 12
+
+/* A figure a stage made (base path without extension). */
+typedef struct {
+  char base[1300];
+  char title[256];
+  char caption[3200];
+} fig_made;
 
 /* Mutable run state of one case (the case itself stays read-only). */
 typedef struct {
   const cp_case *c;
-  char dir[1200];         /* OUT/<outdir> */
+  int first_in_group;     /* renders the group's animation */
+  char dir[1200];         /* where this case's files go */
   int failed;
   char err[1024];
   cp_traj traj;
   cp_sim_stats st;
-  double t_sim;           /* seconds per stage */
+  cp_analysis_result an;
+  int have_an;
+  long nframes;           /* frames written (0: none) */
+  cp_anim_stats anst;
+  int have_still;
+  fig_made fig_cmp;       /* MMS vs exact, when made */
+  int have_cmp;
+  double t_sim, t_an, t_frames, t_figs; /* seconds per stage, < 0: not run */
 } case_run;
 
 typedef struct {
   const pipe_opts *o;
-  case_run *runs;
+  case_run **runs;        /* the cases to compute */
   int nrun;
   atomic_int next;
 } pool;
+
+/* GL contexts and llvmpipe's threads: one animation at a time */
+static pthread_mutex_t render_lock = PTHREAD_MUTEX_INITIALIZER;
 
 void pipeline_defaults(pipe_opts *o) {
   memset(o, 0, sizeof *o);
@@ -54,6 +91,30 @@ int pipeline_set_command(pipe_opts *o, const char *w) {
   return -1;
 }
 
+static int fig_options(const pipe_opts *o, const cp_case *c, fig_opts *fo, char *err, size_t errsz) {
+  fig_opts_default(fo);
+  return fig_opts_from(o->formats[0] ? o->formats : c->plot.formats, c->plot.width_mm, c->plot.height_mm,
+                       c->plot.font_pt, o->dpi > 0 ? o->dpi : c->plot.dpi, fo, err, errsz);
+}
+
+/* Pango markup needs &, <, > escaped in labels taken from case files. */
+static void markup_escape(char *out, size_t n, const char *s) {
+  size_t k = 0;
+  for (; *s && k + 6 < n; s++) {
+    const char *rep = *s == '&' ? "&amp;" : *s == '<' ? "&lt;" : *s == '>' ? "&gt;" : NULL;
+    if (rep) {
+      size_t l = strlen(rep);
+      memcpy(out + k, rep, l);
+      k += l;
+    } else {
+      out[k++] = *s;
+    }
+  }
+  out[k] = '\0';
+}
+
+/* ------------------------------------------------------------ case stages */
+
 /* simulate: trajectory.csv + meta.json */
 static int stage_simulate(case_run *r) {
   double t0 = cp_now();
@@ -69,9 +130,154 @@ static int stage_simulate(case_run *r) {
   return 0;
 }
 
+/* analyse: asymptotics, slow flows, steady states, exact response */
+static int stage_analyse(case_run *r) {
+  double t0 = cp_now();
+  if (analyse_case(r->c, &r->traj, r->dir, &r->an, r->err, sizeof r->err) != 0) return -1;
+  r->have_an = 1;
+  r->t_an = cp_now() - t0;
+  log_info("analyse", "%s: branches (34) %d, corrected %d, exact %d; %.2f s", r->c->name,
+           r->an.method[AN_PAPER34].nbranch, r->an.method[AN_CORRECTED].nbranch,
+           r->an.have_exact ? r->an.method[AN_EXACT].nbranch : 0, r->t_an);
+  return 0;
+}
+
+/* The picture's state at the times tau[] (n of them), from CVODE's dense output. */
+static int frame_states(case_run *r, const double *tau, long n, cp_frame *fr) {
+  const cp_case *c = r->c;
+  double *y = malloc(sizeof(double) * 4 * (size_t)n);
+  if (!y) {
+    snprintf(r->err, sizeof r->err, "frames: out of memory");
+    return -1;
+  }
+  if (sim_run(c, tau, (size_t)n, y, NULL, r->err, sizeof r->err) != 0) {
+    free(y);
+    return -1;
+  }
+  /* physical cases in metres and newtons; dimensionless ones with l = 1 */
+  double l = c->physical ? c->phys.l : 1.0;
+  double F = c->physical ? c->phys.F : c->par.f;
+  for (long i = 0; i < n; i++) {
+    double t = tau[i];
+    fr[i].X_m = y[4 * i] * l;
+    fr[i].xi = y[4 * i];
+    fr[i].theta = y[4 * i + 2];
+    fr[i].force_N = F * cos(c->par.p * t);
+    fr[i].force_max_N = fabs(F);
+    fr[i].tau = t;
+    fr[i].t_s = c->physical ? t / c->phys.omega1 : t;
+    fr[i].label = c->label;
+  }
+  free(y);
+  return 0;
+}
+
+/* frames: the group's animation (first case only) and the still */
+static int stage_frames(const pipe_opts *o, case_run *r) {
+  const cp_case *c = r->c;
+  const cp_anim_opts *ao = &c->anim;
+  cp_anim_opts a = *ao;
+  if (o->backend[0]) snprintf(a.backend, sizeof a.backend, "%s", o->backend);
+  if (!a.time_in_tau && !c->physical) {
+    snprintf(r->err, sizeof r->err, "animation: time_unit 'seconds' needs physical parameters (use 'tau')");
+    return -1;
+  }
+  double w1 = c->physical ? c->phys.omega1 : 1.0;
+  double unit = a.time_in_tau ? 1.0 : w1; /* tau per window unit */
+  cp_scene scene;
+  render_scene_defaults(&scene, c->physical ? c->phys.l : 1.0);
+  scene.x_scale = a.x_scale;
+  double t0 = cp_now();
+  int rc = -1;
+  cp_frame *fr = NULL;
+  double *tau = NULL;
+  pthread_mutex_lock(&render_lock);
+  if (r->first_in_group && !o->no_frames) {
+    long n = anim_frame_count(&a, c->tau0 / unit, c->tau1 / unit, r->err, sizeof r->err);
+    if (n < 0) goto done;
+    char fdir[1300];
+    fs_join(fdir, sizeof fdir, r->dir, "frames");
+    if (anim_check(&a, n, r->dir, r->err, sizeof r->err) != 0) goto done;
+    fr = calloc((size_t)n, sizeof *fr);
+    tau = malloc(sizeof(double) * (size_t)n);
+    if (!fr || !tau) {
+      snprintf(r->err, sizeof r->err, "frames: out of memory for %ld frames", n);
+      goto done;
+    }
+    for (long i = 0; i < n; i++) tau[i] = fmin(anim_frame_time(&a, i) * unit, c->tau1);
+    if (frame_states(r, tau, n, fr) != 0) goto done;
+    if (anim_write_frames(&a, &scene, fr, n, fdir, &r->anst, r->err, sizeof r->err) != 0) goto done;
+    r->nframes = n;
+  }
+  if (a.still_at >= 0) {
+    cp_frame f1;
+    double ts = a.still_at * unit;
+    if (ts < c->tau0 || ts > c->tau1) {
+      snprintf(r->err, sizeof r->err, "animation: still_at = %g lies outside the simulated range", a.still_at);
+      goto done;
+    }
+    if (frame_states(r, &ts, 1, &f1) != 0) goto done;
+    char path[1300];
+    fs_join(path, sizeof path, r->dir, "still.png");
+    cp_anim_opts big = a;
+    big.overlay = 0; /* a figure: no running numbers */
+    if (anim_write_still(&big, &scene, &f1, path, r->err, sizeof r->err) != 0) goto done;
+    r->have_still = 1;
+  }
+  rc = 0;
+done:
+  pthread_mutex_unlock(&render_lock);
+  free(fr);
+  free(tau);
+  r->t_frames = cp_now() - t0;
+  return rc;
+}
+
+/* the per-case figure: MMS reconstruction against the integration */
+static int stage_case_figures(const pipe_opts *o, case_run *r) {
+  double t0 = cp_now();
+  if (!r->have_an || r->an.n_mms == 0 || r->an.n_mms != r->traj.n) return 0;
+  fig_opts fo;
+  if (fig_options(o, r->c, &fo, r->err, sizeof r->err) != 0) return -1;
+  size_t n = r->traj.n;
+  double *xi = malloc(sizeof(double) * n), *th = malloc(sizeof(double) * n);
+  if (!xi || !th) {
+    free(xi);
+    free(th);
+    snprintf(r->err, sizeof r->err, "figures: out of memory");
+    return -1;
+  }
+  for (size_t i = 0; i < n; i++) xi[i] = r->traj.y[4 * i], th[i] = r->traj.y[4 * i + 2];
+  char label[300], esc[200];
+  markup_escape(esc, sizeof esc, r->c->label);
+  snprintf(label, sizeof label, "%s: second-order multiple scales vs numerical integration", esc);
+  fig_compare_data d = {label, n, r->traj.tau, xi, r->an.mms_xi, th, r->an.mms_th};
+  /* named after the case: a group page links several of these side by side */
+  char file[300];
+  snprintf(file, sizeof file, "fig_mms_vs_exact_%s", r->c->name);
+  fs_join(r->fig_cmp.base, sizeof r->fig_cmp.base, r->dir, file);
+  int rc = fig_compare(&d, 1, &fo, r->fig_cmp.base, r->err, sizeof r->err);
+  free(xi);
+  free(th);
+  if (rc != 0) return -1;
+  r->have_cmp = 1;
+  snprintf(r->fig_cmp.title, sizeof r->fig_cmp.title, "MMS vs exact — %s", r->c->label);
+  snprintf(r->fig_cmp.caption, sizeof r->fig_cmp.caption,
+           "The paper's second-order multiple-scales solution (eqs. 13, 18–27, A and B by reconstitution) against "
+           "CVODE's integration of the %s equations; lower panel: |difference| on a log scale. "
+           "max |ξ_MMS − ξ| = %.3g, max |θ_MMS − θ| = %.3g rad.",
+           r->c->model == CP_MODEL_FULL ? "full (6)–(7)" : "small-angle (8)–(9)", r->an.mms_err_xi, r->an.mms_err_th);
+  r->t_figs = cp_now() - t0;
+  return 0;
+}
+
 static void run_case(const pipe_opts *o, case_run *r) {
+  r->t_sim = r->t_an = r->t_frames = r->t_figs = -1;
   if (fs_mkdirs(r->dir, r->err, sizeof r->err) != 0) goto failed;
   if (o->upto >= STAGE_SIMULATE && stage_simulate(r) != 0) goto failed;
+  if (o->upto >= STAGE_ANALYSE && r->c->analysis.enabled && stage_analyse(r) != 0) goto failed;
+  if (o->upto >= STAGE_PLOT && r->c->plot.enabled && stage_case_figures(o, r) != 0) goto failed;
+  if (o->upto >= STAGE_RENDER && r->c->anim.enabled && stage_frames(o, r) != 0) goto failed;
   return;
 failed:
   r->failed = 1;
@@ -83,10 +289,493 @@ static void *worker(void *arg) {
   for (;;) {
     int i = atomic_fetch_add(&p->next, 1);
     if (i >= p->nrun) break;
-    run_case(p->o, &p->runs[i]);
+    run_case(p->o, p->runs[i]);
   }
   return NULL;
 }
+
+/* ------------------------------------------------------------ group stage */
+
+typedef struct {
+  const cp_group *g;
+  case_run *runs;         /* g->ncase of them */
+  char dir[1200];         /* group figures */
+  fig_made figs[MAX_FIGS];
+  int nfig;
+  int reused;             /* taken from the previous report */
+  int failed;             /* every case failed, or the page could not be made */
+  double t_figs;
+} group_run;
+
+static fig_made *new_fig(group_run *gr, const char *file, const char *title) {
+  if (gr->nfig >= MAX_FIGS) return NULL;
+  fig_made *f = &gr->figs[gr->nfig];
+  fs_join(f->base, sizeof f->base, gr->dir, file);
+  snprintf(f->title, sizeof f->title, "%s", title);
+  f->caption[0] = '\0';
+  return f;
+}
+
+/* The figures that overlay the group's cases. */
+static int group_figures(const pipe_opts *o, group_run *gr, char *err, size_t errsz) {
+  double t0 = cp_now();
+  const cp_group *g = gr->g;
+  const cp_case *c0 = &g->cases[0];
+  int n = g->ncase, nok = 0;
+  for (int i = 0; i < n; i++) nok += !gr->runs[i].failed;
+  if (nok == 0 || !c0->plot.enabled) return 0;
+  if (fs_mkdirs(gr->dir, err, errsz) != 0) return -1;
+  fig_opts fo;
+  if (fig_options(o, c0, &fo, err, errsz) != 0) return -1;
+  char (*labels)[200] = calloc((size_t)n, sizeof *labels);
+  fig_th_case *th = calloc((size_t)n, sizeof *th);
+  fig_mod_case *mc = calloc((size_t)n, sizeof *mc);
+  fig_frc_case *fc = calloc((size_t)n, sizeof *fc);
+  double *xiv = NULL, *thv = NULL;
+  int rc = -1;
+  if (!labels || !th || !mc || !fc) goto nomem;
+  size_t total = 0;
+  for (int i = 0; i < n; i++) total += gr->runs[i].traj.n;
+  xiv = malloc(sizeof(double) * (total + 1));
+  thv = malloc(sizeof(double) * (total + 1));
+  if (!xiv || !thv) goto nomem;
+
+  /* time histories (the paper's Figs 2-5) */
+  int k = 0;
+  size_t off = 0;
+  for (int i = 0; i < n; i++) {
+    case_run *r = &gr->runs[i];
+    if (r->failed) continue;
+    markup_escape(labels[k], sizeof labels[k], r->c->label);
+    for (size_t j = 0; j < r->traj.n; j++) xiv[off + j] = r->traj.y[4 * j], thv[off + j] = r->traj.y[4 * j + 2];
+    th[k] = (fig_th_case){labels[k], r->traj.n, r->traj.tau, xiv + off, thv + off};
+    off += r->traj.n;
+    k++;
+  }
+  fig_made *f = new_fig(gr, "fig_time_history", "Time histories ξ(τ), θ(τ)");
+  if (f) {
+    if (fig_time_history(th, k, c0->plot.windows[0], c0->plot.windows[1], &fo, f->base, err, errsz) != 0) goto done;
+    snprintf(f->caption, sizeof f->caption,
+             "ξ(τ) and θ(τ) from CVODE's integration of the %s equations, on τ ∈ [0, %g] (a, c) and [0, %g] (b, d). %s",
+             c0->model == CP_MODEL_FULL ? "full (6)–(7)" : "small-angle (8)–(9)", c0->plot.windows[0],
+             c0->plot.windows[1], c0->figure_note);
+    gr->nfig++;
+  }
+
+  /* slow-flow amplitudes and phases (Figs 6-9), one figure per flow */
+  static const char *flowfile[2] = {"fig_modulation_paper34", "fig_modulation_corrected"};
+  for (int fl = 0; fl < 2; fl++) {
+    k = 0;
+    double *bufs[8 * 64] = {0};
+    int nb = 0;
+    for (int i = 0; i < n; i++) {
+      case_run *r = &gr->runs[i];
+      if (r->failed || !r->have_an || r->an.hist[fl].n == 0 || nb + 2 > 8 * 64) continue;
+      const an_history *h = &r->an.hist[fl];
+      double *a = malloc(sizeof(double) * h->n), *b = malloc(sizeof(double) * h->n);
+      if (!a || !b) {
+        free(a);
+        free(b);
+        for (int q = 0; q < nb; q++) free(bufs[q]);
+        goto nomem;
+      }
+      bufs[nb++] = a;
+      bufs[nb++] = b;
+      for (size_t j = 0; j < h->n; j++) a[j] = h->u[4 * j], b[j] = h->u[4 * j + 1];
+      mc[k] = (fig_mod_case){labels[i < n ? k : 0], h->n, h->tau, a, b, h->delta, h->gamma};
+      markup_escape(labels[k], sizeof labels[k], r->c->label);
+      mc[k].label = labels[k];
+      k++;
+    }
+    if (k > 0 && (f = new_fig(gr, flowfile[fl], fl == 0 ? "Amplitudes and phases: paper's eq. (34)"
+                                                         : "Amplitudes and phases: corrected slow flow"))) {
+      int frc = fig_modulation(mc, k, FIG_MOD_BOTH, fl == 0 ? "paper eq. (34)" : "corrected slow flow", &fo, f->base,
+                               err, errsz);
+      for (int q = 0; q < nb; q++) free(bufs[q]);
+      if (frc != 0) goto done;
+      snprintf(f->caption, sizeof f->caption,
+               fl == 0 ? "Amplitudes a (of ξ), b (of θ) and phases δ, γ from the paper's modulation equations (34) as "
+                         "printed, integrated with CVODE from the case's initial amplitudes (the paper's Figs 6–9). "
+                         "(34) has no amplitude damping: compare with the corrected flow."
+                       : "The same from the corrected first-order slow flow (damping, coupling and pendulum forcing "
+                         "restored; NOTES §7), integrated with CVODE.");
+      gr->nfig++;
+    } else {
+      for (int q = 0; q < nb; q++) free(bufs[q]);
+    }
+  }
+
+  /* frequency responses (Figs 10-13): (34) and the corrected flow, each with the exact response */
+  static const char *frcfile[2] = {"fig_frc_paper34", "fig_frc_corrected"};
+  for (int fl = 0; fl < 2; fl++) {
+    k = 0;
+    fig_branch *brs[64] = {0};
+    unsigned char *stab[256] = {0};
+    double vl[64][2];
+    int nbrs = 0, nstab = 0, any = 0;
+    static const char *vlab[2] = {"linear ω<sub>a</sub>", "linear ω<sub>b</sub>"};
+    for (int i = 0; i < n && nbrs + 2 < 64; i++) {
+      case_run *r = &gr->runs[i];
+      if (r->failed || !r->have_an) continue;
+      const an_method *m = &r->an.method[fl == 0 ? AN_PAPER34 : AN_CORRECTED];
+      const an_method *ex = r->an.have_exact ? &r->an.method[AN_EXACT] : NULL;
+      int nb = m->nbranch, ne = ex ? ex->nbranch : 0;
+      fig_branch *b = calloc((size_t)(nb + ne + 1), sizeof *b);
+      if (!b) goto frc_nomem;
+      brs[nbrs++] = b;
+      for (int j = 0; j < nb + ne && nstab < 256; j++) {
+        const an_branch *ab = j < nb ? &m->br[j] : &ex->br[j - nb];
+        unsigned char *s = malloc((size_t)ab->n + 1);
+        if (!s) goto frc_nomem;
+        stab[nstab++] = s;
+        for (int q = 0; q < ab->n; q++) s[q] = ab->stable[q] >= 0;
+        b[j] = (fig_branch){(size_t)ab->n, ab->sigma1, ab->a, ab->b, s};
+      }
+      cp_scalings sc;
+      case_scalings(r->c, &sc);
+      int nv = 0;
+      for (int q = 0; q < 2; q++) {
+        double s1 = sc.w_lin[q] - 1.0;
+        if (isfinite(s1) && s1 >= r->c->analysis.sigma1_min && s1 <= r->c->analysis.sigma1_max) vl[k][nv++] = s1;
+      }
+      markup_escape(labels[k], sizeof labels[k], r->c->label);
+      fc[k] = (fig_frc_case){labels[k], nb, b, ne, b + nb, nv, vl[k], nv ? vlab : NULL};
+      any += nb + ne;
+      k++;
+    }
+    int frc_rc = 0;
+    if (k > 0 && any > 0 &&
+        (f = new_fig(gr, frcfile[fl], fl == 0 ? "Frequency response: paper's eq. (34)" : "Frequency response: corrected slow flow"))) {
+      frc_rc = fig_frc(fc, k, fl == 0 ? "paper eq. (34)" : "corrected slow flow", &fo, f->base, err, errsz);
+      if (frc_rc == 0) {
+        snprintf(f->caption, sizeof f->caption,
+                 "%s Steady amplitudes a (of ξ) and b (of θ) against σ₁ (p = 1 + σ₁, σ₂ = %g): solid = not unstable, "
+                 "dashed = unstable (eigenvalues of the 4×4 Jacobian). Open markers: the exact periodic responses of the "
+                 "full equations (shooting + continuation; first-harmonic amplitudes), where computed. Vertical lines: "
+                 "the linear natural frequencies of (6)–(7).",
+                 fl == 0 ? "The paper's modulation equations (34): all steady states from the quintic in b (Figs 10–13)."
+                         : "The corrected slow flow (NOTES §7): branches by continuation.",
+                 c0->analysis.sigma2);
+        gr->nfig++;
+      }
+    }
+    for (int q = 0; q < nbrs; q++) free(brs[q]);
+    for (int q = 0; q < nstab; q++) free(stab[q]);
+    if (frc_rc != 0) goto done;
+    continue;
+  frc_nomem:
+    for (int q = 0; q < nbrs; q++) free(brs[q]);
+    for (int q = 0; q < nstab; q++) free(stab[q]);
+    goto nomem;
+  }
+  rc = 0;
+  goto done;
+nomem:
+  snprintf(err, errsz, "figures: out of memory");
+done:
+  free(labels);
+  free(th);
+  free(mc);
+  free(fc);
+  free(xiv);
+  free(thv);
+  gr->t_figs = cp_now() - t0;
+  return rc;
+}
+
+/* ------------------------------------------------------------ report page */
+
+static const char *with_ext(cp_report *rep, const char *base, const char *ext, int must_exist) {
+  const char *p = report_fmt(rep, "%s.%s", base, ext);
+  if (p && must_exist && !fs_exists(p)) return NULL;
+  return p;
+}
+
+static void add_figure(cp_report *rep, report_figure *figs, int *nfig, const fig_made *f) {
+  report_figure *rf = &figs[(*nfig)];
+  rf->title = report_fmt(rep, "%s", f->title);
+  rf->caption = report_fmt(rep, "%s", f->caption);
+  rf->png = with_ext(rep, f->base, "png", 1);
+  rf->svg = with_ext(rep, f->base, "svg", 1);
+  rf->pdf = with_ext(rep, f->base, "pdf", 1);
+  rf->csv = with_ext(rep, f->base, "csv", 1);
+  if (rf->png) (*nfig)++; /* a page shows a figure inline only as PNG */
+}
+
+/* "Where the paper differs", with this group's numbers. */
+static int differs_paragraphs(cp_report *rep, const group_run *gr, const char **out, int max) {
+  int n = 0;
+  const cp_case *c0 = &gr->g->cases[0];
+  cp_scalings sc;
+  case_scalings(c0, &sc);
+  int any_an = 0, any_mms = 0;
+  double worst_xi = 0;
+  for (int i = 0; i < gr->g->ncase; i++) {
+    const case_run *r = &gr->runs[i];
+    if (!r->have_an) continue;
+    any_an = 1;
+    if (r->an.n_mms > 0 && isfinite(r->an.mms_err_xi)) {
+      any_mms = 1;
+      worst_xi = fmax(worst_xi, r->an.mms_err_xi);
+    }
+  }
+  if (c0->paper_claim[0] && n < max)
+    out[n++] = report_fmt(rep, "The paper states: %s The stability table above gives what the equations actually "
+                               "give at the same parameters.", c0->paper_claim);
+  if (any_an && n < max)
+    out[n++] = report_fmt(rep,
+                          "The paper's modulation equations (34) have no amplitude damping, so their Jacobian has zero "
+                          "trace at every steady state: Γ₁ = Γ₃ = 0 and the eigenvalues come in ± pairs. The strict "
+                          "Routh–Hurwitz conditions (40) (Γ₁ > 0, …) can therefore never hold, and no steady state of "
+                          "(34) is asymptotically stable — at best neutrally stable. The paper's printed stability "
+                          "intervals cannot follow from (34) with its own criterion; the table shows the honest "
+                          "classification, and the corrected slow flow (damping restored) beside it.");
+  if (c0->physical && n < max)
+    out[n++] = report_fmt(rep,
+                          "For any physical cart-pendulum μα = 3/2, so the coupling term εμ̂α ξ̈ of (12) is of order one, "
+                          "not small: the ε-ordering (10) does not hold. The linear natural frequencies of (6)–(7) are "
+                          "%.4f and %.4f (units of ω₁), not 1 and K = %.4f.",
+                          sc.w_lin[0], sc.w_lin[1], c0->par.K);
+  if (any_an && sc.sigma2_mismatch > 1e-3 && n < max)
+    out[n++] = report_fmt(rep,
+                          "The internal-resonance relation (28), 1 ≈ K + σ₂, is violated by the paper's own numbers: "
+                          "1 − K = %.4f while σ₂ = %g (|1 − K − σ₂| = %.4f). σ₂ is treated as the free parameter the "
+                          "paper treats it as.",
+                          1.0 - c0->par.K, c0->analysis.sigma2, sc.sigma2_mismatch);
+  if (any_mms && n < max)
+    out[n++] = report_fmt(rep,
+                          "The multiple-scales expansion is of the small-angle equations (8)–(9) with the ordering (10); "
+                          "against the numerical solution its largest error in ξ here is %.3g.",
+                          worst_xi);
+  if (any_an && n < max)
+    out[n++] = report_fmt(rep,
+                          "Misprints corrected in the computation: (35) lacks the factor a on c₁²/4 and drops cos θ₁ = ±1; "
+                          "(36) holds only for sin θ₂ = +1; Γ₄ in (39) has a sign typo (c₂² − 8(σ₁+σ₂) should read "
+                          "c₂² + 8(σ₁+σ₂)); the characteristic polynomial is computed from the Jacobian instead. The "
+                          "steady states reduce to an odd quintic in b, so at most five states with b > 0 per σ₁ (the "
+                          "paper says one to seven).");
+  return n;
+}
+
+static int write_group_page(const pipe_opts *o, cp_report *rep, group_run *gr, char *err, size_t errsz) {
+  const cp_group *g = gr->g;
+  const cp_case *c0 = &g->cases[0];
+  report_case page;
+  memset(&page, 0, sizeof page);
+  page.name = g->name;
+  page.title = c0->title[0] ? c0->title : g->name;
+  page.description = c0->description;
+
+  /* status and warnings: load-time, analysis, failures */
+  int nfail = 0;
+  const char *warns[256];
+  int nw = 0;
+  for (int i = 0; i < g->ncase; i++) {
+    const case_run *r = &gr->runs[i];
+    const char *who = g->ncase > 1 ? r->c->label : NULL;
+    if (r->failed) {
+      nfail++;
+      if (nw < 256) warns[nw++] = report_fmt(rep, "%s%sfailed: %s", who ? who : "", who ? ": " : "", r->err);
+    }
+    for (int w = 0; w < r->c->nwarn && nw < 256; w++)
+      warns[nw++] = report_fmt(rep, "%s%s%s", who ? who : "", who ? ": " : "", r->c->warn[w]);
+    for (int w = 0; r->have_an && w < r->an.nwarn && nw < 256; w++)
+      warns[nw++] = report_fmt(rep, "%s%s%s", who ? who : "", who ? ": " : "", r->an.warn[w]);
+  }
+  page.warnings = warns;
+  page.nwarn = nw;
+  page.status = nfail == g->ncase ? REPORT_FAILED : nw ? REPORT_WARNINGS : REPORT_OK;
+  if (page.status == REPORT_FAILED) page.failure = gr->runs[0].err;
+  if (report_params_fill(rep, g->cases, g->ncase, &page, err, errsz) != 0) return -1;
+
+  /* figures: the still (Fig. 1), group figures, per-case MMS comparisons */
+  report_figure figs[MAX_FIGS + 64];
+  int nfig = 0;
+  for (int i = 0; i < g->ncase && nfig < MAX_FIGS; i++) {
+    const case_run *r = &gr->runs[i];
+    if (!r->have_still) continue;
+    fig_made st;
+    fs_join(st.base, sizeof st.base, r->dir, "still");
+    snprintf(st.title, sizeof st.title, "The model, rendered (paper's Fig. 1) — %s", r->c->label);
+    snprintf(st.caption, sizeof st.caption,
+             "Cart on spring and dashpot, uniform link hinged to it, the horizontal force F(t) at its lower end (arrow), "
+             "at t = %g %s of the simulation; cart displacement drawn ×%g.",
+             r->c->anim.still_at, r->c->anim.time_in_tau ? "(τ)" : "s", r->c->anim.x_scale);
+    add_figure(rep, figs, &nfig, &st);
+  }
+  for (int i = 0; i < gr->nfig; i++) add_figure(rep, figs, &nfig, &gr->figs[i]);
+  for (int i = 0; i < g->ncase && nfig < MAX_FIGS + 60; i++)
+    if (gr->runs[i].have_cmp) add_figure(rep, figs, &nfig, &gr->runs[i].fig_cmp);
+  page.figures = figs;
+  page.nfig = nfig;
+
+  /* the animation of the group's first case */
+  const case_run *ra = &gr->runs[0];
+  if (ra->nframes > 0) {
+    const char **files = report_alloc(rep, sizeof(char *) * (size_t)ra->nframes);
+    if (!files) goto nomem;
+    for (long i = 0; i < ra->nframes; i++) files[i] = report_fmt(rep, "frame_%06ld.png", i + 1);
+    page.frames.dir = report_fmt(rep, "%s/frames", ra->dir);
+    page.frames.files = files;
+    page.frames.nfiles = (int)ra->nframes;
+    page.frames.fps = ra->c->anim.fps;
+    page.frames.t0 = ra->c->anim.t_start;
+    page.frames.dt = 1.0 / ra->c->anim.fps;
+    page.frames.time_unit = ra->c->anim.time_in_tau ? "τ" : "s";
+    page.frames.width = ra->c->anim.width;
+    page.frames.height = ra->c->anim.height;
+  }
+
+  /* stability intervals per case and method */
+  {
+    int ncol = 3, nrow = 0;
+    const char **cells = report_alloc(rep, sizeof(char *) * (size_t)(g->ncase * AN_NMETHOD * ncol + 1));
+    static const char *head[3] = {"case", "method", "stability in σ₁ (intervals, folds, Hopf points)"};
+    if (!cells) goto nomem;
+    for (int i = 0; i < g->ncase; i++) {
+      const case_run *r = &gr->runs[i];
+      if (!r->have_an) continue;
+      for (int m = 0; m < AN_NMETHOD; m++) {
+        if (m == AN_EXACT && !r->an.have_exact) continue;
+        const an_method *am = &r->an.method[m];
+        cells[nrow * ncol + 0] = r->c->label;
+        cells[nrow * ncol + 1] = am->label ? am->label : "";
+        cells[nrow * ncol + 2] = report_fmt(rep, "%s", am->intervals[0] ? am->intervals : "no steady state in range");
+        nrow++;
+      }
+    }
+    if (nrow) {
+      page.stability = (report_table){"Steady states and their stability",
+                                      "σ₁ range of the case; classification from the eigenvalues of each steady state "
+                                      "(tolerance |Re λ| ≤ 1e-8·‖J‖), exact orbits from their Floquet multipliers.",
+                                      ncol, nrow, head, cells};
+    }
+  }
+  /* MMS and resonance peaks per method */
+  {
+    int ncol = 6, nrow = 0;
+    static const char *head[6] = {"case", "max |ξ_MMS − ξ|", "max |θ_MMS − θ| (rad)", "peak a, (34) (σ₁)",
+                                  "peak a, corrected (σ₁)", "peak a, exact (σ₁)"};
+    const char **cells = report_alloc(rep, sizeof(char *) * (size_t)(g->ncase * ncol + 1));
+    if (!cells) goto nomem;
+    for (int i = 0; i < g->ncase; i++) {
+      const case_run *r = &gr->runs[i];
+      if (!r->have_an) continue;
+      const cp_analysis_result *a = &r->an;
+      cells[nrow * ncol + 0] = r->c->label;
+      cells[nrow * ncol + 1] = a->n_mms ? report_fmt(rep, "%.3g", a->mms_err_xi) : "not computed";
+      cells[nrow * ncol + 2] = a->n_mms ? report_fmt(rep, "%.3g", a->mms_err_th) : "not computed";
+      for (int m = 0; m < 3; m++) {
+        const an_method *am = &a->method[m];
+        cells[nrow * ncol + 3 + m] = (m == AN_EXACT && !a->have_exact) || am->nbranch == 0
+                                         ? "—"
+                                         : report_fmt(rep, "%.4g (%.4g)", am->peak_a, am->peak_sigma1);
+      }
+      nrow++;
+    }
+    if (nrow)
+      page.mms_errors = (report_table){"Asymptotics against the exact answer",
+                                       "MMS errors over the whole integration window; peak amplitude of ξ on any branch "
+                                       "in the σ₁ range, and where.",
+                                       ncol, nrow, head, cells};
+  }
+  const char *diffs[8];
+  page.differs = diffs;
+  page.ndiffers = differs_paragraphs(rep, gr, diffs, 8);
+
+  /* provenance */
+  page.case_file = g->path;
+  page.case_sha256 = g->sha256;
+  page.solver = report_fmt(rep, "SUNDIALS CVODE %s, rtol %g, atol %g, τ ∈ [%g, %g], Δτ = %g",
+                           c0->method == CP_METHOD_BDF ? "BDF + Newton" : "Adams + fixed point", c0->rtol, c0->atol,
+                           c0->tau0, c0->tau1, c0->dtau);
+  report_timing *tm = report_alloc(rep, sizeof(report_timing) * 5);
+  if (!tm) goto nomem;
+  double ts = 0, ta = 0, tf = 0, tr = 0;
+  for (int i = 0; i < g->ncase; i++) {
+    const case_run *r = &gr->runs[i];
+    ts += fmax(r->t_sim, 0), ta += fmax(r->t_an, 0), tr += fmax(r->t_frames, 0), tf += fmax(r->t_figs, 0);
+  }
+  tm[0] = (report_timing){"simulate", ts, 0};
+  tm[1] = (report_timing){"analyse", o->upto >= STAGE_ANALYSE ? ta : -1, 0};
+  tm[2] = (report_timing){"figures", tf + gr->t_figs, 0};
+  tm[3] = (report_timing){"frames", tr, 0};
+  page.timings = tm;
+  page.ntiming = 4;
+  if (gr->runs[0].nframes > 0 || gr->runs[0].have_still) {
+    report_kv *kv = report_alloc(rep, sizeof(report_kv) * 2);
+    if (!kv) goto nomem;
+    kv[0] = (report_kv){"renderer", report_fmt(rep, "%s back end", gr->runs[0].anst.backend[0] ? gr->runs[0].anst.backend : "GL")};
+    page.provenance = kv;
+    page.nprov = 1;
+  }
+  return report_write_case(rep, &page, err, errsz);
+nomem:
+  snprintf(err, errsz, "report: out of memory");
+  return -1;
+}
+
+/* ------------------------------------------------------------ result cache */
+
+/* Key of a group's results: its file's bytes, this program, the options that
+ * change outputs. */
+static void group_key(const pipe_opts *o, const cp_group *g, char out[65]) {
+  char buf[512];
+  int n = snprintf(buf, sizeof buf, "%s|%s|%s|%s|%g|%s|%d|%d", g->sha256, CP_VERSION, CP_GIT_COMMIT, o->formats, o->dpi,
+                   o->backend, o->no_frames, (int)o->upto);
+  fs_sha256_hex(buf, (size_t)(n > 0 ? n : 0), out);
+}
+
+static int cache_reuse(const pipe_opts *o, cp_report *rep, group_run *gr) {
+  const cp_group *g = gr->g;
+  char key[65], path[1400], old[1400], err[1024];
+  group_key(o, g, key);
+  snprintf(path, sizeof path, "%s/%s/.cachekey", o->outdir, g->name);
+  char *text = NULL;
+  size_t len = 0;
+  if (fs_read_all(path, &text, &len, err, sizeof err) != 0) return 0;
+  int same = len >= 64 && !strncmp(text, key, 64);
+  free(text);
+  if (!same) return 0;
+  const char *stage = report_staging_dir(rep);
+  /* the page, its folder and every case's raw results */
+  snprintf(old, sizeof old, "%s/%s.html", o->outdir, g->name);
+  snprintf(path, sizeof path, "%s/%s.html", stage, g->name);
+  if (fs_link_file(old, path, err, sizeof err) != 0) return 0;
+  snprintf(old, sizeof old, "%s/%s", o->outdir, g->name);
+  snprintf(path, sizeof path, "%s/%s", stage, g->name);
+  if (fs_link_tree(old, path, err, sizeof err) != 0) return 0;
+  for (int i = 0; i < g->ncase; i++) {
+    if (snprintf(old, sizeof old, "%s/data/%s", o->outdir, g->cases[i].outdir) >= (int)sizeof old ||
+        snprintf(path, sizeof path, "%s/data/%s", stage, g->cases[i].outdir) >= (int)sizeof path)
+      return 0;
+    if (fs_exists(old) && (fs_mkdirs(path, err, sizeof err) != 0 || fs_link_tree(old, path, err, sizeof err) != 0))
+      return 0;
+  }
+  snprintf(path, sizeof path, "%s/%s/.entry", stage, g->name);
+  if (report_load_entry(rep, path, err, sizeof err) != 0) {
+    log_warn("cache", "%s: %s: recomputing", g->name, err);
+    return 0;
+  }
+  return 1;
+}
+
+static int cache_store(const pipe_opts *o, cp_report *rep, const group_run *gr, char *err, size_t errsz) {
+  char key[65], path[1400];
+  const char *stage = report_staging_dir(rep);
+  group_key(o, gr->g, key);
+  snprintf(path, sizeof path, "%s/%s", stage, gr->g->name);
+  if (fs_mkdirs(path, err, errsz) != 0) return -1;
+  snprintf(path, sizeof path, "%s/%s/.entry", stage, gr->g->name);
+  if (report_save_entry(rep, gr->g->name, path, err, errsz) != 0) return -1;
+  /* a group with a failed case is not cached: the next run retries it */
+  for (int i = 0; i < gr->g->ncase; i++)
+    if (gr->runs[i].failed) return 0;
+  snprintf(path, sizeof path, "%s/%s/.cachekey", stage, gr->g->name);
+  return fs_write_atomic(path, key, 64, err, errsz);
+}
+
+/* ------------------------------------------------------------ main */
 
 /* The shipped paper cases, found beside the working directory or the source tree. */
 static int default_cases(glob_t *g) {
@@ -95,6 +784,20 @@ static int default_cases(glob_t *g) {
   if (glob(CP_SOURCE_DIR "/cases/paper/*.yaml", 0, NULL, g) == 0) return 0;
   globfree(g);
   return -1;
+}
+
+static int run_pool(const pipe_opts *o, case_run **runs, int nrun) {
+  pool p = {o, runs, nrun, 0};
+  int nthreads = o->jobs < nrun ? o->jobs : nrun;
+  pthread_t th[256];
+  int started = 0;
+  for (int i = 0; i < nthreads && i < 256; i++) {
+    if (pthread_create(&th[i], NULL, worker, &p) != 0) break;
+    started++;
+  }
+  if (started == 0) worker(&p);
+  for (int i = 0; i < started; i++) pthread_join(th[i], NULL);
+  return 0;
 }
 
 int pipeline_main(pipe_opts *o, const char *const *paths, int npaths) {
@@ -113,7 +816,10 @@ int pipeline_main(pipe_opts *o, const char *const *paths, int npaths) {
 
   /* load everything first: one bad file means nothing is written */
   cp_group *groups = calloc((size_t)npaths, sizeof(cp_group));
-  if (!groups) return 2;
+  group_run *grs = calloc((size_t)npaths, sizeof(group_run));
+  case_run *runs = NULL;
+  cp_report *rep = NULL;
+  if (!groups || !grs) return 2;
   int nrun = 0, bad = 0;
   for (int i = 0; i < npaths; i++) {
     char err[1024];
@@ -124,8 +830,13 @@ int pipeline_main(pipe_opts *o, const char *const *paths, int npaths) {
     }
     nrun += groups[i].ncase;
   }
-  /* case names must be unique: each owns a folder */
-  for (int i = 0; i < npaths && !bad; i++)
+  /* every case owns a folder, every group a page */
+  for (int i = 0; i < npaths && !bad; i++) {
+    for (int j = i + 1; j < npaths; j++)
+      if (!strcmp(groups[i].name, groups[j].name)) {
+        fprintf(stderr, "%s: case name '%s' is also used by %s\n", paths[j], groups[j].name, paths[i]);
+        bad = 1;
+      }
     for (int a = 0; a < groups[i].ncase; a++)
       for (int j = i; j < npaths; j++)
         for (int b = (j == i ? a + 1 : 0); b < groups[j].ncase; b++)
@@ -134,6 +845,7 @@ int pipeline_main(pipe_opts *o, const char *const *paths, int npaths) {
                     groups[j].cases[b].name, paths[i]);
             bad = 1;
           }
+  }
   if (bad || o->upto == STAGE_CHECK) {
     if (!bad) log_info("check", "%d case file(s), %d case(s): ok", npaths, nrun);
     rc = bad ? 2 : 0;
@@ -144,43 +856,124 @@ int pipeline_main(pipe_opts *o, const char *const *paths, int npaths) {
       for (int w = 0; w < groups[i].cases[k].nwarn; w++)
         log_warn("case", "%s: %s", groups[i].cases[k].name, groups[i].cases[k].warn[w]);
 
-  case_run *runs = calloc((size_t)nrun, sizeof(case_run));
+  double t0 = cp_now();
+  char err[1024];
+  char base[1200];
+  if (o->upto == STAGE_RUN) {
+    rep = report_begin(o->outdir, NULL, err, sizeof err);
+    if (!rep) {
+      fprintf(stderr, "cartpend: %s\n", err);
+      rc = 3;
+      goto done;
+    }
+    fs_join(base, sizeof base, report_staging_dir(rep), "data");
+  } else {
+    snprintf(base, sizeof base, "%s", o->outdir);
+  }
+
+  runs = calloc((size_t)nrun + 1, sizeof(case_run));
   if (!runs) {
     rc = 2;
     goto done;
   }
-  int n = 0;
-  for (int i = 0; i < npaths; i++)
-    for (int k = 0; k < groups[i].ncase; k++, n++) {
-      runs[n].c = &groups[i].cases[k];
-      if (fs_join(runs[n].dir, sizeof runs[n].dir, o->outdir, runs[n].c->outdir) != 0) {
-        fprintf(stderr, "%s: output path too long\n", paths[i]);
-        rc = 2;
-        free(runs);
-        goto done;
-      }
-    }
-
-  double t0 = cp_now();
-  pool p = {o, runs, nrun, 0};
-  int nthreads = o->jobs < nrun ? o->jobs : nrun;
-  pthread_t th[256];
-  int started = 0;
-  for (int i = 0; i < nthreads; i++) {
-    if (pthread_create(&th[i], NULL, worker, &p) != 0) break;
-    started++;
+  /* reused groups are linked in; the rest queued for the workers */
+  int n = 0, nreused = 0, nqueued = 0;
+  case_run **queue = calloc((size_t)nrun + 1, sizeof(case_run *));
+  if (!queue) {
+    rc = 2;
+    goto done;
   }
-  if (started == 0) worker(&p);
-  for (int i = 0; i < started; i++) pthread_join(th[i], NULL);
+  for (int i = 0; i < npaths; i++) {
+    group_run *gr = &grs[i];
+    gr->g = &groups[i];
+    gr->runs = runs + n;
+    int len = snprintf(gr->dir, sizeof gr->dir, "%s/%s/figures", base, groups[i].name);
+    int toolong = len < 0 || (size_t)len >= sizeof gr->dir;
+    gr->reused = !toolong && rep && !o->force && cache_reuse(o, rep, gr);
+    for (int k = 0; k < groups[i].ncase; k++, n++) {
+      case_run *r = &runs[n];
+      r->c = &groups[i].cases[k];
+      r->first_in_group = k == 0;
+      toolong |= fs_join(r->dir, sizeof r->dir, base, r->c->outdir) != 0;
+      if (!gr->reused) queue[nqueued++] = r;
+    }
+    if (toolong) {
+      fprintf(stderr, "%s: output path too long\n", paths[i]);
+      rc = 2;
+      free(queue);
+      goto done;
+    }
+    if (gr->reused) {
+      nreused += groups[i].ncase;
+      log_info("cache", "%s: unchanged, reusing %d case(s)", groups[i].name, groups[i].ncase);
+    }
+  }
+  run_pool(o, queue, nqueued);
+  free(queue);
 
+  /* group figures and pages */
   int nfail = 0;
-  for (int i = 0; i < nrun; i++) nfail += runs[i].failed;
-  log_info("run", "%d case(s), %d failed, %.2f s, output in %s", nrun, nfail, cp_now() - t0, o->outdir);
+  for (int i = 0; i < npaths; i++) {
+    group_run *gr = &grs[i];
+    if (gr->reused) continue;
+    for (int k = 0; k < gr->g->ncase; k++) nfail += gr->runs[k].failed;
+    if (o->upto >= STAGE_PLOT && group_figures(o, gr, err, sizeof err) != 0) {
+      log_error("plot", "%s: %s", gr->g->name, err);
+      gr->failed = 1;
+      nfail++;
+    }
+    if (!rep) continue;
+    if (write_group_page(o, rep, gr, err, sizeof err) != 0) {
+      log_error("report", "%s: %s", gr->g->name, err);
+      nfail++;
+      if (report_add_failed(rep, gr->g->name, gr->g->cases[0].title, err, err, sizeof err) != 0)
+        log_error("report", "%s", err);
+      continue;
+    }
+    if (cache_store(o, rep, gr, err, sizeof err) != 0) log_warn("cache", "%s: %s", gr->g->name, err);
+  }
+
+  if (rep) {
+    report_timing tot[4] = {{"simulate", 0, 0}, {"analyse", 0, 0}, {"figures", 0, 0}, {"frames", 0, 0}};
+    for (int i = 0; i < nrun; i++) {
+      tot[0].seconds += fmax(runs[i].t_sim, 0);
+      tot[1].seconds += fmax(runs[i].t_an, 0);
+      tot[2].seconds += fmax(runs[i].t_figs, 0);
+      tot[3].seconds += fmax(runs[i].t_frames, 0);
+    }
+    for (int i = 0; i < npaths; i++) tot[2].seconds += grs[i].t_figs;
+    report_summary s = {
+        .title = used_glob ? "cartpend — the paper's figures reproduced" : NULL,
+        .intro = used_glob ? "Each page reproduces figures of “Resonance in the Cart-Pendulum System — An Asymptotic "
+                             "Approach” from the case files in cases/paper/, with the values the paper leaves out "
+                             "stated, and puts the paper's asymptotic answers beside the exact numerical ones."
+                           : NULL,
+        .ncases = nrun,
+        .nreused = nreused,
+        .seconds = cp_now() - t0,
+        .timings = tot,
+        .ntiming = 4,
+    };
+    if (report_write_index(rep, &s, err, sizeof err) != 0 || report_commit(rep, err, sizeof err) != 0) {
+      log_error("report", "%s", err);
+      rc = 3;
+      goto done;
+    }
+  }
+  log_info("run", "%d case(s): %d computed, %d reused, %d failed; %.2f s; output in %s", nrun, nrun - nreused,
+           nreused, nfail, cp_now() - t0, o->outdir);
+  if (rep) log_info("run", "report: %s/index.html", o->outdir);
   rc = nfail ? 1 : 0;
-  for (int i = 0; i < nrun; i++) traj_free(&runs[i].traj);
-  free(runs);
 
 done:
+  report_destroy(rep);
+  if (runs)
+    for (int i = 0; i < nrun; i++) {
+      traj_free(&runs[i].traj);
+      analysis_result_free(&runs[i].an);
+    }
+  free(runs);
+  free(grs);
   for (int i = 0; i < npaths; i++) group_free(&groups[i]);
   free(groups);
   if (used_glob) globfree(&gl);

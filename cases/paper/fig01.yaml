@@ -15,4 +15,4 @@ parameters: {omega1: 2.5, omega2: 2.1, c1: 0.02, c2: 0.03, M: 1.0, m: 0.1, f: 0.
 initial: {xi: 0.05, xi_dot: 0, theta: 0.35, theta_dot: 0}
 time: {tau_end: 200, dtau: 0.05}
 solver: {method: adams, rtol: 1.0e-10, atol: 1.0e-12}
-animation: {width: 1280, height: 720, time_unit: seconds, start: 0, end: 24, fps: 25, x_scale: 3, still_at: 1.5}
+animation: {width: 1280, height: 720, time_unit: seconds, start: 0, end: 12, fps: 25, x_scale: 3, still_at: 1.5}

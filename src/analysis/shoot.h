@@ -112,4 +112,7 @@ void shoot_frc_free(shoot_frc *out);
 /* Periods integrated so far by this shooter (for benchmarks). */
 long shoot_nperiods(const shooter *s);
 
+/* The shooter's parameter set (its p is that of the last call). */
+const cp_params *shoot_params(const shooter *s);
+
 #endif

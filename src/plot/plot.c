@@ -444,6 +444,55 @@ typedef struct {
   double w, h; /* logical size (pt) */
 } text;
 
+/* Copy of markup with <sub>, <sup> and their end tags replaced by spans. */
+static char *rewrite_scripts(const char *markup, double pt) {
+  char sub[96], sup[96];
+  snprintf(sub, sizeof sub, "<span size=\"%d\" rise=\"%d\">", (int)lround(0.7 * pt * PANGO_SCALE),
+           -(int)lround(0.18 * pt * PANGO_SCALE));
+  snprintf(sup, sizeof sup, "<span size=\"%d\" rise=\"%d\">", (int)lround(0.7 * pt * PANGO_SCALE),
+           (int)lround(0.38 * pt * PANGO_SCALE));
+  size_t n = strlen(markup), cap = n * 6 + 1;
+  char *out = malloc(cap);
+  if (!out) return NULL;
+  size_t j = 0;
+  for (size_t i = 0; i < n;) {
+    const char *rep = NULL;
+    size_t skip = 0;
+    if (strncmp(markup + i, "<sub>", 5) == 0) rep = sub, skip = 5;
+    else if (strncmp(markup + i, "<sup>", 5) == 0) rep = sup, skip = 5;
+    else if (strncmp(markup + i, "</sub>", 6) == 0 || strncmp(markup + i, "</sup>", 6) == 0)
+      rep = "</span>", skip = 6;
+    if (rep) {
+      size_t m = strlen(rep);
+      if (j + m + 1 > cap) {
+        cap = 2 * cap + m;
+        char *o2 = realloc(out, cap);
+        if (!o2) {
+          free(out);
+          return NULL;
+        }
+        out = o2;
+      }
+      memcpy(out + j, rep, m);
+      j += m;
+      i += skip;
+    } else {
+      if (j + 2 > cap) {
+        cap *= 2;
+        char *o2 = realloc(out, cap);
+        if (!o2) {
+          free(out);
+          return NULL;
+        }
+        out = o2;
+      }
+      out[j++] = markup[i++];
+    }
+  }
+  out[j] = '\0';
+  return out;
+}
+
 /* Lay out markup at size pt (bold/italic flags).  Returns 0 or -1 + err. */
 static int text_make(textctx *tc, const char *markup, double pt, int bold, text *t) {
   PangoAttrList *attrs = NULL;
@@ -451,7 +500,16 @@ static int text_make(textctx *tc, const char *markup, double pt, int bold, text 
   GError *ge = NULL;
   t->l = NULL;
   t->w = t->h = 0.0;
-  if (!pango_parse_markup(markup, -1, 0, &attrs, &plain, NULL, &ge)) {
+  /* <sub>/<sup> as explicit size and rise: Pango 1.50's font_scale for them
+   * ignores the layout's font size */
+  char *mk = rewrite_scripts(markup, pt);
+  if (!mk) {
+    set_err(tc->err, tc->errsz, "text_make: out of memory");
+    return -1;
+  }
+  int ok = pango_parse_markup(mk, -1, 0, &attrs, &plain, NULL, &ge);
+  free(mk);
+  if (!ok) {
     set_err(tc->err, tc->errsz, "pango_parse_markup: label \"%s\": %s", markup,
             ge ? ge->message : "invalid markup");
     if (ge) g_error_free(ge);
@@ -594,7 +652,7 @@ typedef struct {
  * segment between points of different flags is split at its midpoint. */
 static void walk_series(const pl_axes *a, const series *s, double colw, int want, seg_sink *k) {
   double rect[4] = {a->px - 1.0, a->py - 1.0, a->px + a->pw + 1.0, a->py + a->ph + 1.0};
-  dpt prev = {0, 0, 0}, bucket[4];
+  dpt prev = {0, 0, 0};
   int have_prev = 0, nb = 0;
   double bcol = 0.0;
   size_t imin = 0, imax = 0;
@@ -682,5 +740,874 @@ static void walk_series(const pl_axes *a, const series *s, double colw, int want
       nb++;
     }
   }
-  (void)bucket;
+}
+
+/* ---- styles --------------------------------------------------------------- */
+
+static void set_dash(cairo_t *cr, pl_dash d, double lw) {
+  /* patterns in pt, stretched a little for heavy lines */
+  double k = lw > 1.0 ? lw : 1.0;
+  double p[4];
+  int n = 0;
+  switch (d) {
+  case PL_DASH_DASHED: p[0] = 3.2 * k; p[1] = 2.0 * k; n = 2; break;
+  case PL_DASH_LONG: p[0] = 7.0 * k; p[1] = 2.5 * k; n = 2; break;
+  case PL_DASH_DASHDOT: p[0] = 5.0 * k; p[1] = 1.6 * k; p[2] = 1.2 * k; p[3] = 1.6 * k; n = 4; break;
+  case PL_DASH_DOTTED: p[0] = 1.0 * k; p[1] = 1.5 * k; n = 2; break;
+  case PL_DASH_SOLID:
+  default: n = 0; break;
+  }
+  cairo_set_dash(cr, n ? p : NULL, n, 0.0);
+}
+
+static void draw_marker(cairo_t *cr, const pl_style *st, double X, double Y) {
+  double r = 0.5 * st->marker_pt;
+  cairo_new_path(cr);
+  switch (st->marker) {
+  case PL_MARK_CIRCLE: cairo_arc(cr, X, Y, r, 0.0, 2.0 * M_PI); break;
+  case PL_MARK_SQUARE: cairo_rectangle(cr, X - 0.85 * r, Y - 0.85 * r, 1.7 * r, 1.7 * r); break;
+  case PL_MARK_TRIANGLE:
+    cairo_move_to(cr, X, Y - 1.1 * r);
+    cairo_line_to(cr, X + r, Y + 0.7 * r);
+    cairo_line_to(cr, X - r, Y + 0.7 * r);
+    cairo_close_path(cr);
+    break;
+  case PL_MARK_DIAMOND:
+    cairo_move_to(cr, X, Y - 1.15 * r);
+    cairo_line_to(cr, X + 0.85 * r, Y);
+    cairo_line_to(cr, X, Y + 1.15 * r);
+    cairo_line_to(cr, X - 0.85 * r, Y);
+    cairo_close_path(cr);
+    break;
+  case PL_MARK_CROSS:
+    cairo_move_to(cr, X - r, Y - r);
+    cairo_line_to(cr, X + r, Y + r);
+    cairo_move_to(cr, X - r, Y + r);
+    cairo_line_to(cr, X + r, Y - r);
+    break;
+  case PL_MARK_NONE:
+  default: return;
+  }
+  cairo_set_dash(cr, NULL, 0, 0.0);
+  cairo_set_line_width(cr, 0.6);
+  if (st->marker == PL_MARK_CROSS) {
+    cairo_set_source_rgb(cr, st->color.r, st->color.g, st->color.b);
+    cairo_stroke(cr);
+    return;
+  }
+  if (st->marker_open) cairo_set_source_rgb(cr, 1, 1, 1);
+  else cairo_set_source_rgb(cr, st->color.r, st->color.g, st->color.b);
+  cairo_fill_preserve(cr);
+  cairo_set_source_rgb(cr, st->color.r, st->color.g, st->color.b);
+  cairo_stroke(cr);
+}
+
+/* Legend sample: a short line in the style's solid dash, a marker at its middle. */
+static void draw_sample(cairo_t *cr, const pl_style *st, double x, double y, double len) {
+  if (st->width_pt > 0.0) {
+    cairo_new_path(cr);
+    cairo_move_to(cr, x, y);
+    cairo_line_to(cr, x + len, y);
+    cairo_set_source_rgb(cr, st->color.r, st->color.g, st->color.b);
+    cairo_set_line_width(cr, st->width_pt);
+    set_dash(cr, st->dash, st->width_pt);
+    cairo_stroke(cr);
+  }
+  if (st->marker != PL_MARK_NONE) draw_marker(cr, st, x + 0.5 * len, y);
+}
+
+/* ---- limits --------------------------------------------------------------- */
+
+static int valid_y(const pl_axes *a, double y) {
+  return isfinite(y) && fabs(y) <= MAX_ABS && (!a->ylog || y > 0.0);
+}
+
+static int valid_x(double x) { return isfinite(x) && fabs(x) <= MAX_ABS; }
+
+static void panel_name(const pl_axes *a, char *out, size_t n) {
+  snprintf(out, n, "panel (%c)", 'a' + a->row * a->fig->o.cols + a->col);
+}
+
+/* Data limits of a panel: automatic ends from its finite data (x exact, y
+ * padded by 5%), fixed ends as given.  Returns 0 or -1 + err. */
+static int axes_limits(pl_axes *a, char *err, size_t errsz) {
+  char name[32];
+  panel_name(a, name, sizeof name);
+  for (int i = 0; i < 2; i++) {
+    if (isinf(a->xlim[i]) || isinf(a->ylim[i]) || (!isnan(a->ylim[i]) && a->ylog && !(a->ylim[i] > 0))) {
+      set_err(err, errsz, "%s: axis limit is infinite or not positive on a log axis", name);
+      return -1;
+    }
+  }
+  if (!isnan(a->xlim[0]) && !isnan(a->xlim[1]) && !(a->xlim[0] < a->xlim[1])) {
+    set_err(err, errsz, "%s: x limits [%g, %g] are not increasing", name, a->xlim[0], a->xlim[1]);
+    return -1;
+  }
+  if (!isnan(a->ylim[0]) && !isnan(a->ylim[1]) && !(a->ylim[0] < a->ylim[1])) {
+    set_err(err, errsz, "%s: y limits [%g, %g] are not increasing", name, a->ylim[0], a->ylim[1]);
+    return -1;
+  }
+  /* x: exact data range of the points that can be drawn */
+  double lo = INFINITY, hi = -INFINITY;
+  for (int k = 0; k < a->ns; k++) {
+    const series *s = &a->s[k];
+    for (size_t i = 0; i < s->n; i++) {
+      /* a log axis's non-positive y still spans x (e.g. a zero error at tau = 0) */
+      if (!valid_x(s->x[i]) || !isfinite(s->y[i])) continue;
+      if (s->x[i] < lo) lo = s->x[i];
+      if (s->x[i] > hi) hi = s->x[i];
+    }
+  }
+  a->has_data = lo <= hi;
+  if (!isnan(a->xlim[0])) lo = a->xlim[0];
+  if (!isnan(a->xlim[1])) hi = a->xlim[1];
+  if (!(lo < hi)) {
+    if (!a->has_data && isnan(a->xlim[0]) && isnan(a->xlim[1])) {
+      lo = 0.0;
+      hi = 1.0;
+    } else {
+      pl_range_pad(&lo, &hi, 0.0);
+    }
+  }
+  a->x0 = lo;
+  a->x1 = hi;
+  /* y: range of the points inside the x window, padded */
+  double ylo = INFINITY, yhi = -INFINITY;
+  for (int k = 0; k < a->ns; k++) {
+    const series *s = &a->s[k];
+    for (size_t i = 0; i < s->n; i++) {
+      if (!valid_x(s->x[i]) || !valid_y(a, s->y[i])) continue;
+      if (s->x[i] < a->x0 || s->x[i] > a->x1) continue;
+      double y = a->ylog ? log10(s->y[i]) : s->y[i];
+      if (y < ylo) ylo = y;
+      if (y > yhi) yhi = y;
+    }
+  }
+  int auto_lo = isnan(a->ylim[0]), auto_hi = isnan(a->ylim[1]);
+  if (ylo <= yhi) {
+    double plo = ylo, phi = yhi;
+    pl_range_pad(&plo, &phi, 0.05);
+    ylo = plo;
+    yhi = phi;
+  } else {
+    ylo = a->ylog ? 0.0 : 0.0;
+    yhi = 1.0;
+  }
+  if (!auto_lo) ylo = a->ylog ? log10(a->ylim[0]) : a->ylim[0];
+  if (!auto_hi) yhi = a->ylog ? log10(a->ylim[1]) : a->ylim[1];
+  if (!(ylo < yhi)) pl_range_pad(&ylo, &yhi, 0.0);
+  if (a->ylog) {
+    /* decades a double can hold */
+    if (ylo < -300.0) ylo = -300.0;
+    if (yhi > 300.0) yhi = 300.0;
+    if (!(ylo < yhi)) {
+      ylo = -300.0;
+      yhi = 300.0;
+    }
+  }
+  a->y0 = ylo;
+  a->y1 = yhi;
+  return 0;
+}
+
+/* ---- layout --------------------------------------------------------------- */
+
+typedef struct {
+  double cx, cy, cw, ch; /* cell (pt) */
+} cell;
+
+/* y ticks that fit the panel height ph (labels of height lh). */
+static int fit_yticks(pl_axes *a, double ph, double lh) {
+  if (a->ylog) return pl_ticks_log(pow(10.0, a->y0), pow(10.0, a->y1), &a->yt);
+  for (int maxn = 10; maxn >= 2; maxn--) {
+    if (pl_ticks_linear_max(a->y0, a->y1, maxn, &a->yt)) return -1;
+    double sp = ph * a->yt.step / (a->y1 - a->y0);
+    if (sp >= 1.5 * lh) return 0;
+  }
+  return 0;
+}
+
+/* x ticks whose labels do not collide in width pw. */
+static int fit_xticks(textctx *tc, pl_axes *a, double pw) {
+  for (int maxn = 10; maxn >= 2; maxn--) {
+    if (pl_ticks_linear_max(a->x0, a->x1, maxn, &a->xt)) return -1;
+    double wmax = 0.0;
+    for (int i = 0; i < a->xt.n; i++) {
+      double w, h;
+      if (text_size(tc, a->xt.label[i], tc->font_pt, &w, &h)) return -2;
+      if (w > wmax) wmax = w;
+    }
+    double sp = pw * a->xt.step / (a->x1 - a->x0);
+    if (sp >= wmax + 0.8 * tc->font_pt) return 0;
+  }
+  return 0;
+}
+
+/* The largest width of the y tick labels. */
+static int ytick_width(textctx *tc, const pl_axes *a, double *wmax) {
+  *wmax = 0.0;
+  for (int i = 0; i < a->yt.n; i++) {
+    double w, h;
+    if (text_size(tc, a->yt.label[i], tc->font_pt, &w, &h)) return -1;
+    if (w > *wmax) *wmax = w;
+  }
+  return 0;
+}
+
+/* Lay out all panels of f below height top: margins shared per row/column
+ * so the frames line up, ticks fitted to the space.  Returns 0 or -1. */
+static int layout_all(pl_figure *f, textctx *tc, double top, char *err, size_t errsz) {
+  int R = f->o.rows, C = f->o.cols;
+  double fs = f->o.font_pt;
+  double wdig, hx, hl;
+  if (text_size(tc, "0123456789", fs, &wdig, &hx)) return -1;
+  if (text_size(tc, "<b>(a)</b>", fs, &wdig, &hl)) return -1;
+  double mt[PL_MAX_ROWS] = {0}, mb[PL_MAX_ROWS] = {0}, ml[PL_MAX_COLS] = {0}, mr[PL_MAX_COLS] = {0};
+  double wsum = 0.0;
+  for (int r = 0; r < R; r++) wsum += f->roww[r];
+  double gh = f->H - top - 2.0, cw = f->W / C;
+  double rowy[PL_MAX_ROWS], rowh[PL_MAX_ROWS];
+  double y = top;
+  for (int r = 0; r < R; r++) {
+    rowy[r] = y;
+    rowh[r] = gh * f->roww[r] / wsum;
+    y += rowh[r];
+  }
+  /* vertical margins: letters/exponent above, tick labels and label below */
+  for (int r = 0; r < R; r++) {
+    for (int c = 0; c < C; c++) {
+      pl_axes *a = &f->ax[r * PL_MAX_COLS + c];
+      /* one text row above the frame: the panel letter and the y exponent */
+      double t = hl + PAD;
+      double b = PAD;
+      if (!a->hide_xtl) b += hx + PAD;
+      if (a->xlabel) {
+        double w, h;
+        if (text_size(tc, a->xlabel, fs, &w, &h)) return -1;
+        b += h + PAD;
+      } else if (!a->hide_xtl) {
+        b += hx + PAD; /* room for a shared exponent of the x labels */
+      }
+      if (t > mt[r]) mt[r] = t;
+      if (b > mb[r]) mb[r] = b;
+    }
+  }
+  /* y ticks from the heights; left margins from their labels */
+  for (int r = 0; r < R; r++) {
+    for (int c = 0; c < C; c++) {
+      pl_axes *a = &f->ax[r * PL_MAX_COLS + c];
+      double ph = rowh[r] - mt[r] - mb[r];
+      if (ph < 15.0) {
+        char name[32];
+        panel_name(a, name, sizeof name);
+        set_err(err, errsz, "figure too small: %s would be %.0f pt high (need 15); "
+                "enlarge the figure or reduce font_pt", name, ph);
+        return -1;
+      }
+      if (fit_yticks(a, ph, hx)) {
+        set_err(err, errsz, "no y ticks for range [%g, %g]", a->y0, a->y1);
+        return -1;
+      }
+      double yw;
+      if (ytick_width(tc, a, &yw)) return -1;
+      double l = 1.0 + yw + PAD + 1.0;
+      if (a->ylabel) {
+        double w, h;
+        if (text_size(tc, a->ylabel, fs, &w, &h)) return -1;
+        l += h + PAD;
+      }
+      if (l > ml[c]) ml[c] = l;
+      if (mr[c] < 0.6 * fs + 2.0) mr[c] = 0.6 * fs + 2.0;
+    }
+  }
+  /* x ticks from the widths; the last label may overhang the frame */
+  for (int pass = 0; pass < 2; pass++) {
+    for (int r = 0; r < R; r++) {
+      for (int c = 0; c < C; c++) {
+        pl_axes *a = &f->ax[r * PL_MAX_COLS + c];
+        double pw = cw - ml[c] - mr[c];
+        if (pw < 20.0) {
+          char name[32];
+          panel_name(a, name, sizeof name);
+          set_err(err, errsz, "figure too small: %s would be %.0f pt wide (need 20); "
+                  "enlarge the figure or reduce font_pt", name, pw);
+          return -1;
+        }
+        int rc = fit_xticks(tc, a, pw);
+        if (rc == -2) return -1;
+        if (rc) {
+          set_err(err, errsz, "no x ticks for range [%g, %g]", a->x0, a->x1);
+          return -1;
+        }
+        if (a->xt.n > 0 && !a->hide_xtl) {
+          double w, h;
+          if (text_size(tc, a->xt.label[a->xt.n - 1], fs, &w, &h)) return -1;
+          double over = 0.5 * w - pw * (a->x1 - a->xt.v[a->xt.n - 1]) / (a->x1 - a->x0) + 1.0;
+          if (over > mr[c]) mr[c] = over;
+        }
+      }
+    }
+  }
+  for (int r = 0; r < R; r++) {
+    for (int c = 0; c < C; c++) {
+      pl_axes *a = &f->ax[r * PL_MAX_COLS + c];
+      a->ml = ml[c];
+      a->mr = mr[c];
+      a->mt = mt[r];
+      a->mb = mb[r];
+      a->px = c * cw + ml[c];
+      a->pw = cw - ml[c] - mr[c];
+      a->py = rowy[r] + mt[r];
+      a->ph = rowh[r] - mt[r] - mb[r];
+    }
+  }
+  return 0;
+}
+
+/* ---- legends -------------------------------------------------------------- */
+
+#define SAMPLE_LEN 16.0
+
+/* Size of a panel legend box (pt). */
+static int legend_size(textctx *tc, const legend_list *l, double fs, double *w, double *h,
+                       double *rowh) {
+  double tw = 0.0, th = 0.0;
+  for (int i = 0; i < l->n; i++) {
+    double ew, eh;
+    if (text_size(tc, l->e[i].label, fs, &ew, &eh)) return -1;
+    if (ew > tw) tw = ew;
+    if (eh > th) th = eh;
+  }
+  *rowh = th + 0.5;
+  *w = 3.0 + SAMPLE_LEN + 3.0 + tw + 3.0;
+  *h = 2.0 + l->n * *rowh + 2.0;
+  return 0;
+}
+
+/* Data segments and marker lines crossing box b (pt). */
+static long legend_hits(const pl_axes *a, const double b[4], double colw) {
+  long hits = 0;
+  for (int k = 0; k < a->ns; k++) {
+    for (int want = 0; want < 2; want++) {
+      seg_sink sk;
+      memset(&sk, 0, sizeof sk);
+      memcpy(sk.box, b, sizeof sk.box);
+      walk_series(a, &a->s[k], colw, want, &sk);
+      hits += sk.hits;
+    }
+    if (a->s[k].st.width_pt == 0.0 || a->s[k].n < 2) {
+      /* marker-only series: count the points inside */
+      for (size_t i = 0; i < a->s[k].n; i++) {
+        double X = map_x(a, a->s[k].x[i]), Y = map_y(a, a->s[k].y[i]);
+        if (X >= b[0] && X <= b[2] && Y >= b[1] && Y <= b[3]) hits++;
+      }
+    }
+  }
+  for (int k = 0; k < a->nv; k++) {
+    double X = map_x(a, a->v[k].x);
+    if (X >= b[0] - 2 && X <= b[2] + 2) hits += 5;
+  }
+  return hits;
+}
+
+/* Put the panel legend in the corner with least data under it; if every
+ * corner is covered and the y top is automatic, raise the top (grow) until
+ * an upper corner is free.  Returns 1 when the y limits changed. */
+static int place_legend(textctx *tc, pl_axes *a, double colw, int grow) {
+  a->lw = 0.0;
+  if (a->legend == PL_LEGEND_NONE || a->leg.n == 0) return 0;
+  double w, h, rh;
+  if (legend_size(tc, &a->leg, 0.92 * tc->font_pt, &w, &h, &rh)) return -1;
+  if (w > a->pw - 4.0 || h > a->ph - 4.0) return 0; /* does not fit: no legend */
+  double inset = 3.0;
+  double cand[4][2] = {
+      {a->px + a->pw - inset - w, a->py + inset},          /* upper right */
+      {a->px + inset, a->py + inset},                      /* upper left */
+      {a->px + a->pw - inset - w, a->py + a->ph - inset - h}, /* lower right */
+      {a->px + inset, a->py + a->ph - inset - h},          /* lower left */
+  };
+  long best = -1;
+  int bi = 0;
+  for (int i = 0; i < 4; i++) {
+    double b[4] = {cand[i][0], cand[i][1], cand[i][0] + w, cand[i][1] + h};
+    long hits = legend_hits(a, b, colw);
+    if (best < 0 || hits < best) {
+      best = hits;
+      bi = i;
+    }
+  }
+  int changed = 0;
+  if (best > 0 && grow && isnan(a->ylim[1])) {
+    double y1 = a->y1, span = a->y1 - a->y0;
+    for (double g = 0.1; g <= 1.01; g += 0.1) {
+      a->y1 = y1 + g * span;
+      for (int i = 0; i < 2; i++) {
+        double b[4] = {cand[i][0], cand[i][1], cand[i][0] + w, cand[i][1] + h};
+        if (legend_hits(a, b, colw) == 0) {
+          bi = i;
+          changed = 1;
+          break;
+        }
+      }
+      if (changed) break;
+    }
+    if (!changed) a->y1 = y1;
+  }
+  a->lx = cand[bi][0];
+  a->ly = cand[bi][1];
+  a->lw = w;
+  a->lh = h;
+  return changed;
+}
+
+static int draw_legend_box(textctx *tc, cairo_t *cr, const pl_axes *a) {
+  if (a->lw <= 0.0) return 0;
+  double fs = 0.92 * tc->font_pt;
+  double w, h, rh;
+  if (legend_size(tc, &a->leg, fs, &w, &h, &rh)) return -1;
+  cairo_new_path(cr);
+  cairo_rectangle(cr, a->lx, a->ly, a->lw, a->lh);
+  cairo_set_source_rgba(cr, 1, 1, 1, 0.9);
+  cairo_fill_preserve(cr);
+  cairo_set_source_rgb(cr, 0.6, 0.6, 0.6);
+  cairo_set_line_width(cr, 0.4);
+  cairo_set_dash(cr, NULL, 0, 0);
+  cairo_stroke(cr);
+  for (int i = 0; i < a->leg.n; i++) {
+    double yc = a->ly + 2.0 + (i + 0.5) * rh;
+    draw_sample(cr, &a->leg.e[i].st, a->lx + 3.0, yc, SAMPLE_LEN);
+    cairo_set_source_rgb(cr, 0, 0, 0);
+    if (text_put(tc, cr, a->leg.e[i].label, fs, 0, a->lx + 6.0 + SAMPLE_LEN, yc, 0.0, 0.5, 0.0))
+      return -1;
+  }
+  return 0;
+}
+
+/* Figure header: title and the legend row(s).  With draw == 0 only measures
+ * the height it needs. */
+static int draw_header(textctx *tc, cairo_t *cr, const pl_figure *f, int draw, double *height) {
+  double fs = f->o.font_pt, y = 2.0;
+  if (f->title) {
+    text t;
+    if (text_make(tc, f->title, fs, 0, &t)) return -1;
+    if (draw) {
+      cairo_set_source_rgb(cr, 0, 0, 0);
+      text_draw(cr, &t, 0.5 * f->W, y, 0.5, 0.0, 0.0);
+    }
+    y += t.h + PAD;
+    text_free(&t);
+  }
+  if (f->leg.n > 0) {
+    /* entries flow left to right, wrapped, each row centred */
+    double lfs = 0.92 * fs, maxw = f->W - 12.0, gap = 10.0;
+    int i = 0;
+    while (i < f->leg.n) {
+      double roww = 0.0, rowh = 0.0;
+      int j = i;
+      while (j < f->leg.n) {
+        double w, h;
+        if (text_size(tc, f->leg.e[j].label, lfs, &w, &h)) return -1;
+        double ew = SAMPLE_LEN + 3.0 + w;
+        if (j > i && roww + gap + ew > maxw) break;
+        roww += (j > i ? gap : 0.0) + ew;
+        if (h > rowh) rowh = h;
+        j++;
+      }
+      if (draw) {
+        double x = 0.5 * (f->W - roww);
+        for (int k = i; k < j; k++) {
+          text t;
+          if (text_make(tc, f->leg.e[k].label, lfs, 0, &t)) return -1;
+          draw_sample(cr, &f->leg.e[k].st, x, y + 0.5 * rowh, SAMPLE_LEN);
+          cairo_set_source_rgb(cr, 0, 0, 0);
+          text_draw(cr, &t, x + SAMPLE_LEN + 3.0, y + 0.5 * rowh, 0.0, 0.5, 0.0);
+          x += SAMPLE_LEN + 3.0 + t.w + gap;
+          text_free(&t);
+        }
+      }
+      y += rowh + 1.0;
+      i = j;
+    }
+    y += PAD;
+  }
+  *height = y;
+  return 0;
+}
+
+/* ---- drawing -------------------------------------------------------------- */
+
+static void stroke_line(cairo_t *cr, double x0, double y0, double x1, double y1) {
+  cairo_move_to(cr, x0, y0);
+  cairo_line_to(cr, x1, y1);
+}
+
+static int draw_axes(textctx *tc, cairo_t *cr, pl_axes *a, int index, double colw) {
+  double fs = tc->font_pt;
+  double L = a->px, T = a->py, Rr = a->px + a->pw, B = a->py + a->ph;
+  cairo_set_dash(cr, NULL, 0, 0);
+
+  /* grid under everything */
+  if (a->grid) {
+    cairo_new_path(cr);
+    for (int i = 0; i < a->xt.n; i++) {
+      double X = map_x(a, a->xt.v[i]);
+      stroke_line(cr, X, T, X, B);
+    }
+    for (int i = 0; i < a->yt.n; i++) {
+      double Y = map_y(a, a->yt.v[i]);
+      stroke_line(cr, L, Y, Rr, Y);
+    }
+    cairo_set_source_rgb(cr, 0.87, 0.87, 0.87);
+    cairo_set_line_width(cr, 0.35);
+    cairo_stroke(cr);
+  }
+
+  /* data, clipped to the frame */
+  cairo_save(cr);
+  cairo_new_path(cr);
+  cairo_rectangle(cr, L, T, a->pw, a->ph);
+  cairo_clip(cr);
+  for (int k = 0; k < a->nv; k++) {
+    const vline *v = &a->v[k];
+    if (v->x < a->x0 || v->x > a->x1) continue;
+    double X = map_x(a, v->x);
+    cairo_new_path(cr);
+    stroke_line(cr, X, T, X, B);
+    cairo_set_source_rgb(cr, v->st.color.r, v->st.color.g, v->st.color.b);
+    cairo_set_line_width(cr, v->st.width_pt > 0 ? v->st.width_pt : 0.6);
+    set_dash(cr, v->st.dash, v->st.width_pt);
+    cairo_stroke(cr);
+  }
+  cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+  for (int k = 0; k < a->ns; k++) {
+    const series *s = &a->s[k];
+    if (s->st.width_pt > 0.0) {
+      for (int want = 0; want < 2; want++) {
+        seg_sink sk;
+        memset(&sk, 0, sizeof sk);
+        sk.cr = cr;
+        cairo_new_path(cr);
+        walk_series(a, s, colw, want, &sk);
+        cairo_set_source_rgb(cr, s->st.color.r, s->st.color.g, s->st.color.b);
+        cairo_set_line_width(cr, s->st.width_pt);
+        set_dash(cr, want ? s->st.dash_unstable : s->st.dash, s->st.width_pt);
+        cairo_stroke(cr);
+      }
+    }
+    if (s->st.marker != PL_MARK_NONE && s->n > 0) {
+      size_t every = s->st.marker_every > 0 ? (size_t)s->st.marker_every : (s->n + 39) / 40;
+      if (every < 1) every = 1;
+      for (size_t i = 0; i < s->n; i += every) {
+        if (!valid_x(s->x[i]) || !valid_y(a, s->y[i])) continue;
+        double X = map_x(a, s->x[i]), Y = map_y(a, s->y[i]);
+        if (X < L - 2 || X > Rr + 2 || Y < T - 2 || Y > B + 2) continue;
+        draw_marker(cr, &s->st, X, Y);
+      }
+    }
+  }
+  cairo_restore(cr);
+
+  /* frame and inward ticks on all four sides */
+  cairo_set_dash(cr, NULL, 0, 0);
+  cairo_set_source_rgb(cr, 0, 0, 0);
+  cairo_new_path(cr);
+  cairo_rectangle(cr, L, T, a->pw, a->ph);
+  cairo_set_line_width(cr, 0.6);
+  cairo_stroke(cr);
+  cairo_set_line_width(cr, 0.45);
+  for (int i = 0; i < a->xt.n; i++) {
+    double X = map_x(a, a->xt.v[i]);
+    stroke_line(cr, X, B, X, B - TICK_LEN);
+    stroke_line(cr, X, T, X, T + TICK_LEN);
+  }
+  for (int i = 0; i < a->xt.nminor; i++) {
+    double X = map_x(a, a->xt.minor[i]);
+    stroke_line(cr, X, B, X, B - 0.5 * TICK_LEN);
+    stroke_line(cr, X, T, X, T + 0.5 * TICK_LEN);
+  }
+  for (int i = 0; i < a->yt.n; i++) {
+    double Y = map_y(a, a->yt.v[i]);
+    stroke_line(cr, L, Y, L + TICK_LEN, Y);
+    stroke_line(cr, Rr, Y, Rr - TICK_LEN, Y);
+  }
+  for (int i = 0; i < a->yt.nminor; i++) {
+    double Y = map_y(a, a->yt.minor[i]);
+    stroke_line(cr, L, Y, L + 0.5 * TICK_LEN, Y);
+    stroke_line(cr, Rr, Y, Rr - 0.5 * TICK_LEN, Y);
+  }
+  cairo_stroke(cr);
+
+  /* tick labels */
+  double hx = 0.0, wd;
+  if (text_size(tc, "0123456789", fs, &wd, &hx)) return -1;
+  if (!a->hide_xtl) {
+    for (int i = 0; i < a->xt.n; i++)
+      if (text_put(tc, cr, a->xt.label[i], fs, 0, map_x(a, a->xt.v[i]), B + PAD, 0.5, 0.0, 0.0))
+        return -1;
+  }
+  for (int i = 0; i < a->yt.n; i++)
+    if (text_put(tc, cr, a->yt.label[i], fs, 0, L - PAD - 1.0, map_y(a, a->yt.v[i]), 1.0, 0.5, 0.0))
+      return -1;
+
+  /* axis labels, shared exponents, panel letter */
+  double yrow = B + PAD + (a->hide_xtl ? 0.0 : hx + PAD);
+  if (a->xlabel && text_put(tc, cr, a->xlabel, fs, 0, L + 0.5 * a->pw, yrow, 0.5, 0.0, 0.0))
+    return -1;
+  if (a->xt.annot[0] && !a->hide_xtl &&
+      text_put(tc, cr, a->xt.annot, 0.9 * fs, 0, Rr, yrow, 1.0, 0.0, 0.0))
+    return -1;
+  if (a->ylabel && text_put(tc, cr, a->ylabel, fs, 0, L - a->ml + 1.0, T + 0.5 * a->ph, 0.5, 0.0,
+                            -0.5 * M_PI))
+    return -1;
+  if (a->yt.annot[0] && text_put(tc, cr, a->yt.annot, 0.9 * fs, 0, L, T - PAD, 0.0, 1.0, 0.0))
+    return -1;
+  if (a->fig->o.panel_letters && a->fig->o.rows * a->fig->o.cols > 1) {
+    char letter[16];
+    snprintf(letter, sizeof letter, "<b>(%c)</b>", 'a' + index);
+    if (text_put(tc, cr, letter, fs, 0, L - a->ml + 1.0, T - PAD, 0.0, 1.0, 0.0)) return -1;
+  }
+
+  /* marker-line labels, reading upwards beside their line; a label that
+   * would overlap an earlier one moves down, or is left out */
+  double boxes[16][4];
+  int nbox = 0;
+  for (int k = 0; k < a->nv; k++) {
+    const vline *v = &a->v[k];
+    if (!v->label || v->x < a->x0 || v->x > a->x1) continue;
+    text t;
+    if (text_make(tc, v->label, 0.8 * fs, 0, &t)) return -1;
+    double X = map_x(a, v->x);
+    double x0 = X - 1.0 - t.h;
+    if (x0 < L + 1.0) x0 = X + 1.0; /* no room on the left: put it right */
+    double y0 = T + 3.0;
+    for (int b = 0; b < nbox; b++) {
+      if (x0 < boxes[b][2] && x0 + t.h > boxes[b][0] && y0 < boxes[b][3] && y0 + t.w > boxes[b][1]) {
+        y0 = boxes[b][3] + 2.0;
+        b = -1; /* recheck against all */
+      }
+    }
+    if (y0 + t.w <= B - 2.0 && nbox < 16) {
+      boxes[nbox][0] = x0;
+      boxes[nbox][1] = y0;
+      boxes[nbox][2] = x0 + t.h;
+      boxes[nbox][3] = y0 + t.w;
+      nbox++;
+      cairo_new_path(cr);
+      cairo_rectangle(cr, x0, y0, t.h, t.w);
+      cairo_set_source_rgba(cr, 1, 1, 1, 0.8);
+      cairo_fill(cr);
+      cairo_set_source_rgb(cr, v->st.color.r, v->st.color.g, v->st.color.b);
+      text_draw(cr, &t, x0, y0 + t.w, 0.0, 0.0, -0.5 * M_PI);
+    }
+    text_free(&t);
+  }
+
+  if (!a->has_data) {
+    cairo_set_source_rgb(cr, 0.45, 0.45, 0.45);
+    if (text_put(tc, cr, a->ns > 0 ? "<i>no finite data</i>" : "<i>no data</i>", fs, 0,
+                 L + 0.5 * a->pw, T + 0.5 * a->ph, 0.5, 0.5, 0.0))
+      return -1;
+  }
+  cairo_set_source_rgb(cr, 0, 0, 0);
+  return draw_legend_box(tc, cr, a);
+}
+
+/* Lay out and draw the whole figure on cr (user units: pt). */
+static int render(pl_figure *f, cairo_t *cr, double colw, char *err, size_t errsz) {
+  int rc = -1;
+  PangoFontMap *fm = pl_font_map();
+  if (!fm) {
+    set_err(err, errsz, "pango_cairo_font_map_new_for_font_type: no font map");
+    return -1;
+  }
+  textctx tc;
+  memset(&tc, 0, sizeof tc);
+  tc.err = err;
+  tc.errsz = errsz;
+  tc.font_pt = f->o.font_pt;
+  tc.pc = pango_font_map_create_context(fm);
+  cairo_font_options_t *fo = cairo_font_options_create();
+  tc.fd = pango_font_description_from_string("DejaVu Sans");
+  if (!tc.pc || !fo || !tc.fd) {
+    set_err(err, errsz, "pango_font_map_create_context: out of memory");
+    goto done;
+  }
+  /* unhinted metrics: the same layout at every resolution and format */
+  cairo_font_options_set_hint_style(fo, CAIRO_HINT_STYLE_NONE);
+  cairo_font_options_set_hint_metrics(fo, CAIRO_HINT_METRICS_OFF);
+  cairo_font_options_set_antialias(fo, CAIRO_ANTIALIAS_GRAY);
+  pango_cairo_context_set_font_options(tc.pc, fo);
+  pango_cairo_context_set_resolution(tc.pc, 72.0);
+  pango_context_set_round_glyph_positions(tc.pc, FALSE);
+  {
+    /* the context's own font matters: <sub>/<sup> scale relative to it */
+    PangoFontDescription *cfd = pango_font_description_copy(tc.fd);
+    pango_font_description_set_size(cfd, (gint)lround(tc.font_pt * PANGO_SCALE));
+    pango_context_set_font_description(tc.pc, cfd);
+    pango_font_description_free(cfd);
+  }
+  pango_cairo_update_context(cr, tc.pc);
+
+  cairo_set_source_rgb(cr, 1, 1, 1);
+  cairo_paint(cr);
+
+  int n = f->o.rows * f->o.cols;
+  for (int i = 0; i < n; i++) {
+    pl_axes *a = &f->ax[(i / f->o.cols) * PL_MAX_COLS + i % f->o.cols];
+    if (axes_limits(a, err, errsz)) goto done;
+  }
+  double top;
+  if (draw_header(&tc, cr, f, 0, &top)) goto done;
+  if (top > 0.4 * f->H) {
+    set_err(err, errsz, "figure too small: title and legend take %.0f of %.0f pt height", top, f->H);
+    goto done;
+  }
+  if (layout_all(f, &tc, top, err, errsz)) goto done;
+  int changed = 0;
+  for (int i = 0; i < n; i++) {
+    pl_axes *a = &f->ax[(i / f->o.cols) * PL_MAX_COLS + i % f->o.cols];
+    int c = place_legend(&tc, a, colw, 1);
+    if (c < 0) goto done;
+    changed |= c;
+  }
+  if (changed) {
+    if (layout_all(f, &tc, top, err, errsz)) goto done;
+    for (int i = 0; i < n; i++) {
+      pl_axes *a = &f->ax[(i / f->o.cols) * PL_MAX_COLS + i % f->o.cols];
+      if (place_legend(&tc, a, colw, 0) < 0) goto done;
+    }
+  }
+  if (draw_header(&tc, cr, f, 1, &top)) goto done;
+  for (int i = 0; i < n; i++) {
+    pl_axes *a = &f->ax[(i / f->o.cols) * PL_MAX_COLS + i % f->o.cols];
+    if (draw_axes(&tc, cr, a, i, colw)) goto done;
+  }
+  cairo_status_t st = cairo_status(cr);
+  if (st != CAIRO_STATUS_SUCCESS) {
+    set_err(err, errsz, "cairo drawing: %s", cairo_status_to_string(st));
+    goto done;
+  }
+  rc = 0;
+done:
+  if (tc.fd) pango_font_description_free(tc.fd);
+  if (fo) cairo_font_options_destroy(fo);
+  if (tc.pc) g_object_unref(tc.pc);
+  return rc;
+}
+
+/* ---- output --------------------------------------------------------------- */
+
+static cairo_status_t write_cb(void *closure, const unsigned char *data, unsigned int len) {
+  FILE *fp = closure;
+  return fwrite(data, 1, len, fp) == len ? CAIRO_STATUS_SUCCESS : CAIRO_STATUS_WRITE_ERROR;
+}
+
+int pl_figure_save(pl_figure *f, const char *path, pl_format fmt, double dpi, char *err,
+                   size_t errsz) {
+  if (!f || !path) {
+    set_err(err, errsz, "pl_figure_save: no figure or path");
+    return -1;
+  }
+  cp_ofile of;
+  cairo_surface_t *sf = NULL;
+  cairo_t *cr = NULL;
+  int rc = -1;
+  double colw = VEC_COL_PT;
+  int wpx = 0, hpx = 0;
+  if (fmt == PL_PNG) {
+    if (!(dpi >= 50.0 && dpi <= 2400.0)) {
+      set_err(err, errsz, "%s: dpi %g is outside 50..2400", path, dpi);
+      return -1;
+    }
+    wpx = (int)lround(f->W / 72.0 * dpi);
+    hpx = (int)lround(f->H / 72.0 * dpi);
+    if (wpx > 32767 || hpx > 32767 || (double)wpx * hpx > MAX_PIXELS) {
+      set_err(err, errsz, "%s: %d x %d pixels is too large (at most %.0f Mpixel, 32767 a side); "
+              "lower the dpi or the size", path, wpx, hpx, MAX_PIXELS / 1e6);
+      return -1;
+    }
+    colw = 72.0 / dpi;
+  } else if (fmt != PL_SVG && fmt != PL_PDF) {
+    set_err(err, errsz, "%s: unknown format %d", path, (int)fmt);
+    return -1;
+  }
+  if (ofile_open(&of, path, err, errsz)) return -1;
+
+  if (fmt == PL_PNG) {
+    sf = cairo_image_surface_create(CAIRO_FORMAT_RGB24, wpx, hpx);
+  } else if (fmt == PL_SVG) {
+    sf = cairo_svg_surface_create_for_stream(write_cb, of.fp, f->W, f->H);
+    if (cairo_surface_status(sf) == CAIRO_STATUS_SUCCESS)
+      cairo_svg_surface_set_document_unit(sf, CAIRO_SVG_UNIT_PT);
+  } else {
+    sf = cairo_pdf_surface_create_for_stream(write_cb, of.fp, f->W, f->H);
+    if (cairo_surface_status(sf) == CAIRO_STATUS_SUCCESS) {
+      cairo_pdf_surface_set_metadata(sf, CAIRO_PDF_METADATA_CREATOR, "cartpend");
+      if (f->title) cairo_pdf_surface_set_metadata(sf, CAIRO_PDF_METADATA_TITLE, f->title);
+    }
+  }
+  cairo_status_t st = cairo_surface_status(sf);
+  if (st != CAIRO_STATUS_SUCCESS) {
+    set_err(err, errsz, "%s: cairo_%s_surface_create: %s", path,
+            fmt == PL_PNG ? "image" : fmt == PL_SVG ? "svg" : "pdf", cairo_status_to_string(st));
+    goto done;
+  }
+  cr = cairo_create(sf);
+  st = cairo_status(cr);
+  if (st != CAIRO_STATUS_SUCCESS) {
+    set_err(err, errsz, "%s: cairo_create: %s", path, cairo_status_to_string(st));
+    goto done;
+  }
+  if (fmt == PL_PNG) cairo_scale(cr, dpi / 72.0, dpi / 72.0);
+  if (render(f, cr, colw, err, errsz)) {
+    char tmp[512];
+    snprintf(tmp, sizeof tmp, "%s", err ? err : "");
+    set_err(err, errsz, "%s: %s", path, tmp);
+    goto done;
+  }
+  cairo_destroy(cr);
+  cr = NULL;
+  if (fmt == PL_PNG) {
+    cairo_surface_flush(sf);
+    st = cairo_surface_write_to_png_stream(sf, write_cb, of.fp);
+    if (st != CAIRO_STATUS_SUCCESS) {
+      set_err(err, errsz, "%s: cairo_surface_write_to_png_stream: %s", path,
+              cairo_status_to_string(st));
+      goto done;
+    }
+  } else {
+    cairo_surface_finish(sf);
+    st = cairo_surface_status(sf);
+    if (st != CAIRO_STATUS_SUCCESS) {
+      set_err(err, errsz, "%s: cairo_surface_finish: %s", path, cairo_status_to_string(st));
+      goto done;
+    }
+  }
+  cairo_surface_destroy(sf);
+  sf = NULL;
+  if (ofile_commit(&of, err, errsz)) return -1;
+  return 0;
+done:
+  if (cr) cairo_destroy(cr);
+  if (sf) cairo_surface_destroy(sf);
+  ofile_abort(&of);
+  return rc;
+}
+
+int pl_axes_frame(const pl_axes *a, double r[4]) {
+  if (!a || !(a->pw > 0.0)) return -1;
+  r[0] = a->px;
+  r[1] = a->py;
+  r[2] = a->pw;
+  r[3] = a->ph;
+  return 0;
+}
+
+int pl_axes_legend_box(const pl_axes *a, double r[4]) {
+  if (!a || !(a->lw > 0.0)) return -1;
+  r[0] = a->lx;
+  r[1] = a->ly;
+  r[2] = a->lw;
+  r[3] = a->lh;
+  return 0;
 }

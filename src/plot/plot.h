@@ -149,6 +149,14 @@ int pl_axes_add_vline(pl_axes *a, double x, const char *label, const pl_style *s
 int pl_figure_save(pl_figure *f, const char *path, pl_format fmt, double dpi, char *err,
                    size_t errsz);
 
+/* The plot rectangle (frame) of a panel as laid out by the last save:
+ * r = {x, y, w, h} in pt from the top left.  Returns 0, or -1 before any save. */
+int pl_axes_frame(const pl_axes *a, double r[4]);
+
+/* The panel legend's box from the last save ({x, y, w, h}, pt).  Returns 0,
+ * or -1 when the panel drew no legend. */
+int pl_axes_legend_box(const pl_axes *a, double r[4]);
+
 /* Release the private font set (end of program; optional). */
 void pl_shutdown(void);
 

@@ -25,7 +25,7 @@ static void put_minus(const char *s, char *out, size_t outsz) {
 }
 
 void pl_format_number(double v, int sig, char *out, unsigned outsz) {
-  char buf[64], mant[64], ex[32];
+  char buf[64], mant[40], ex[16];
   if (outsz == 0) return;
   if (sig < 1) sig = 1;
   if (sig > 17) sig = 17;
@@ -146,7 +146,7 @@ static int ticks_linear_n(double lo, double hi, int maxn, pl_ticks *t) {
 
   /* a shared exponent for very large or small labels */
   int e = 0;
-  if (maxabs >= 1e4 || (maxabs > 0.0 && maxabs < 1e-3)) e = (int)floor(log10(maxabs));
+  if (maxabs >= 1e4 || (maxabs > 0.0 && maxabs < 1e-2)) e = (int)floor(log10(maxabs));
   t->exponent = e;
   int dec = e - best_k;
   if (dec < 0) dec = 0;
@@ -161,15 +161,15 @@ static int ticks_linear_n(double lo, double hi, int maxn, pl_ticks *t) {
   }
 
   /* annotation: "×10^e", "+ offset" or both */
-  char ebuf[40] = "", obuf[64] = "";
+  char ebuf[48] = "", obuf[72] = "";
   if (e != 0) {
-    char n[16], nm[32];
+    char n[8], nm[24];
     snprintf(n, sizeof n, "%d", e);
     put_minus(n, nm, sizeof nm);
     snprintf(ebuf, sizeof ebuf, TIMES "10<sup>%s</sup>", nm);
   }
   if (o != 0.0) {
-    char num[64];
+    char num[60];
     pl_format_number(fabs(o), 15, num, sizeof num);
     snprintf(obuf, sizeof obuf, "%s %s", o < 0 ? MINUS : "+", num);
   }

@@ -19,7 +19,7 @@ typedef struct {
   double step;                         /* major step (data units; log: decades) */
   int exponent;                        /* shared power of ten of the labels (0: none) */
   double offset;                       /* shared offset subtracted from labels (0: none) */
-  char annot[96];                      /* markup for exponent/offset ("" if none) */
+  char annot[128];                      /* markup for exponent/offset ("" if none) */
 } pl_ticks;
 
 /* Ticks for a linear axis on [lo, hi]: 4-10 major ticks on a 1-2-5 step,

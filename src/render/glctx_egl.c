@@ -21,9 +21,11 @@ typedef struct {
 } egl_impl;
 
 /* EGL displays are per-process singletons: eglTerminate would pull the
- * display from under any other live renderer, so count the users. */
+ * display from under any other live renderer and unload the driver, which
+ * the next renderer would load again.  So the display stays initialised for
+ * the life of the process (eglInitialize on it again is a no-op); only
+ * contexts are destroyed.  The lock serialises first initialisation. */
 static pthread_mutex_t egl_lock = PTHREAD_MUTEX_INITIALIZER;
-static int egl_users = 0;
 
 static cp_glproc egl_getproc(const char *name) {
   return (cp_glproc)eglGetProcAddress(name);
@@ -100,9 +102,6 @@ static void egl_release(egl_impl *e) {
     eglMakeCurrent(e->dpy, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
     eglDestroyContext(e->dpy, e->ctx);
   }
-  pthread_mutex_lock(&egl_lock);
-  if (--egl_users == 0) eglTerminate(e->dpy);
-  pthread_mutex_unlock(&egl_lock);
 }
 
 static void egl_destroy(void *p) {
@@ -139,7 +138,6 @@ int glctx_egl_create(cp_glctx *c, char *err, size_t errsz) {
     free(e);
     return -1;
   }
-  egl_users++;
   pthread_mutex_unlock(&egl_lock);
   /* from here on egl_destroy undoes everything */
   dext = eglQueryString(e->dpy, EGL_EXTENSIONS);

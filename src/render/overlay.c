@@ -54,6 +54,7 @@ cp_overlay *overlay_create(int width, int height, char *err, size_t errsz) {
     snprintf(err, errsz, "pango_cairo_create_layout failed");
     goto fail;
   }
+  pango_layout_set_alignment(o->layout, PANGO_ALIGN_RIGHT);
   /* unhinted grey antialiasing: identical pixels on every run and machine
    * with the same fonts (fonts-dejavu-core) */
   fo = cairo_font_options_create();
@@ -83,10 +84,11 @@ int overlay_draw(cp_overlay *o, uint8_t *rgb, const char *text, int box[4], char
   tw = logical.width + 2;
   th = logical.height + 2;
   /* the box the text may touch, clipped to the frame */
-  bx = o->margin;
+  /* top-right corner: the default camera leaves it empty (wall at the left) */
+  bw = tw < o->width - 2 * o->margin ? tw : o->width - 2 * o->margin;
+  bh = th < o->height - 2 * o->margin ? th : o->height - 2 * o->margin;
+  bx = o->width - o->margin - bw;
   by = o->margin;
-  bw = tw < o->width - bx ? tw : o->width - bx;
-  bh = th < o->height - by ? th : o->height - by;
   if (bw <= 0 || bh <= 0) {
     if (box) box[0] = box[1] = box[2] = box[3] = 0;
     return 0;
@@ -102,7 +104,7 @@ int overlay_draw(cp_overlay *o, uint8_t *rgb, const char *text, int box[4], char
   }
   cairo_surface_mark_dirty(o->surf);
   cairo_set_source_rgb(o->cr, 0.12, 0.12, 0.14);
-  cairo_move_to(o->cr, 1.0 - logical.x, 1.0 - logical.y);
+  cairo_move_to(o->cr, (double)(bw - tw) + 1.0 - logical.x, 1.0 - logical.y);
   pango_cairo_show_layout(o->cr, o->layout);
   if ((st = cairo_status(o->cr)) != CAIRO_STATUS_SUCCESS) {
     snprintf(err, errsz, "pango_cairo_show_layout: %s", cairo_status_to_string(st));

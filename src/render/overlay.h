@@ -15,8 +15,8 @@ typedef struct cp_overlay cp_overlay;
  * Returns NULL with the cause in err.  Free with overlay_destroy. */
 cp_overlay *overlay_create(int width, int height, char *err, size_t errsz);
 
-/* Draw text (UTF-8, lines separated by '\n') in dark grey near the top-left
- * corner of rgb (width*height*3, top row first).  The pixel box touched is
+/* Draw text (UTF-8, lines separated by '\n', right-aligned) in dark grey
+ * near the top-right corner of rgb (width*height*3, top row first).  The pixel box touched is
  * returned in box (x, y, w, h) when box is not NULL.  Returns 0 or -1 + err. */
 int overlay_draw(cp_overlay *o, uint8_t *rgb, const char *text, int box[4], char *err, size_t errsz);
 

@@ -47,8 +47,10 @@ typedef struct {
 /* Default proportions for a link of length l_m (> 0), x_scale 1. */
 void render_scene_defaults(cp_scene *s, double l_m);
 
-/* Suggested animation options (1280x720, 4x MSAA, overlay on, automatic
- * camera, print-friendly colours, PNG level 1 without filtering). */
+/* Suggested animation options (1280x720, msaa 1 = FXAA on the CPU, overlay
+ * on, automatic camera, print-friendly colours, PNG level 1 without
+ * filtering).  msaa: >= 2 multisampled FBO resolved by glBlitFramebuffer,
+ * 1 FXAA after the read-back, 0 no anti-aliasing. */
 void render_opts_defaults(cp_anim_opts *o);
 
 /* Limits on the picture size, pixels. */
@@ -61,8 +63,13 @@ typedef struct cp_render cp_render;
 typedef struct {
   double draw_s;        /* submit and finish the draw, including MSAA resolve */
   double readback_s;    /* glReadPixels into the caller's buffer */
-  double overlay_s;     /* text overlay */
+  double post_s;        /* CPU anti-aliasing and text overlay */
 } cp_render_times;
+
+/* CPU post-processing of a read-back frame: FXAA (when opts->msaa == 1) and
+ * the text overlay (when opts->overlay).  Separate from the renderer so the
+ * frame writer can run it in its encoder threads: one cp_post per thread. */
+typedef struct cp_post cp_post;
 
 /* Create a renderer.  backend: "osmesa", "egl", or "" / NULL for
  * opts->backend, then $CARTPEND_GL, then OSMesa, then EGL.  Checks the
@@ -74,9 +81,26 @@ typedef struct {
 cp_render *render_create(const char *backend, const cp_anim_opts *opts, const cp_scene *scene,
                          char *err, size_t errsz);
 
-/* Draw one frame into rgb_out (width*height*3 bytes, top row first).
- * Returns 0, or -1 with the failing call in err. */
+/* Draw one frame into rgb_out (width*height*3 bytes, top row first),
+ * post-processed (anti-aliasing, overlay).  Returns 0, or -1 with the
+ * failing call in err. */
 int render_frame(cp_render *r, const cp_frame *f, uint8_t *rgb_out, char *err, size_t errsz);
+
+/* As render_frame but without the CPU post-processing (GL work and the
+ * read-back only); finish with render_post_apply. */
+int render_frame_raw(cp_render *r, const cp_frame *f, uint8_t *rgb_out, char *err, size_t errsz);
+
+/* Post-processing state for frames of opts' size.  NULL + err on failure.
+ * Caller owns it; free with render_post_destroy.  Not shared between threads. */
+cp_post *render_post_create(const cp_anim_opts *opts, char *err, size_t errsz);
+
+/* raw (from render_frame_raw) -> rgb_out: anti-alias, then draw the overlay
+ * text of f.  raw and rgb_out must be distinct when FXAA is on.  0 or -1 + err. */
+int render_post_apply(cp_post *p, const cp_frame *f, const uint8_t *raw, uint8_t *rgb_out, char *err,
+                      size_t errsz);
+
+/* Free (accepts NULL). */
+void render_post_destroy(cp_post *p);
 
 /* Test mode: 1 draws every part in a flat identification colour (no
  * lighting, shadow or overlay), see CP_ID_*; 0 restores normal drawing. */

@@ -283,6 +283,14 @@ cp_report *report_begin(const char *out_dir, const char *templates_dir, char *er
 
 const char *report_staging_dir(const cp_report *r) { return r->tmp; }
 
+void *report_alloc(cp_report *r, size_t n) {
+  arena_str *s = calloc(1, sizeof *s + (n ? n : 1));
+  if (!s) return NULL;
+  s->next = r->strings;
+  r->strings = s;
+  return s->s;
+}
+
 const char *report_fmt(cp_report *r, const char *fmt, ...) {
   va_list ap;
   va_start(ap, fmt);
@@ -414,6 +422,7 @@ static void put_table(tmpl_value *page, const char *key, const report_table *t) 
   tmpl_value *o = tv_push(list);
   tv_str(o, "title", t->title);
   tv_str(o, "note", t->note);
+  tv_strf(o, "ncol", "%d", t->ncol);
   tmpl_value *head = tv_list(o, "head");
   for (int j = 0; j < t->ncol; j++) tv_str(tv_push(head), "text", t->head[j]);
   tmpl_value *rows = tv_list(o, "rows");
@@ -453,6 +462,7 @@ static void put_timings(tmpl_value *o, const char *key, const report_timing *t, 
     else
       tv_strf(it, "seconds", "%.2f s", t[i].seconds);
     tv_bool(it, "cached", t[i].cached);
+    tv_bool(it, "ran", t[i].seconds >= 0);
   }
 }
 
@@ -611,6 +621,101 @@ nomem:
   return -1;
 }
 
+/* Entry files: one "field<TAB>value" per line; tabs, newlines and
+ * backslashes in values escaped, so any title or message round-trips. */
+static void put_escaped(FILE *fp, const char *s) {
+  for (; s && *s; s++) {
+    if (*s == '\\') fputs("\\\\", fp);
+    else if (*s == '\n') fputs("\\n", fp);
+    else if (*s == '\t') fputs("\\t", fp);
+    else fputc(*s, fp);
+  }
+}
+
+static void unescape(char *s) {
+  char *w = s;
+  for (char *p = s; *p; p++) {
+    if (*p == '\\' && p[1]) {
+      p++;
+      *w++ = *p == 'n' ? '\n' : *p == 't' ? '\t' : *p;
+    } else {
+      *w++ = *p;
+    }
+  }
+  *w = '\0';
+}
+
+int report_save_entry(const cp_report *r, const char *name, const char *path, char *err, size_t errsz) {
+  const entry *e = NULL;
+  for (int i = 0; i < r->nentry; i++)
+    if (strcmp(r->entries[i].name, name) == 0) e = &r->entries[i];
+  if (!e) {
+    snprintf(err, errsz, "report: no page '%s' to save", name);
+    return -1;
+  }
+  cp_ofile o;
+  if (ofile_open(&o, path, err, errsz) != 0) return -1;
+  const char *f[] = {"name", "title", "message", "thumb"};
+  const char *v[] = {e->name, e->title, e->message, e->thumb ? e->thumb : ""};
+  for (int i = 0; i < 4; i++) {
+    fprintf(o.fp, "%s\t", f[i]);
+    put_escaped(o.fp, v[i]);
+    fputc('\n', o.fp);
+  }
+  fprintf(o.fp, "status\t%d\nnwarn\t%d\nlinked\t%d\n", (int)e->status, e->nwarn, e->linked);
+  for (int i = 0; i < e->nkey; i++) {
+    fputs("key\t", o.fp);
+    put_escaped(o.fp, e->keys[i]);
+    fputc('\t', o.fp);
+    put_escaped(o.fp, e->values[i]);
+    fputc('\n', o.fp);
+  }
+  return ofile_commit(&o, err, errsz);
+}
+
+int report_load_entry(cp_report *r, const char *path, char *err, size_t errsz) {
+  char *text = NULL;
+  size_t len = 0;
+  if (fs_read_all(path, &text, &len, err, errsz) != 0) return -1;
+  char *name = NULL, *title = NULL, *message = NULL, *thumb = NULL;
+  int status = -1, nwarn = 0, linked = 0, nkey = 0;
+  report_kv keys[32];
+  for (char *line = strtok(text, "\n"); line; line = strtok(NULL, "\n")) {
+    char *tab = strchr(line, '\t');
+    if (!tab) continue;
+    *tab = '\0';
+    char *val = tab + 1;
+    if (!strcmp(line, "key") && nkey < 32) {
+      char *t2 = strchr(val, '\t');
+      if (!t2) continue;
+      *t2 = '\0';
+      unescape(val);
+      unescape(t2 + 1);
+      keys[nkey].key = val;
+      keys[nkey].value = t2 + 1;
+      nkey++;
+      continue;
+    }
+    unescape(val);
+    if (!strcmp(line, "name")) name = val;
+    else if (!strcmp(line, "title")) title = val;
+    else if (!strcmp(line, "message")) message = val;
+    else if (!strcmp(line, "thumb")) thumb = val;
+    else if (!strcmp(line, "status")) status = atoi(val);
+    else if (!strcmp(line, "nwarn")) nwarn = atoi(val);
+    else if (!strcmp(line, "linked")) linked = atoi(val);
+  }
+  int rc;
+  if (!name || !title || !message || status < REPORT_OK || status > REPORT_FAILED) {
+    snprintf(err, errsz, "%s: not a saved report entry", path);
+    rc = -1;
+  } else {
+    rc = add_entry(r, name, title, (report_status)status, message, nwarn, thumb, linked, 1, keys, nkey, err, errsz);
+  }
+  free(text);
+  return rc;
+}
+
 int report_write_case(cp_report *r, const report_case *c, char *err, size_t errsz) {
   err[0] = '\0';
   if (r->finished) {
@@ -736,6 +841,7 @@ int report_write_index(cp_report *r, const report_summary *s, char *err, size_t 
     tv_bool(o, "has_warnings", e->nwarn > 0);
     tv_bool(o, "reused", e->reused);
     tv_str(o, "thumb", e->thumb ? e->thumb : "");
+    tv_bool(o, "has_keys", e->nkey > 0);
     tmpl_value *keys = tv_list(o, "keys");
     for (int k = 0; k < e->nkey; k++) {
       tmpl_value *it = tv_push(keys);

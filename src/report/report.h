@@ -139,6 +139,9 @@ const char *report_staging_dir(const cp_report *r);
  * when out of memory. */
 const char *report_fmt(cp_report *r, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 
+/* n zeroed bytes that live as long as r (cell arrays of tables), or NULL. */
+void *report_alloc(cp_report *r, size_t n);
+
 /* Copy the page's files and write OUT/<name>.html; records the index entry.
  * A failing page (status REPORT_FAILED) is written too, with its message.
  * Returns 0, or -1 with err (the report stays usable for other pages). */
@@ -148,6 +151,16 @@ int report_write_case(cp_report *r, const report_case *c, char *err, size_t errs
  * message as failed, with no link). */
 int report_add_failed(cp_report *r, const char *name, const char *title, const char *message,
                       char *err, size_t errsz);
+
+/* Save the index entry of page `name` (written by report_write_case or
+ * report_add_failed) to path, so that a later run can reuse the page without
+ * recomputing it.  Returns 0 or -1 with err. */
+int report_save_entry(const cp_report *r, const char *name, const char *path, char *err, size_t errsz);
+
+/* Add an index entry saved by report_save_entry, marked as reused.  The
+ * page's files must already be in the staging folder (the caller links them
+ * in from the previous report).  Returns 0 or -1 with err. */
+int report_load_entry(cp_report *r, const char *path, char *err, size_t errsz);
 
 /* Write OUT/index.html from the pages recorded so far, and style.css. */
 int report_write_index(cp_report *r, const report_summary *s, char *err, size_t errsz);

@@ -4,6 +4,7 @@
 #include <errno.h>
 #include <ftw.h>
 #include <nettle/sha2.h>
+#include <pthread.h>
 #include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -168,4 +169,50 @@ void fs_sha256_hex(const void *data, size_t n, char out[65]) {
   sha256_update(&ctx, n, data);
   sha256_digest(&ctx, sizeof d, d);
   for (int i = 0; i < SHA256_DIGEST_SIZE; i++) snprintf(out + 2 * i, 3, "%02x", d[i]);
+}
+
+int fs_link_file(const char *src, const char *dst, char *err, size_t errsz) {
+  if (link(src, dst) == 0) return 0;
+  if (errno == EEXIST) unlink(dst);
+  if (link(src, dst) == 0) return 0;
+  char *data = NULL;
+  size_t n = 0;
+  if (fs_read_all(src, &data, &n, err, errsz) != 0) return -1;
+  int rc = fs_write_atomic(dst, data, n, err, errsz);
+  free(data);
+  return rc;
+}
+
+/* nftw has no user pointer: the tree copy keeps its state here, one at a time */
+static struct {
+  const char *src, *dst;
+  size_t srclen;
+  char *err;
+  size_t errsz;
+} lt;
+static pthread_mutex_t lt_lock = PTHREAD_MUTEX_INITIALIZER;
+
+static int link_one(const char *p, const struct stat *sb, int flag, struct FTW *ftw) {
+  (void)sb;
+  (void)ftw;
+  char target[2048];
+  if (snprintf(target, sizeof target, "%s%s", lt.dst, p + lt.srclen) >= (int)sizeof target) {
+    snprintf(lt.err, lt.errsz, "%s: path too long", p);
+    return -1;
+  }
+  if (flag == FTW_D) return fs_mkdirs(target, lt.err, lt.errsz);
+  if (flag == FTW_F) return fs_link_file(p, target, lt.err, lt.errsz);
+  return 0; /* symlinks and others are not part of our outputs */
+}
+
+int fs_link_tree(const char *src, const char *dst, char *err, size_t errsz) {
+  pthread_mutex_lock(&lt_lock);
+  lt.src = src;
+  lt.dst = dst;
+  lt.srclen = strlen(src);
+  lt.err = err;
+  lt.errsz = errsz;
+  int rc = nftw(src, link_one, 16, FTW_PHYS) == 0 ? 0 : -1;
+  pthread_mutex_unlock(&lt_lock);
+  return rc;
 }

@@ -40,6 +40,14 @@ int fs_remove_tree(const char *path);
 /* Join a and b with one '/' into out (truncation is an error: -1). */
 int fs_join(char *out, size_t outsz, const char *a, const char *b);
 
+/* Recreate the tree at src under dst with hard links to its files (copies
+ * where linking fails).  Safe because every output is replaced by rename,
+ * never rewritten in place.  Returns 0 or -1 + err. */
+int fs_link_tree(const char *src, const char *dst, char *err, size_t errsz);
+
+/* Hard-link (or copy) one file. */
+int fs_link_file(const char *src, const char *dst, char *err, size_t errsz);
+
 /* 1 if path exists. */
 int fs_exists(const char *path);
 

@@ -1,0 +1,506 @@
+/* shoot.c: periodic orbits of the full equations by shooting (CVODES with
+ * forward sensitivities), Floquet multipliers, continuation in sigma1. */
+#include "shoot.h"
+
+#include <complex.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cvodes/cvodes.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include "linalg.h"
+#include "log.h"
+
+#define NS 5 /* sensitivities: 4 initial conditions + p */
+#define TWO_PI 6.283185307179586476925286766559
+
+struct shooter {
+  cp_params P;         /* P.p set per call */
+  cp_model model;
+  shoot_opts o;
+  SUNContext ctx;
+  void *cv;            /* CVODES memory */
+  N_Vector y;
+  N_Vector *yS;        /* NS sensitivity vectors */
+  SUNMatrix A;
+  SUNLinearSolver LS;
+  int sens_on;         /* sensitivities currently active in cv */
+  long nperiods;
+  char err[256];       /* last failure, for the continuation callbacks */
+};
+
+static void set_err(char *err, size_t errsz, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+static void set_err(char *err, size_t errsz, const char *fmt, ...) {
+  if (!err || errsz == 0) return;
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(err, errsz, fmt, ap);
+  va_end(ap);
+}
+
+/* "CVode: CV_TOO_MUCH_WORK at s=1.2" */
+static void cv_err(char *err, size_t errsz, const char *call, int flag, double s) {
+  char *name = CVodeGetReturnFlagName((long)flag);
+  set_err(err, errsz, "%s: %s at s=%.6g", call, name ? name : "?", s);
+  free(name);
+}
+
+void shoot_opts_default(shoot_opts *o) {
+  o->rtol = 1e-10;
+  o->atol = 1e-12;
+  o->max_steps = 20000;
+  o->nsamples = 128;
+  o->newton_tol = 1e-9;
+}
+
+void shoot_frc_opts_default(shoot_frc_opts *o) {
+  o->sigma1_min = -0.1;
+  o->sigma1_max = 0.1;
+  o->ds0 = 2e-3;
+  o->ds_max = 1e-2;
+  o->max_points = 4000;
+}
+
+long shoot_nperiods(const shooter *s) { return s ? s->nperiods : 0; }
+
+const cp_params *shoot_params(const shooter *s) { return &s->P; }
+
+/* dy/ds = f(y, tau = s/p) / p; the forcing is then f cos(s) */
+static int rhs(realtype s, N_Vector yv, N_Vector dv, void *user) {
+  shooter *sh = user;
+  double *y = N_VGetArrayPointer(yv), *d = N_VGetArrayPointer(dv);
+  double p = sh->P.p;
+  if (model_rhs(&sh->P, sh->model, s / p, y, d) != 0) return 1; /* singular mass matrix: retry */
+  for (int i = 0; i < 4; i++) d[i] /= p;
+  return 0;
+}
+
+static int jac(realtype s, N_Vector yv, N_Vector fy, SUNMatrix Jm, void *user, N_Vector t1, N_Vector t2,
+               N_Vector t3) {
+  (void)fy;
+  (void)t1;
+  (void)t2;
+  (void)t3;
+  shooter *sh = user;
+  double J[16], p = sh->P.p;
+  if (model_jac(&sh->P, sh->model, s / p, N_VGetArrayPointer(yv), J) != 0) return 1;
+  for (int i = 0; i < 4; i++)
+    for (int j = 0; j < 4; j++) SM_ELEMENT_D(Jm, i, j) = J[i * 4 + j] / p;
+  return 0;
+}
+
+/* sensitivities: S_i' = (J/p) S_i for the initial conditions; the p one adds
+ * dg/dp = -g/p (the forcing cos(s) does not depend on p at fixed s) */
+static int rhs_sens(int Ns, realtype s, N_Vector yv, N_Vector ydot, N_Vector *yS, N_Vector *ySdot, void *user,
+                    N_Vector t1, N_Vector t2) {
+  (void)t1;
+  (void)t2;
+  shooter *sh = user;
+  double J[16], p = sh->P.p;
+  if (model_jac(&sh->P, sh->model, s / p, N_VGetArrayPointer(yv), J) != 0) return 1;
+  const double *g = N_VGetArrayPointer(ydot);
+  for (int k = 0; k < Ns; k++) {
+    const double *S = N_VGetArrayPointer(yS[k]);
+    double *D = N_VGetArrayPointer(ySdot[k]);
+    for (int i = 0; i < 4; i++) {
+      double acc = 0.0;
+      for (int j = 0; j < 4; j++) acc += J[i * 4 + j] * S[j];
+      D[i] = acc / p;
+      if (k == 4) D[i] -= g[i] / p;
+    }
+  }
+  return 0;
+}
+
+int shoot_create(const cp_params *P, cp_model model, const shoot_opts *o, shooter **out, char *err, size_t errsz) {
+  *out = NULL;
+  shooter *s = calloc(1, sizeof(*s));
+  if (!s) {
+    set_err(err, errsz, "shoot_create: out of memory");
+    return -1;
+  }
+  s->P = *P;
+  s->P.p = 1.0;
+  s->model = model;
+  if (o)
+    s->o = *o;
+  else
+    shoot_opts_default(&s->o);
+  if (s->o.nsamples < 8) s->o.nsamples = 8;
+  int flag;
+  if ((flag = SUNContext_Create(NULL, &s->ctx)) != 0) {
+    set_err(err, errsz, "SUNContext_Create: flag %d", flag);
+    goto fail;
+  }
+  s->y = N_VNew_Serial(4, s->ctx);
+  if (!s->y) {
+    set_err(err, errsz, "N_VNew_Serial: NULL");
+    goto fail;
+  }
+  N_VConst(0.0, s->y);
+  s->yS = N_VCloneVectorArray(NS, s->y);
+  if (!s->yS) {
+    set_err(err, errsz, "N_VCloneVectorArray: NULL");
+    goto fail;
+  }
+  for (int k = 0; k < NS; k++) N_VConst(0.0, s->yS[k]);
+  /* Adams: the equations are not stiff; Newton with the analytic Jacobian */
+  s->cv = CVodeCreate(CV_ADAMS, s->ctx);
+  if (!s->cv) {
+    set_err(err, errsz, "CVodeCreate: NULL");
+    goto fail;
+  }
+  if ((flag = CVodeInit(s->cv, rhs, 0.0, s->y)) != CV_SUCCESS) {
+    cv_err(err, errsz, "CVodeInit", flag, 0.0);
+    goto fail;
+  }
+  if ((flag = CVodeSetUserData(s->cv, s)) != CV_SUCCESS) {
+    cv_err(err, errsz, "CVodeSetUserData", flag, 0.0);
+    goto fail;
+  }
+  if ((flag = CVodeSStolerances(s->cv, s->o.rtol, s->o.atol)) != CV_SUCCESS) {
+    cv_err(err, errsz, "CVodeSStolerances", flag, 0.0);
+    goto fail;
+  }
+  if ((flag = CVodeSetMaxNumSteps(s->cv, s->o.max_steps)) != CV_SUCCESS) {
+    cv_err(err, errsz, "CVodeSetMaxNumSteps", flag, 0.0);
+    goto fail;
+  }
+  s->A = SUNDenseMatrix(4, 4, s->ctx);
+  s->LS = s->A ? SUNLinSol_Dense(s->y, s->A, s->ctx) : NULL;
+  if (!s->LS) {
+    set_err(err, errsz, "SUNDenseMatrix/SUNLinSol_Dense: NULL");
+    goto fail;
+  }
+  if ((flag = CVodeSetLinearSolver(s->cv, s->LS, s->A)) != CVLS_SUCCESS) {
+    cv_err(err, errsz, "CVodeSetLinearSolver", flag, 0.0);
+    goto fail;
+  }
+  if ((flag = CVodeSetJacFn(s->cv, jac)) != CVLS_SUCCESS) {
+    cv_err(err, errsz, "CVodeSetJacFn", flag, 0.0);
+    goto fail;
+  }
+  if ((flag = CVodeSensInit(s->cv, NS, CV_SIMULTANEOUS, rhs_sens, s->yS)) != CV_SUCCESS) {
+    cv_err(err, errsz, "CVodeSensInit", flag, 0.0);
+    goto fail;
+  }
+  if ((flag = CVodeSensSStolerances(s->cv, s->o.rtol, (double[]){s->o.atol, s->o.atol, s->o.atol, s->o.atol, s->o.atol})) !=
+      CV_SUCCESS) {
+    cv_err(err, errsz, "CVodeSensSStolerances", flag, 0.0);
+    goto fail;
+  }
+  if ((flag = CVodeSetSensErrCon(s->cv, SUNTRUE)) != CV_SUCCESS) {
+    cv_err(err, errsz, "CVodeSetSensErrCon", flag, 0.0);
+    goto fail;
+  }
+  s->sens_on = 1;
+  *out = s;
+  return 0;
+fail:
+  shoot_destroy(s);
+  return -1;
+}
+
+void shoot_destroy(shooter *s) {
+  if (!s) return;
+  if (s->cv) CVodeFree(&s->cv);
+  if (s->LS) SUNLinSolFree(s->LS);
+  if (s->A) SUNMatDestroy(s->A);
+  if (s->yS) N_VDestroyVectorArray(s->yS, NS);
+  if (s->y) N_VDestroy(s->y);
+  if (s->ctx) SUNContext_Free(&s->ctx);
+  free(s);
+}
+
+int shoot_flow(shooter *s, double p, const double y0[4], double yT[4], double *M, double *dydp, double *samp,
+               char *err, size_t errsz) {
+  int flag, want_sens = (M || dydp);
+  if (!(p > 0.0) || !isfinite(p)) {
+    set_err(err, errsz, "shoot_flow: forcing frequency p=%g not positive", p);
+    return -1;
+  }
+  s->P.p = p;
+  double *y = N_VGetArrayPointer(s->y);
+  for (int i = 0; i < 4; i++) y[i] = y0[i];
+  if ((flag = CVodeReInit(s->cv, 0.0, s->y)) != CV_SUCCESS) {
+    cv_err(err, errsz, "CVodeReInit", flag, 0.0);
+    return -1;
+  }
+  if (want_sens) {
+    for (int k = 0; k < NS; k++) {
+      double *S = N_VGetArrayPointer(s->yS[k]);
+      for (int i = 0; i < 4; i++) S[i] = (i == k) ? 1.0 : 0.0;
+    }
+    if ((flag = CVodeSensReInit(s->cv, CV_SIMULTANEOUS, s->yS)) != CV_SUCCESS) {
+      cv_err(err, errsz, "CVodeSensReInit", flag, 0.0);
+      return -1;
+    }
+    s->sens_on = 1;
+  } else if (s->sens_on) {
+    if ((flag = CVodeSensToggleOff(s->cv)) != CV_SUCCESS) {
+      cv_err(err, errsz, "CVodeSensToggleOff", flag, 0.0);
+      return -1;
+    }
+    s->sens_on = 0;
+  }
+  if ((flag = CVodeSetStopTime(s->cv, TWO_PI)) != CV_SUCCESS) {
+    cv_err(err, errsz, "CVodeSetStopTime", flag, 0.0);
+    return -1;
+  }
+  s->nperiods++;
+  int ns = samp ? s->o.nsamples : 1;
+  double t = 0.0;
+  if (samp)
+    for (int i = 0; i < 4; i++) samp[i] = y0[i];
+  for (int k = 1; k <= ns; k++) {
+    double tout = (k == ns) ? TWO_PI : TWO_PI * k / ns;
+    flag = CVode(s->cv, tout, s->y, &t, CV_NORMAL);
+    if (flag < 0) {
+      cv_err(err, errsz, "CVode", flag, t);
+      return -1;
+    }
+    if (samp && k < ns)
+      for (int i = 0; i < 4; i++) samp[k * 4 + i] = y[i];
+  }
+  for (int i = 0; i < 4; i++) {
+    yT[i] = y[i];
+    if (!isfinite(y[i])) {
+      set_err(err, errsz, "shoot_flow: state not finite at s=2pi (p=%g)", p);
+      return -1;
+    }
+  }
+  if (want_sens) {
+    if ((flag = CVodeGetSens(s->cv, &t, s->yS)) != CV_SUCCESS) {
+      cv_err(err, errsz, "CVodeGetSens", flag, t);
+      return -1;
+    }
+    for (int k = 0; k < NS; k++) {
+      const double *S = N_VGetArrayPointer(s->yS[k]);
+      for (int i = 0; i < 4; i++) {
+        if (k < 4 && M) M[i * 4 + k] = S[i];
+        if (k == 4 && dydp) dydp[i] = S[i];
+      }
+    }
+  }
+  return 0;
+}
+
+void shoot_linear_guess(const cp_params *P, double p, double y0[4]) {
+  /* (-p^2 M0 + i p C + S) Q = (f, alpha f), x = Re(Q e^{i p tau}) */
+  double complex a11 = -p * p + I * p * P->c1 + 1.0, a12 = -p * p * P->mu;
+  double complex a21 = -p * p * P->mu * P->alpha, a22 = -p * p + I * p * P->c2 + P->K * P->K;
+  double complex det = a11 * a22 - a12 * a21;
+  double complex q1 = (a22 * P->f - a12 * P->alpha * P->f) / det;
+  double complex q2 = (a11 * P->alpha * P->f - a21 * P->f) / det;
+  y0[0] = creal(q1);
+  y0[1] = -p * cimag(q1);
+  y0[2] = creal(q2);
+  y0[3] = -p * cimag(q2);
+}
+
+int shoot_describe(shooter *s, double p, const double y0[4], shoot_orbit *orb, char *err, size_t errsz) {
+  int ns = s->o.nsamples;
+  double *samp = malloc(sizeof(double) * (size_t)ns * 4);
+  if (!samp) {
+    set_err(err, errsz, "shoot_describe: out of memory");
+    return -1;
+  }
+  double yT[4];
+  int rc = shoot_flow(s, p, y0, yT, orb->M, NULL, samp, err, errsz);
+  if (rc == 0) {
+    orb->sigma1 = p - 1.0;
+    memcpy(orb->y0, y0, sizeof(double) * 4);
+    if (la_eig(4, orb->M, orb->mult_re, orb->mult_im) != 0) {
+      set_err(err, errsz, "la_eig: monodromy eigenvalues failed (p=%g)", p);
+      rc = -1;
+    }
+  }
+  if (rc == 0) {
+    /* first harmonic by the periodic trapezoid rule (spectrally accurate) */
+    double complex cx = 0.0, ct = 0.0;
+    double xmin = INFINITY, xmax = -INFINITY, tmin = INFINITY, tmax = -INFINITY, tmean = 0.0;
+    for (int k = 0; k < ns; k++) {
+      double sk = TWO_PI * k / ns, xi = samp[k * 4], th = samp[k * 4 + 2];
+      double complex e = cexp(-I * sk);
+      cx += xi * e;
+      ct += th * e;
+      xmin = fmin(xmin, xi);
+      xmax = fmax(xmax, xi);
+      tmin = fmin(tmin, th);
+      tmax = fmax(tmax, th);
+      tmean += th;
+    }
+    cx *= 2.0 / ns;
+    ct *= 2.0 / ns;
+    orb->amp_xi = cabs(cx);
+    orb->amp_th = cabs(ct);
+    orb->phase_xi = -carg(cx);
+    orb->phase_th = -carg(ct);
+    orb->ptp_xi = xmax - xmin;
+    orb->ptp_th = tmax - tmin;
+    orb->mean_th = tmean / ns;
+    orb->stable = cont_classify(CONT_SPEC_FLOQUET, 4, orb->mult_re, orb->mult_im, 1e-7, NULL);
+  }
+  free(samp);
+  return rc;
+}
+
+/* ---- continuation callbacks --------------------------------------------- */
+
+static int cb_res(void *user, const double *x, double lam, double *F) {
+  shooter *s = user;
+  double yT[4];
+  if (shoot_flow(s, 1.0 + lam, x, yT, NULL, NULL, NULL, s->err, sizeof s->err) != 0) return -1;
+  for (int i = 0; i < 4; i++) F[i] = yT[i] - x[i];
+  return 0;
+}
+
+static int cb_jac(void *user, const double *x, double lam, double *J, double *F, int *fw) {
+  shooter *s = user;
+  double yT[4], M[16], dp[4];
+  if (shoot_flow(s, 1.0 + lam, x, yT, M, dp, NULL, s->err, sizeof s->err) != 0) return -1;
+  for (int i = 0; i < 4; i++) {
+    for (int j = 0; j < 4; j++) J[i * 5 + j] = M[i * 4 + j] - (i == j ? 1.0 : 0.0);
+    J[i * 5 + 4] = dp[i]; /* d/dsigma1 = d/dp */
+    F[i] = yT[i] - x[i];
+  }
+  *fw = 1;
+  return 0;
+}
+
+static int cb_test(void *user, const double *x, double lam, double *wr, double *wi, double *aux) {
+  shooter *s = user;
+  shoot_orbit orb;
+  if (shoot_describe(s, 1.0 + lam, x, &orb, s->err, sizeof s->err) != 0) return -1;
+  for (int i = 0; i < 4; i++) {
+    wr[i] = orb.mult_re[i];
+    wi[i] = orb.mult_im[i];
+  }
+  aux[SHOOT_AUX_AMP_XI] = orb.amp_xi;
+  aux[SHOOT_AUX_AMP_TH] = orb.amp_th;
+  aux[SHOOT_AUX_PTP_XI] = orb.ptp_xi;
+  aux[SHOOT_AUX_PTP_TH] = orb.ptp_th;
+  aux[SHOOT_AUX_PHASE_XI] = orb.phase_xi;
+  aux[SHOOT_AUX_PHASE_TH] = orb.phase_th;
+  aux[SHOOT_AUX_MEAN_TH] = orb.mean_th;
+  return 0;
+}
+
+void shoot_problem(shooter *s, cont_problem *pb) {
+  pb->n = 4;
+  pb->res = cb_res;
+  pb->jac = cb_jac;
+  pb->test = cb_test;
+  pb->spectrum = CONT_SPEC_FLOQUET;
+  pb->neig = 4;
+  pb->naux = SHOOT_NAUX;
+  pb->user = s;
+}
+
+static void shoot_cont_opts(const shooter *s, cont_opts *co) {
+  cont_opts_default(co);
+  co->tol = s->o.newton_tol;
+  co->stab_tol = 1e-7; /* multipliers carry the integration error (rtol) */
+  co->locate_tol = 1e-8;
+}
+
+int shoot_orbit_solve(shooter *s, double p, double y0[4], shoot_orbit *orb, char *err, size_t errsz) {
+  cont_problem pb;
+  cont_opts co;
+  shoot_problem(s, &pb);
+  shoot_cont_opts(s, &co);
+  co.newton_max = 20;
+  int it = 0;
+  s->err[0] = '\0';
+  if (cont_newton(&pb, &co, y0, p - 1.0, &it, err, errsz) != 0) {
+    if (s->err[0]) set_err(err, errsz, "shoot_orbit_solve: %s", s->err);
+    return -1;
+  }
+  return shoot_describe(s, p, y0, orb, err, errsz);
+}
+
+void shoot_frc_free(shoot_frc *out) {
+  if (!out) return;
+  for (int i = 0; i < out->nbranch; i++) cont_branch_destroy(out->br[i]);
+  free(out->br);
+  out->br = NULL;
+  out->nbranch = 0;
+}
+
+static int frc_add(shoot_frc *out, cont_branch *b) {
+  cont_branch **q = realloc(out->br, sizeof(*q) * (size_t)(out->nbranch + 1));
+  if (!q) return -1;
+  out->br = q;
+  out->br[out->nbranch++] = b;
+  return 0;
+}
+
+int shoot_frc_trace(shooter *s, const shoot_frc_opts *o, shoot_frc *out, char *err, size_t errsz) {
+  memset(out, 0, sizeof(*out));
+  double t0 = cp_now();
+  long np0 = s->nperiods;
+  cont_problem pb;
+  cont_opts co;
+  shoot_problem(s, &pb);
+  shoot_cont_opts(s, &co);
+  co.lam_min = o->sigma1_min;
+  co.lam_max = o->sigma1_max;
+  co.ds0 = o->ds0;
+  co.ds_max = o->ds_max;
+  co.max_points = o->max_points;
+  co.detect_loop = 0;
+
+  /* the small-amplitude state at either end, polished from the linear response */
+  double ylo[4], yhi[4];
+  shoot_linear_guess(&s->P, 1.0 + o->sigma1_min, ylo);
+  shoot_linear_guess(&s->P, 1.0 + o->sigma1_max, yhi);
+  int it;
+  s->err[0] = '\0';
+  /* end states: more Newton iterations than a continuation step gets */
+  cont_opts cn = co;
+  cn.newton_max = 30;
+  if (cont_newton(&pb, &cn, yhi, o->sigma1_max, &it, err, errsz) != 0 ||
+      cont_newton(&pb, &cn, ylo, o->sigma1_min, &it, err, errsz) != 0) {
+    if (s->err[0]) set_err(err, errsz, "shoot_frc_trace: at the range ends: %s", s->err);
+    return -1;
+  }
+
+  cont_branch *b = NULL;
+  co.dir = 1;
+  if (cont_trace(&pb, &co, ylo, o->sigma1_min, &b, err, errsz) != 0 || frc_add(out, b) != 0) {
+    if (b) set_err(err, errsz, "shoot_frc_trace: out of memory");
+    else if (s->err[0]) set_err(err, errsz, "shoot_frc_trace: %s", s->err);
+    cont_branch_destroy(b);
+    shoot_frc_free(out);
+    return -1;
+  }
+  /* did the branch from below reach the upper end's small-amplitude state? */
+  const double *xe = b->x + (size_t)(b->np - 1) * 4;
+  double d = 0.0, sc = 0.0;
+  for (int i = 0; i < 4; i++) {
+    d = fmax(d, fabs(xe[i] - yhi[i]));
+    sc = fmax(sc, fabs(yhi[i]));
+  }
+  int reached = fabs(b->lam[b->np - 1] - o->sigma1_max) < 1e-12 && d <= 1e-6 * (1.0 + sc);
+  if (!reached) {
+    if (b->stop[0] == CONT_STOP_FAIL) log_warn("analysis", "exact FRC: branch from sigma1=%g stopped at %g (%s)",
+                                                o->sigma1_min, b->lam[b->np - 1], s->err);
+    cont_branch *b2 = NULL;
+    co.dir = -1;
+    if (cont_trace(&pb, &co, yhi, o->sigma1_max, &b2, err, errsz) != 0 || frc_add(out, b2) != 0) {
+      cont_branch_destroy(b2);
+      shoot_frc_free(out);
+      return -1;
+    }
+  }
+  out->seconds = cp_now() - t0;
+  out->nperiods = s->nperiods - np0;
+  return 0;
+}

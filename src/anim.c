@@ -1,0 +1,494 @@
+/* anim.c: frame sequences: render on this thread, encode in workers.
+ *
+ * Reproducibility: the same frames give byte-identical PNG files.  llvmpipe
+ * rasterises in tiles, each tile drawn by one thread in submission order
+ * and the shading per pixel does not depend on which thread ran it, so the
+ * pixels do not depend on LP_NUM_THREADS: test_anim checks that default
+ * threads and LP_NUM_THREADS=1 give the same bytes, so no setting is needed
+ * (only the same Mesa/LLVM build and CPU features: llvmpipe's code is
+ * generated for the host's SIMD width, so another machine may differ in the
+ * last bit).  The CPU anti-aliasing uses integer luma and a fixed float
+ * sequence, the overlay unhinted text, and libpng writes no time stamps. */
+#include "anim.h"
+
+#include <errno.h>
+#include <math.h>
+#include <pthread.h>
+#include <spawn.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/statvfs.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "fs.h"
+#include "log.h"
+#include "pngio.h"
+
+extern char **environ;
+
+/* PNG size as a fraction of the raw RGB size, for the disk estimate: these
+ * illustrations (flat background, few colours) come to 3-6 % at zlib level 1
+ * without filtering; 10 % leaves a margin. */
+#define PNG_RATIO_EST 0.10
+
+long anim_frame_count(const cp_anim_opts *o, double t_min, double t_max, char *err, size_t errsz) {
+  const char *u = o->time_in_tau ? "" : " s";
+  double span, n;
+  if (!(o->fps > 0) || !isfinite(o->fps)) {
+    snprintf(err, errsz, "animation: fps must be > 0 (got %g)", o->fps);
+    return -1;
+  }
+  if (!isfinite(o->t_start) || !isfinite(o->t_end) || o->t_end < o->t_start) {
+    snprintf(err, errsz, "animation: window [%g, %g]%s is empty or reversed", o->t_start, o->t_end, u);
+    return -1;
+  }
+  /* a little tolerance: the simulation may stop a rounding error short */
+  {
+    double tol = 1e-9 * fmax(1.0, fabs(t_max - t_min));
+    if (o->t_start < t_min - tol || o->t_end > t_max + tol) {
+      snprintf(err, errsz, "animation: window [%g, %g]%s outside the simulated range [%g, %g]%s", o->t_start,
+               o->t_end, u, t_min, t_max, u);
+      return -1;
+    }
+  }
+  span = o->t_end - o->t_start;
+  n = floor(span * o->fps + 1e-9) + 1;
+  if (n > (double)CP_ANIM_HARD_MAX) {
+    snprintf(err, errsz, "animation: %.0f frames (window %g%s at %g fps) exceed the hard limit %ld", n, span, u,
+             o->fps, CP_ANIM_HARD_MAX);
+    return -1;
+  }
+  return (long)n;
+}
+
+double anim_frame_time(const cp_anim_opts *o, long i) { return o->t_start + (double)i / o->fps; }
+
+/* picture size and PNG options: what a still needs too */
+static int check_picture(const cp_anim_opts *o, char *err, size_t errsz) {
+  if (o->width < CP_RENDER_MIN_DIM || o->height < CP_RENDER_MIN_DIM || o->width > CP_RENDER_MAX_DIM ||
+      o->height > CP_RENDER_MAX_DIM) {
+    snprintf(err, errsz, "animation: picture size %dx%d outside %d..%d pixels per side", o->width, o->height,
+             CP_RENDER_MIN_DIM, CP_RENDER_MAX_DIM);
+    return -1;
+  }
+  if (o->png_level < 0 || o->png_level > 9 || o->png_filter < 0 || o->png_filter > CP_PNG_FILTER_ALL) {
+    snprintf(err, errsz, "animation: png level %d (0..9) or filter %d (0..5) out of range", o->png_level,
+             o->png_filter);
+    return -1;
+  }
+  return 0;
+}
+
+int anim_check(const cp_anim_opts *o, long n, const char *outdir, char *err, size_t errsz) {
+  double raw = (double)o->width * (double)o->height * 3, est;
+  struct statvfs vfs;
+  char probe[1024];
+  if (check_picture(o, err, errsz) != 0) return -1;
+  if (!(o->fps > 0) || !isfinite(o->fps)) {
+    snprintf(err, errsz, "animation: fps must be > 0 (got %g)", o->fps);
+    return -1;
+  }
+  if (n < 1 || n > CP_ANIM_HARD_MAX) {
+    snprintf(err, errsz, "animation: frame count %ld outside 1..%ld", n, CP_ANIM_HARD_MAX);
+    return -1;
+  }
+  est = raw * PNG_RATIO_EST * (double)n;
+  if (!o->force && o->max_frames > 0 && n > o->max_frames) {
+    snprintf(err, errsz,
+             "animation: %ld frames of %dx%d (about %.1f GB of PNG) exceed max_frames = %ld; "
+             "shorten the window, lower fps, or set force",
+             n, o->width, o->height, est / 1e9, o->max_frames);
+    return -1;
+  }
+  /* free space where the frames go (the nearest existing parent directory) */
+  snprintf(probe, sizeof probe, "%s", outdir);
+  while (statvfs(probe, &vfs) != 0) {
+    char *slash = strrchr(probe, '/');
+    if (!slash || slash == probe) {
+      snprintf(probe, sizeof probe, "%s", slash == probe ? "/" : ".");
+      if (statvfs(probe, &vfs) != 0) {
+        snprintf(err, errsz, "statvfs: %s: %s", probe, strerror(errno));
+        return -1;
+      }
+      break;
+    }
+    *slash = '\0';
+  }
+  if (!o->force && est > 0.9 * (double)vfs.f_bavail * (double)vfs.f_frsize) {
+    snprintf(err, errsz, "animation: %ld frames need about %.2f GB but %s has %.2f GB free; set force to try anyway",
+             n, est / 1e9, probe, (double)vfs.f_bavail * (double)vfs.f_frsize / 1e9);
+    return -1;
+  }
+  return 0;
+}
+
+/* ---- the pipeline ---------------------------------------------------------- */
+
+typedef struct {
+  uint8_t *raw;     /* read-back, w*h*3 */
+  long index;       /* frame number, 0-based */
+} slot;
+
+typedef struct {
+  const cp_anim_opts *o;
+  const cp_frame *frames;
+  const char *outdir;
+  size_t npix;            /* w*h */
+  pthread_mutex_t mu;
+  pthread_cond_t cv;      /* any change: slot freed, slot ready, done, error */
+  slot *slots;
+  int nslots;
+  int *freelist, nfree;   /* stack of free slot numbers */
+  int *ready, nready, rhead; /* FIFO ring of filled slot numbers */
+  int done;               /* producer finished (or gave up) */
+  int failed;             /* first error recorded in err */
+  char err[1200];
+  unsigned char *written; /* written[i]: frame i's file is in place */
+  long completed;
+  double post_s, encode_s, bytes;
+} pipeline;
+
+typedef struct {
+  pipeline *p;
+  pthread_t tid;
+  int started;
+} worker;
+
+static void fail_locked(pipeline *p, const char *msg) {
+  if (!p->failed) {
+    p->failed = 1;
+    snprintf(p->err, sizeof p->err, "%s", msg);
+  }
+  pthread_cond_broadcast(&p->cv);
+}
+
+static int frame_path(char *out, size_t n, const char *dir, long i) {
+  char name[32];
+  snprintf(name, sizeof name, "frame_%06ld.png", i + 1);
+  return fs_join(out, n, dir, name);
+}
+
+static void *worker_main(void *arg) {
+  pipeline *p = arg;
+  char err[1024];
+  cp_png_opts po = {p->o->png_level, p->o->png_filter};
+  cp_post *post = render_post_create(p->o, err, sizeof err);
+  uint8_t *out = malloc(p->npix * 3);
+  if (!post || !out) {
+    pthread_mutex_lock(&p->mu);
+    fail_locked(p, post ? "animation: out of memory for an encoder buffer" : err);
+    pthread_mutex_unlock(&p->mu);
+    render_post_destroy(post);
+    free(out);
+    return NULL;
+  }
+  for (;;) {
+    int s;
+    long i;
+    char path[1100];
+    double t0, t1, t2;
+    struct stat st;
+    /* take the oldest filled slot */
+    pthread_mutex_lock(&p->mu);
+    while (!p->nready && !p->done && !p->failed) pthread_cond_wait(&p->cv, &p->mu);
+    if (p->failed || !p->nready) {
+      pthread_mutex_unlock(&p->mu);
+      break;
+    }
+    s = p->ready[p->rhead];
+    p->rhead = (p->rhead + 1) % p->nslots;
+    p->nready--;
+    pthread_mutex_unlock(&p->mu);
+    i = p->slots[s].index;
+    /* post-process into our own buffer, then hand the slot back at once */
+    t0 = cp_now();
+    if (render_post_apply(post, &p->frames[i], p->slots[s].raw, out, err, sizeof err) != 0) {
+      pthread_mutex_lock(&p->mu);
+      fail_locked(p, err);
+      pthread_mutex_unlock(&p->mu);
+      break;
+    }
+    t1 = cp_now();
+    pthread_mutex_lock(&p->mu);
+    p->freelist[p->nfree++] = s;
+    pthread_cond_broadcast(&p->cv);
+    pthread_mutex_unlock(&p->mu);
+    if (frame_path(path, sizeof path, p->outdir, i) != 0) {
+      snprintf(err, sizeof err, "animation: output path too long: %s", p->outdir);
+      pthread_mutex_lock(&p->mu);
+      fail_locked(p, err);
+      pthread_mutex_unlock(&p->mu);
+      break;
+    }
+    if (png_write_rgb(path, out, p->o->width, p->o->height, &po, err, sizeof err) != 0) {
+      pthread_mutex_lock(&p->mu);
+      fail_locked(p, err);
+      pthread_mutex_unlock(&p->mu);
+      break;
+    }
+    t2 = cp_now();
+    pthread_mutex_lock(&p->mu);
+    p->written[i] = 1;
+    p->completed++;
+    p->post_s += t1 - t0;
+    p->encode_s += t2 - t1;
+    if (stat(path, &st) == 0) p->bytes += (double)st.st_size;
+    pthread_cond_broadcast(&p->cv);
+    pthread_mutex_unlock(&p->mu);
+  }
+  render_post_destroy(post);
+  free(out);
+  return NULL;
+}
+
+/* Encoder threads: one per online CPU (at least 1, at most 8), or
+ * $CARTPEND_ENCODERS.  With 2 cores two encoders beat one: llvmpipe's
+ * rasteriser threads idle while the render thread reads back and builds
+ * the next frame, and the encoders fill those gaps. */
+static int encoder_count(void) {
+  const char *e = getenv("CARTPEND_ENCODERS");
+  long n = e && e[0] ? strtol(e, NULL, 10) : sysconf(_SC_NPROCESSORS_ONLN);
+  if (n < 1) n = 1;
+  if (n > 8) n = 8;
+  return (int)n;
+}
+
+static void progress(long done, long total, double t0, int final) {
+  double el = cp_now() - t0, fps = el > 0 ? (double)done / el : 0;
+  double eta = fps > 0 ? (double)(total - done) / fps : 0;
+  fprintf(stderr, "\rrender: frame %ld/%ld  %.1f frames/s  ETA %.0f s   %s", done, total, fps, eta,
+          final ? "\n" : "");
+  fflush(stderr);
+}
+
+int anim_write_frames(const cp_anim_opts *o, const cp_scene *s, const cp_frame *frames, long n,
+                      const char *outdir, cp_anim_stats *stats, char *err, size_t errsz) {
+  pipeline p;
+  worker *w = NULL;
+  cp_render *r = NULL;
+  int nw = encoder_count(), rc = -1, tty = isatty(2);
+  double t0 = cp_now(), last_progress = 0, draw_s = 0, read_s = 0;
+  long produced = 0;
+  char backend[16] = "";
+  if (stats) memset(stats, 0, sizeof *stats);
+  if (!frames && n > 0) {
+    snprintf(err, errsz, "animation: no frame states given");
+    return -1;
+  }
+  if (anim_check(o, n, outdir, err, errsz) != 0) return -1;
+  if (fs_mkdirs(outdir, err, errsz) != 0) return -1;
+  memset(&p, 0, sizeof p);
+  p.o = o;
+  p.frames = frames;
+  p.outdir = outdir;
+  p.npix = (size_t)o->width * (size_t)o->height;
+  p.nslots = nw + 2;
+  pthread_mutex_init(&p.mu, NULL);
+  pthread_cond_init(&p.cv, NULL);
+  p.slots = calloc((size_t)p.nslots, sizeof *p.slots);
+  p.freelist = calloc((size_t)p.nslots, sizeof *p.freelist);
+  p.ready = calloc((size_t)p.nslots, sizeof *p.ready);
+  p.written = calloc((size_t)n, 1);
+  w = calloc((size_t)nw, sizeof *w);
+  if (!p.slots || !p.freelist || !p.ready || !p.written || !w) {
+    snprintf(err, errsz, "animation: out of memory");
+    goto cleanup;
+  }
+  for (int i = 0; i < p.nslots; i++) {
+    if (!(p.slots[i].raw = malloc(p.npix * 3))) {
+      snprintf(err, errsz, "animation: out of memory for %d frame buffers", p.nslots);
+      goto cleanup;
+    }
+    p.freelist[p.nfree++] = i;
+  }
+  if (!(r = render_create(NULL, o, s, err, errsz))) goto cleanup;
+  snprintf(backend, sizeof backend, "%s", render_backend(r));
+  for (int i = 0; i < nw; i++) {
+    w[i].p = &p;
+    if (pthread_create(&w[i].tid, NULL, worker_main, &p) != 0) {
+      pthread_mutex_lock(&p.mu);
+      fail_locked(&p, "pthread_create: cannot start an encoder thread");
+      pthread_mutex_unlock(&p.mu);
+      break;
+    }
+    w[i].started = 1;
+  }
+  /* produce: draw each frame into a free slot and queue it */
+  for (long i = 0; i < n; i++) {
+    int sl;
+    char rerr[1024];
+    pthread_mutex_lock(&p.mu);
+    while (!p.nfree && !p.failed) pthread_cond_wait(&p.cv, &p.mu);
+    if (p.failed) {
+      pthread_mutex_unlock(&p.mu);
+      break;
+    }
+    sl = p.freelist[--p.nfree];
+    pthread_mutex_unlock(&p.mu);
+    if (render_frame_raw(r, &frames[i], p.slots[sl].raw, rerr, sizeof rerr) != 0) {
+      char msg[1100];
+      snprintf(msg, sizeof msg, "frame %ld: %.1000s", i + 1, rerr);
+      pthread_mutex_lock(&p.mu);
+      fail_locked(&p, msg);
+      pthread_mutex_unlock(&p.mu);
+      break;
+    }
+    {
+      cp_render_times t = render_last_times(r);
+      draw_s += t.draw_s;
+      read_s += t.readback_s;
+    }
+    p.slots[sl].index = i;
+    pthread_mutex_lock(&p.mu);
+    p.ready[(p.rhead + p.nready) % p.nslots] = sl;
+    p.nready++;
+    pthread_cond_broadcast(&p.cv);
+    produced = p.completed;
+    pthread_mutex_unlock(&p.mu);
+    if (tty && cp_now() - last_progress > 0.25) {
+      progress(produced, n, t0, 0);
+      last_progress = cp_now();
+    }
+  }
+  pthread_mutex_lock(&p.mu);
+  p.done = 1;
+  pthread_cond_broadcast(&p.cv);
+  pthread_mutex_unlock(&p.mu);
+  for (int i = 0; i < nw; i++)
+    if (w[i].started) pthread_join(w[i].tid, NULL);
+  if (p.failed) {
+    snprintf(err, errsz, "%s", p.err);
+    goto cleanup;
+  }
+  if (tty) progress(p.completed, n, t0, 1);
+  /* frames of an earlier, longer run would be mistaken for this one's */
+  {
+    char path[1100];
+    long stale = 0;
+    for (long i = n; frame_path(path, sizeof path, outdir, i) == 0 && fs_exists(path); i++) {
+      if (unlink(path) != 0) break;
+      stale++;
+    }
+    if (stale) log_info("render", "removed %ld stale frames numbered past %ld in %s", stale, n, outdir);
+  }
+  rc = 0;
+  {
+    double wall = cp_now() - t0;
+    log_info("render", "%ld frames %dx%d in %.2f s (%.1f frames/s, %s, %d encoders), %.1f MB in %s", n, o->width,
+             o->height, wall, wall > 0 ? (double)n / wall : 0, backend, nw, p.bytes / 1e6, outdir);
+    if (stats) {
+      stats->frames = n;
+      stats->workers = nw;
+      stats->wall_s = wall;
+      stats->fps = wall > 0 ? (double)n / wall : 0;
+      stats->draw_s = draw_s;
+      stats->readback_s = read_s;
+      stats->post_s = p.post_s;
+      stats->encode_s = p.encode_s;
+      stats->bytes = p.bytes;
+      snprintf(stats->backend, sizeof stats->backend, "%s", backend);
+    }
+  }
+cleanup:
+  /* on failure: no frame of this run stays behind */
+  if (rc != 0 && p.written) {
+    char path[1100];
+    long removed = 0;
+    for (long i = 0; i < n; i++)
+      if (p.written[i] && frame_path(path, sizeof path, outdir, i) == 0 && unlink(path) == 0) removed++;
+    if (removed) log_warn("render", "removed the %ld frames written before the failure", removed);
+  }
+  render_destroy(r);
+  if (p.slots)
+    for (int i = 0; i < p.nslots; i++) free(p.slots[i].raw);
+  free(p.slots);
+  free(p.freelist);
+  free(p.ready);
+  free(p.written);
+  free(w);
+  pthread_cond_destroy(&p.cv);
+  pthread_mutex_destroy(&p.mu);
+  return rc;
+}
+
+int anim_write_still(const cp_anim_opts *o, const cp_scene *s, const cp_frame *f, const char *path, char *err,
+                     size_t errsz) {
+  cp_render *r;
+  uint8_t *rgb;
+  cp_png_opts po = {o->png_level, o->png_filter};
+  int rc = -1;
+  if (check_picture(o, err, errsz) != 0) return -1;
+  if (!(r = render_create(NULL, o, s, err, errsz))) return -1;
+  rgb = malloc((size_t)o->width * (size_t)o->height * 3);
+  if (!rgb)
+    snprintf(err, errsz, "still: out of memory");
+  else if (render_frame(r, f, rgb, err, errsz) == 0 && png_write_rgb(path, rgb, o->width, o->height, &po, err, errsz) == 0)
+    rc = 0;
+  free(rgb);
+  render_destroy(r);
+  if (rc == 0) log_info("render", "still %dx%d -> %s", o->width, o->height, path);
+  return rc;
+}
+
+/* ffmpeg on PATH? (searched by hand so that "not installed" is told apart
+ * from "failed") */
+static int have_program(const char *name) {
+  const char *path = getenv("PATH");
+  char buf[1200];
+  while (path && *path) {
+    const char *c = strchr(path, ':');
+    size_t len = c ? (size_t)(c - path) : strlen(path);
+    if (len > 0 && len < 1000) {
+      snprintf(buf, sizeof buf, "%.*s/%s", (int)len, path, name);
+      if (access(buf, X_OK) == 0) return 1;
+    }
+    path = c ? c + 1 : NULL;
+  }
+  return 0;
+}
+
+int anim_make_video(const char *outdir, double fps, const char *path, char *err, size_t errsz) {
+  char pattern[1100], rate[32], tmp[1100];
+  const char *slash = strrchr(path, '/');
+  pid_t pid;
+  int status = 0, e;
+  if (!have_program("ffmpeg")) {
+    snprintf(err, errsz, "ffmpeg is not installed: no video made (the PNG frames are in %s)", outdir);
+    return 1;
+  }
+  if (!(fps > 0) || fs_join(pattern, sizeof pattern, outdir, "frame_%06d.png") != 0) {
+    snprintf(err, errsz, "video: bad fps %g or frame path", fps);
+    return -1;
+  }
+  /* temporary sibling, renamed when ffmpeg succeeds */
+  if (slash)
+    snprintf(tmp, sizeof tmp, "%.*s/.%s.tmp.%ld.mp4", (int)(slash - path), path, slash + 1, (long)getpid());
+  else
+    snprintf(tmp, sizeof tmp, ".%s.tmp.%ld.mp4", path, (long)getpid());
+  snprintf(rate, sizeof rate, "%.6g", fps);
+  {
+    char *argv[] = {"ffmpeg", "-nostdin", "-y", "-loglevel", "error", "-framerate", rate, "-i", pattern,
+                    "-c:v", "libx264", "-pix_fmt", "yuv420p", "-crf", "18", "-f", "mp4", tmp, NULL};
+    e = posix_spawnp(&pid, "ffmpeg", NULL, NULL, argv, environ);
+  }
+  if (e != 0) {
+    snprintf(err, errsz, "posix_spawnp(ffmpeg): %s", strerror(e));
+    return -1;
+  }
+  if (waitpid(pid, &status, 0) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    unlink(tmp);
+    snprintf(err, errsz, "ffmpeg failed (status %d) encoding %s", status, pattern);
+    return -1;
+  }
+  if (rename(tmp, path) != 0) {
+    snprintf(err, errsz, "rename %s -> %s: %s", tmp, path, strerror(errno));
+    unlink(tmp);
+    return -1;
+  }
+  log_info("render", "video %s (%g frames/s)", path, fps);
+  return 0;
+}

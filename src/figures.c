@@ -1,0 +1,539 @@
+/* figures.c: the paper's figure types on the plot module, plus their CSV. */
+#include "figures.h"
+
+#include <math.h>
+#include <pango/pango.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "fs.h"
+
+#define XI "<i>ξ</i>"
+#define THETA "<i>θ</i>"
+#define TAU "<i>τ</i>"
+#define SIGMA1 "<i>σ</i><sub>1</sub>"
+
+static void set_err(char *err, size_t errsz, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+static void set_err(char *err, size_t errsz, const char *fmt, ...) {
+  if (!err || errsz == 0) return;
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(err, errsz, fmt, ap);
+  va_end(ap);
+}
+
+void fig_opts_default(fig_opts *o) {
+  memset(o, 0, sizeof *o);
+  o->formats = PL_PNG | PL_SVG | PL_PDF;
+  o->font_pt = 8.0;
+  o->dpi = 300.0;
+  o->palette = PL_BRIGHT;
+}
+
+int fig_opts_from(const char *formats, double width_mm, double height_mm, double font_pt,
+                  double dpi, fig_opts *o, char *err, size_t errsz) {
+  fig_opts_default(o);
+  if (formats && *formats && pl_parse_formats(formats, &o->formats, err, errsz)) return -1;
+  if (width_mm > 0) o->width_mm = width_mm;
+  if (height_mm > 0) o->height_mm = height_mm;
+  if (font_pt > 0) o->font_pt = font_pt;
+  if (dpi > 0) o->dpi = dpi;
+  return 0;
+}
+
+/* ---- helpers ---------------------------------------------------------- */
+
+/* Figure size: defaults per type, height from aspect when not given. */
+static pl_figure *make_figure(const fig_opts *o, int rows, int cols, double aspect, char *err,
+                              size_t errsz) {
+  pl_figure_opts fo = pl_figure_defaults();
+  fo.width_mm = o->width_mm > 0 ? o->width_mm : PL_WIDTH_DOUBLE_MM;
+  fo.height_mm = o->height_mm > 0 ? o->height_mm : fo.width_mm * aspect;
+  /* a narrow (single-column) figure needs relatively more height per panel */
+  if (o->height_mm <= 0 && fo.width_mm < 120.0 && cols > 1) fo.height_mm *= 1.35;
+  fo.font_pt = o->font_pt > 0 ? o->font_pt : 8.0;
+  fo.rows = rows;
+  fo.cols = cols;
+  fo.palette = o->palette;
+  return pl_figure_create(&fo, err, errsz);
+}
+
+/* Write every requested format of f to outbase.<ext>. */
+static int save_all(pl_figure *f, const fig_opts *o, const char *outbase, char *err,
+                    size_t errsz) {
+  static const struct {
+    pl_format f;
+    const char *ext;
+  } fmts[3] = {{PL_PNG, "png"}, {PL_SVG, "svg"}, {PL_PDF, "pdf"}};
+  if (!(o->formats & (PL_PNG | PL_SVG | PL_PDF))) {
+    set_err(err, errsz, "%s: no figure format requested", outbase);
+    return -1;
+  }
+  for (int i = 0; i < 3; i++) {
+    if (!(o->formats & (unsigned)fmts[i].f)) continue;
+    char path[1100];
+    if (snprintf(path, sizeof path, "%s.%s", outbase, fmts[i].ext) >= (int)sizeof path) {
+      set_err(err, errsz, "%s: output path too long", outbase);
+      return -1;
+    }
+    if (pl_figure_save(f, path, fmts[i].f, o->dpi > 0 ? o->dpi : 300.0, err, errsz)) return -1;
+  }
+  return 0;
+}
+
+/* Markup -> plain UTF-8 for the CSV (sub/superscripts flattened). */
+static void plain_text(const char *markup, char *out, size_t outsz) {
+  char *txt = NULL;
+  if (!markup) markup = "";
+  if (pango_parse_markup(markup, -1, 0, NULL, &txt, NULL, NULL) && txt) {
+    snprintf(out, outsz, "%s", txt);
+    g_free(txt);
+  } else {
+    snprintf(out, outsz, "%s", markup);
+  }
+}
+
+/* A CSV field, quoted when it holds a comma, quote or newline. */
+static void csv_str(FILE *fp, const char *s) {
+  if (!strpbrk(s, ",\"\n\r")) {
+    fputs(s, fp);
+    return;
+  }
+  fputc('"', fp);
+  for (; *s; s++) {
+    if (*s == '"') fputc('"', fp);
+    fputc(*s, fp);
+  }
+  fputc('"', fp);
+}
+
+static void csv_num(FILE *fp, double v) {
+  if (isnan(v)) fputs("nan", fp);
+  else if (isinf(v)) fputs(v > 0 ? "inf" : "-inf", fp);
+  else fprintf(fp, "%.12g", v);
+}
+
+static int csv_open(cp_ofile *of, const char *outbase, char *err, size_t errsz) {
+  char path[1100];
+  if (snprintf(path, sizeof path, "%s.csv", outbase) >= (int)sizeof path) {
+    set_err(err, errsz, "%s: output path too long", outbase);
+    return -1;
+  }
+  return ofile_open(of, path, err, errsz);
+}
+
+static int csv_close(cp_ofile *of, char *err, size_t errsz) {
+  if (ferror(of->fp)) {
+    set_err(err, errsz, "%s: write error", of->path);
+    ofile_abort(of);
+    return -1;
+  }
+  return ofile_commit(of, err, errsz);
+}
+
+static const char *label_or(const char *l, int i, char *buf, size_t n) {
+  if (l && *l) return l;
+  snprintf(buf, n, "case %d", i + 1);
+  return buf;
+}
+
+/* ---- time histories ---------------------------------------------------- */
+
+int fig_time_history(const fig_th_case *c, int ncase, double w1, double w2, const fig_opts *o,
+                     const char *outbase, char *err, size_t errsz) {
+  if (!c || ncase < 1 || !o || !outbase) {
+    set_err(err, errsz, "fig_time_history: no cases");
+    return -1;
+  }
+  if (!(w1 > 0) || !isfinite(w1)) w1 = 100.0;
+  if (!(w2 > 0) || !isfinite(w2)) w2 = 200.0;
+  for (int i = 0; i < ncase; i++) {
+    if (c[i].n > 0 && (!c[i].tau || !c[i].xi || !c[i].theta)) {
+      set_err(err, errsz, "fig_time_history: case %d has %zu samples but no tau/xi/theta", i + 1,
+              c[i].n);
+      return -1;
+    }
+  }
+  int rc = -1;
+  pl_figure *f = make_figure(o, 2, 2, 0.62, err, errsz);
+  if (!f) return -1;
+  double win[2] = {w1, w2};
+  for (int i = 0; i < ncase; i++) {
+    char lb[32];
+    pl_style st = pl_style_for(o->palette, i);
+    if (pl_figure_add_legend(f, label_or(c[i].label, i, lb, sizeof lb), &st)) goto oom;
+    for (int p = 0; p < 4; p++) {
+      pl_axes *a = pl_figure_axes(f, p / 2, p % 2);
+      const double *y = p < 2 ? c[i].xi : c[i].theta;
+      if (pl_axes_add_series(a, c[i].tau, y, NULL, c[i].n, &st, NULL, err, errsz)) goto done;
+    }
+  }
+  for (int p = 0; p < 4; p++) {
+    pl_axes *a = pl_figure_axes(f, p / 2, p % 2);
+    pl_axes_set_xlim(a, 0.0, win[p % 2]);
+    pl_axes_set_grid(a, o->grid);
+    if (pl_axes_set_labels(a, TAU, p < 2 ? XI : THETA " (rad)")) goto oom;
+  }
+  if (save_all(f, o, outbase, err, errsz)) goto done;
+
+  /* CSV: the samples inside the longer window */
+  cp_ofile of;
+  if (csv_open(&of, outbase, err, errsz)) goto done;
+  fprintf(of.fp, "case,tau,xi,theta_rad\n");
+  double wmax = fmax(w1, w2);
+  for (int i = 0; i < ncase; i++) {
+    char lb[32], plain[512];
+    plain_text(label_or(c[i].label, i, lb, sizeof lb), plain, sizeof plain);
+    for (size_t k = 0; k < c[i].n; k++) {
+      if (c[i].tau[k] < 0.0 || c[i].tau[k] > wmax) continue;
+      csv_str(of.fp, plain);
+      fputc(',', of.fp);
+      csv_num(of.fp, c[i].tau[k]);
+      fputc(',', of.fp);
+      csv_num(of.fp, c[i].xi[k]);
+      fputc(',', of.fp);
+      csv_num(of.fp, c[i].theta[k]);
+      fputc('\n', of.fp);
+    }
+  }
+  if (csv_close(&of, err, errsz)) goto done;
+  rc = 0;
+  goto done;
+oom:
+  set_err(err, errsz, "fig_time_history: out of memory");
+done:
+  pl_figure_destroy(f);
+  return rc;
+}
+
+/* ---- modulation (slow flow) --------------------------------------------- */
+
+int fig_modulation(const fig_mod_case *c, int ncase, fig_mod_kind kind, const char *flow,
+                   const fig_opts *o, const char *outbase, char *err, size_t errsz) {
+  if (!c || ncase < 1 || !o || !outbase) {
+    set_err(err, errsz, "fig_modulation: no cases");
+    return -1;
+  }
+  if (kind != FIG_MOD_AMPLITUDES && kind != FIG_MOD_PHASES && kind != FIG_MOD_BOTH) {
+    set_err(err, errsz, "fig_modulation: unknown kind %d", (int)kind);
+    return -1;
+  }
+  /* the quantities shown, in panel order */
+  int q[4], nq = 0;
+  if (kind & FIG_MOD_AMPLITUDES) {
+    q[nq++] = 0;
+    q[nq++] = 1;
+  }
+  if (kind & FIG_MOD_PHASES) {
+    q[nq++] = 2;
+    q[nq++] = 3;
+  }
+  static const char *const ylab[4] = {"<i>a</i>", "<i>b</i>", "<i>δ</i> (rad)", "<i>γ</i> (rad)"};
+  for (int i = 0; i < ncase; i++) {
+    const double *arr[4] = {c[i].a, c[i].b, c[i].delta, c[i].gamma};
+    if (c[i].n > 0 && !c[i].tau) goto missing;
+    for (int k = 0; k < nq; k++)
+      if (c[i].n > 0 && !arr[q[k]]) goto missing;
+    continue;
+  missing:
+    set_err(err, errsz, "fig_modulation: case %d lacks tau or a plotted quantity", i + 1);
+    return -1;
+  }
+  int rc = -1;
+  int rows = nq == 4 ? 2 : 1;
+  pl_figure *f = make_figure(o, rows, 2, rows == 2 ? 0.62 : 0.36, err, errsz);
+  if (!f) return -1;
+  char title[256];
+  snprintf(title, sizeof title, "Modulation equations: %s", flow && *flow ? flow : "slow flow");
+  if (pl_figure_set_title(f, title)) goto oom;
+  for (int i = 0; i < ncase; i++) {
+    char lb[32];
+    const double *arr[4] = {c[i].a, c[i].b, c[i].delta, c[i].gamma};
+    pl_style st = pl_style_for(o->palette, i);
+    if (pl_figure_add_legend(f, label_or(c[i].label, i, lb, sizeof lb), &st)) goto oom;
+    for (int k = 0; k < nq; k++) {
+      pl_axes *a = pl_figure_axes(f, k / 2, k % 2);
+      if (pl_axes_add_series(a, c[i].tau, arr[q[k]], NULL, c[i].n, &st, NULL, err, errsz))
+        goto done;
+    }
+  }
+  for (int k = 0; k < nq; k++) {
+    pl_axes *a = pl_figure_axes(f, k / 2, k % 2);
+    pl_axes_set_grid(a, o->grid);
+    if (pl_axes_set_labels(a, TAU, ylab[q[k]])) goto oom;
+  }
+  if (save_all(f, o, outbase, err, errsz)) goto done;
+
+  cp_ofile of;
+  if (csv_open(&of, outbase, err, errsz)) goto done;
+  static const char *const col[4] = {"a", "b", "delta_rad", "gamma_rad"};
+  fprintf(of.fp, "case,tau");
+  for (int k = 0; k < nq; k++) fprintf(of.fp, ",%s", col[q[k]]);
+  fputc('\n', of.fp);
+  for (int i = 0; i < ncase; i++) {
+    char lb[32], plain[512];
+    const double *arr[4] = {c[i].a, c[i].b, c[i].delta, c[i].gamma};
+    plain_text(label_or(c[i].label, i, lb, sizeof lb), plain, sizeof plain);
+    for (size_t j = 0; j < c[i].n; j++) {
+      csv_str(of.fp, plain);
+      fputc(',', of.fp);
+      csv_num(of.fp, c[i].tau[j]);
+      for (int k = 0; k < nq; k++) {
+        fputc(',', of.fp);
+        csv_num(of.fp, arr[q[k]][j]);
+      }
+      fputc('\n', of.fp);
+    }
+  }
+  if (csv_close(&of, err, errsz)) goto done;
+  rc = 0;
+  goto done;
+oom:
+  set_err(err, errsz, "fig_modulation: out of memory");
+done:
+  pl_figure_destroy(f);
+  return rc;
+}
+
+/* ---- frequency response --------------------------------------------------- */
+
+/* Series flags for a branch: 1 where unstable (the plot's convention). */
+static unsigned char *unstable_flags(const fig_branch *b) {
+  unsigned char *u = malloc(b->n ? b->n : 1);
+  if (!u) return NULL;
+  for (size_t i = 0; i < b->n; i++) u[i] = b->stable ? (b->stable[i] == 0) : 0;
+  return u;
+}
+
+static int check_branches(const fig_branch *b, int n, int ci, const char *what, char *err,
+                          size_t errsz) {
+  if (n > 0 && !b) {
+    set_err(err, errsz, "fig_frc: case %d: %d %s branches but no array", ci + 1, n, what);
+    return -1;
+  }
+  for (int k = 0; k < n; k++) {
+    if (b[k].n > 0 && (!b[k].sigma1 || !b[k].a || !b[k].b)) {
+      set_err(err, errsz, "fig_frc: case %d: %s branch %d lacks sigma1, a or b", ci + 1, what,
+              k + 1);
+      return -1;
+    }
+  }
+  return 0;
+}
+
+int fig_frc(const fig_frc_case *c, int ncase, const char *flow, const fig_opts *o,
+            const char *outbase, char *err, size_t errsz) {
+  if (!c || ncase < 1 || !o || !outbase) {
+    set_err(err, errsz, "fig_frc: no cases");
+    return -1;
+  }
+  int any_exact = 0, any_unstable = 0;
+  for (int i = 0; i < ncase; i++) {
+    if (check_branches(c[i].branch, c[i].nbranch, i, "slow-flow", err, errsz) ||
+        check_branches(c[i].exact, c[i].nexact, i, "exact", err, errsz))
+      return -1;
+    if (c[i].nvline > 0 && !c[i].vline) {
+      set_err(err, errsz, "fig_frc: case %d: %d marker lines but no array", i + 1, c[i].nvline);
+      return -1;
+    }
+    for (int k = 0; k < c[i].nexact; k++) any_exact |= c[i].exact[k].n > 0;
+    for (int k = 0; k < c[i].nbranch; k++)
+      for (size_t j = 0; c[i].branch[k].stable && j < c[i].branch[k].n; j++)
+        any_unstable |= c[i].branch[k].stable[j] == 0;
+  }
+  int rc = -1;
+  pl_figure *f = make_figure(o, 1, 2, 0.40, err, errsz);
+  if (!f) return -1;
+  char title[256];
+  snprintf(title, sizeof title, "Frequency response: %s", flow && *flow ? flow : "slow flow");
+  if (pl_figure_set_title(f, title)) goto oom;
+  pl_axes *ax[2] = {pl_figure_axes(f, 0, 0), pl_figure_axes(f, 0, 1)};
+  for (int i = 0; i < ncase; i++) {
+    char lb[32];
+    pl_style st = pl_style_for(o->palette, i);
+    st.dash = PL_DASH_SOLID; /* dashes mean "unstable" here */
+    st.dash_unstable = PL_DASH_DASHED;
+    st.width_pt = 1.1;
+    if (pl_figure_add_legend(f, label_or(c[i].label, i, lb, sizeof lb), &st)) goto oom;
+    pl_style ex = st;
+    ex.width_pt = 0.5;
+    ex.dash_unstable = PL_DASH_DOTTED;
+    ex.marker = PL_MARK_CIRCLE;
+    ex.marker_open = 1;
+    ex.marker_pt = 3.2;
+    for (int pass = 0; pass < 2; pass++) {
+      const fig_branch *br = pass == 0 ? c[i].branch : c[i].exact;
+      int nb = pass == 0 ? c[i].nbranch : c[i].nexact;
+      for (int k = 0; k < nb; k++) {
+        unsigned char *u = unstable_flags(&br[k]);
+        if (!u) goto oom;
+        int e = pl_axes_add_series(ax[0], br[k].sigma1, br[k].a, u, br[k].n, pass ? &ex : &st, NULL,
+                                   err, errsz) ||
+                pl_axes_add_series(ax[1], br[k].sigma1, br[k].b, u, br[k].n, pass ? &ex : &st, NULL,
+                                   err, errsz);
+        free(u);
+        if (e) goto done;
+      }
+    }
+    pl_style vs = st;
+    vs.width_pt = 0.6;
+    vs.dash = PL_DASH_DOTTED;
+    for (int k = 0; k < c[i].nvline; k++) {
+      const char *l = c[i].vline_label ? c[i].vline_label[k] : NULL;
+      for (int p = 0; p < 2; p++)
+        if (pl_axes_add_vline(ax[p], c[i].vline[k], l, &vs, err, errsz)) goto done;
+    }
+  }
+  /* style key: what solid, dashed and the markers mean */
+  pl_style key = pl_style_for(o->palette, 0);
+  key.color = (pl_rgb){0.25, 0.25, 0.25};
+  key.width_pt = 1.1;
+  key.dash = PL_DASH_SOLID;
+  if (any_unstable || any_exact) {
+    if (pl_figure_add_legend(f, "stable", &key)) goto oom;
+    key.dash = PL_DASH_DASHED;
+    if (pl_figure_add_legend(f, "unstable", &key)) goto oom;
+  }
+  if (any_exact) {
+    key.dash = PL_DASH_SOLID;
+    key.width_pt = 0.5;
+    key.marker = PL_MARK_CIRCLE;
+    key.marker_open = 1;
+    key.marker_pt = 3.2;
+    if (pl_figure_add_legend(f, "full equations (6)–(7)", &key)) goto oom;
+  }
+  for (int p = 0; p < 2; p++) {
+    pl_axes_set_grid(ax[p], o->grid);
+    if (pl_axes_set_labels(ax[p], SIGMA1, p == 0 ? "<i>a</i>" : "<i>b</i>")) goto oom;
+  }
+  if (save_all(f, o, outbase, err, errsz)) goto done;
+
+  cp_ofile of;
+  if (csv_open(&of, outbase, err, errsz)) goto done;
+  fprintf(of.fp, "case,curve,branch,sigma1,a,b,stable\n");
+  for (int i = 0; i < ncase; i++) {
+    char lb[32], plain[512];
+    plain_text(label_or(c[i].label, i, lb, sizeof lb), plain, sizeof plain);
+    for (int pass = 0; pass < 2; pass++) {
+      const fig_branch *br = pass == 0 ? c[i].branch : c[i].exact;
+      int nb = pass == 0 ? c[i].nbranch : c[i].nexact;
+      for (int k = 0; k < nb; k++) {
+        for (size_t j = 0; j < br[k].n; j++) {
+          csv_str(of.fp, plain);
+          fprintf(of.fp, ",%s,%d,", pass ? "exact" : "slow_flow", k + 1);
+          csv_num(of.fp, br[k].sigma1[j]);
+          fputc(',', of.fp);
+          csv_num(of.fp, br[k].a[j]);
+          fputc(',', of.fp);
+          csv_num(of.fp, br[k].b[j]);
+          fprintf(of.fp, ",%d\n", br[k].stable ? br[k].stable[j] != 0 : 1);
+        }
+      }
+    }
+  }
+  if (csv_close(&of, err, errsz)) goto done;
+  rc = 0;
+  goto done;
+oom:
+  set_err(err, errsz, "fig_frc: out of memory");
+done:
+  pl_figure_destroy(f);
+  return rc;
+}
+
+/* ---- MMS vs exact --------------------------------------------------------- */
+
+int fig_compare(const fig_compare_data *d, int log_diff, const fig_opts *o, const char *outbase,
+                char *err, size_t errsz) {
+  if (!d || !o || !outbase) {
+    set_err(err, errsz, "fig_compare: no data");
+    return -1;
+  }
+  int has_th = d->theta_exact && d->theta_mms;
+  if (d->n > 0 && (!d->tau || !d->xi_exact || !d->xi_mms)) {
+    set_err(err, errsz, "fig_compare: %zu samples but no tau, xi_exact or xi_mms", d->n);
+    return -1;
+  }
+  int cols = has_th ? 2 : 1;
+  int rc = -1;
+  double *diff = NULL;
+  pl_figure *f = make_figure(o, 2, cols, has_th ? 0.62 : 0.75, err, errsz);
+  if (!f) return -1;
+  double w[2] = {2.0, 1.0};
+  if (pl_figure_set_row_weights(f, w, 2)) goto oom;
+  if (d->label && pl_figure_set_title(f, d->label)) goto oom;
+  diff = malloc((d->n ? d->n : 1) * sizeof *diff);
+  if (!diff) goto oom;
+  pl_style se = pl_style_for(o->palette, 0), sm = pl_style_for(o->palette, 1);
+  se.width_pt = 1.0;
+  sm.width_pt = 0.9;
+  sm.dash = PL_DASH_LONG;
+  pl_style sd = pl_style_for(o->palette, 2);
+  sd.width_pt = 0.7;
+  sd.dash = PL_DASH_SOLID;
+  if (pl_figure_add_legend(f, "exact (full equations, CVODE)", &se) ||
+      pl_figure_add_legend(f, "MMS reconstruction", &sm))
+    goto oom;
+  for (int col = 0; col < cols; col++) {
+    const double *ex = col ? d->theta_exact : d->xi_exact;
+    const double *mm = col ? d->theta_mms : d->xi_mms;
+    pl_axes *top = pl_figure_axes(f, 0, col), *bot = pl_figure_axes(f, 1, col);
+    if (pl_axes_add_series(top, d->tau, ex, NULL, d->n, &se, NULL, err, errsz) ||
+        pl_axes_add_series(top, d->tau, mm, NULL, d->n, &sm, NULL, err, errsz))
+      goto done;
+    for (size_t i = 0; i < d->n; i++) diff[i] = log_diff ? fabs(mm[i] - ex[i]) : mm[i] - ex[i];
+    if (pl_axes_add_series(bot, d->tau, diff, NULL, d->n, &sd, NULL, err, errsz)) goto done;
+    pl_axes_set_ylog(bot, log_diff);
+    if (d->n > 1 && isfinite(d->tau[0]) && isfinite(d->tau[d->n - 1]) && d->tau[0] < d->tau[d->n - 1]) {
+      pl_axes_set_xlim(top, d->tau[0], d->tau[d->n - 1]);
+      pl_axes_set_xlim(bot, d->tau[0], d->tau[d->n - 1]);
+    }
+    pl_axes_hide_xticklabels(top, 1); /* shares the lower panel's tau axis */
+    const char *q = col ? THETA : XI;
+    char yl[128], dl[160];
+    snprintf(yl, sizeof yl, "%s%s", q, col ? " (rad)" : "");
+    if (log_diff)
+      snprintf(dl, sizeof dl, "|%s<sub>MMS</sub> − %s|", q, q);
+    else
+      snprintf(dl, sizeof dl, "%s<sub>MMS</sub> − %s", q, q);
+    if (pl_axes_set_labels(top, NULL, yl) || pl_axes_set_labels(bot, TAU, dl)) goto oom;
+    pl_axes_set_grid(top, o->grid);
+    pl_axes_set_grid(bot, o->grid || log_diff);
+  }
+  if (save_all(f, o, outbase, err, errsz)) goto done;
+
+  cp_ofile of;
+  if (csv_open(&of, outbase, err, errsz)) goto done;
+  fprintf(of.fp, "tau,xi_exact,xi_mms,xi_diff%s\n",
+          has_th ? ",theta_exact_rad,theta_mms_rad,theta_diff_rad" : "");
+  for (size_t i = 0; i < d->n; i++) {
+    csv_num(of.fp, d->tau[i]);
+    fputc(',', of.fp);
+    csv_num(of.fp, d->xi_exact[i]);
+    fputc(',', of.fp);
+    csv_num(of.fp, d->xi_mms[i]);
+    fputc(',', of.fp);
+    csv_num(of.fp, d->xi_mms[i] - d->xi_exact[i]);
+    if (has_th) {
+      fputc(',', of.fp);
+      csv_num(of.fp, d->theta_exact[i]);
+      fputc(',', of.fp);
+      csv_num(of.fp, d->theta_mms[i]);
+      fputc(',', of.fp);
+      csv_num(of.fp, d->theta_mms[i] - d->theta_exact[i]);
+    }
+    fputc('\n', of.fp);
+  }
+  if (csv_close(&of, err, errsz)) goto done;
+  rc = 0;
+  goto done;
+oom:
+  set_err(err, errsz, "fig_compare: out of memory");
+done:
+  free(diff);
+  pl_figure_destroy(f);
+  return rc;
+}

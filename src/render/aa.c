@@ -1,0 +1,119 @@
+/* aa.c: FXAA 3.11-style anti-aliasing of an RGB frame on the CPU. */
+#include "aa.h"
+
+#include <math.h>
+#include <string.h>
+
+#define EDGE_MIN 8        /* luma range (of 255) below which nothing is done */
+#define EDGE_REL 0.125f   /* ... or below this fraction of the local maximum */
+#define SEARCH 12         /* pixels searched each way for the edge's end */
+#define SUBPIX 0.75f      /* strength of the sub-pixel blend */
+
+#if EDGE_MIN != 8
+#error "the eight-pixel skip below tests the bits of 0xF8, i.e. EDGE_MIN = 8"
+#endif
+
+/* rng[x] = local luma range (max - min of the pixel and its 4 neighbours)
+ * for one row; a plain loop over bytes that the compiler vectorises. */
+static void row_range(const uint8_t *restrict c, int w, uint8_t *restrict rng) {
+  const uint8_t *n = c - w, *s = c + w;
+  for (int x = 1; x < w - 1; x++) {
+    uint8_t a = n[x] > s[x] ? n[x] : s[x], b = c[x - 1] > c[x + 1] ? c[x - 1] : c[x + 1];
+    uint8_t e = n[x] < s[x] ? n[x] : s[x], f = c[x - 1] < c[x + 1] ? c[x - 1] : c[x + 1];
+    uint8_t mx = a > b ? a : b, mn = e < f ? e : f;
+    mx = c[x] > mx ? c[x] : mx;
+    mn = c[x] < mn ? c[x] : mn;
+    rng[x] = (uint8_t)(mx - mn);
+  }
+  rng[0] = rng[w - 1] = 0;
+}
+
+void aa_fxaa_rgb(const uint8_t *src, uint8_t *dst, uint8_t *luma, int w, int h) {
+  size_t n = (size_t)w * (size_t)h;
+  memcpy(dst, src, n * 3);
+  if (w < 3 || h < 3 || w > CP_AA_MAX_W) return;
+  /* luma once per pixel (Rec. 601 weights) */
+  for (size_t i = 0; i < n; i++)
+    luma[i] = (uint8_t)((77u * src[3 * i] + 150u * src[3 * i + 1] + 29u * src[3 * i + 2]) >> 8);
+  for (int y = 1; y < h - 1; y++) {
+    const uint8_t *L = luma + (size_t)y * (size_t)w;
+    uint8_t rng[CP_AA_MAX_W];
+    row_range(L, w, rng);
+    for (int x = 1; x < w - 1; x++) {
+      /* skip eight flat pixels at a time (all ranges < EDGE_MIN = 8) */
+      if (x + 8 <= w - 1) {
+        uint64_t word;
+        memcpy(&word, rng + x, 8);
+        if (!(word & 0xF8F8F8F8F8F8F8F8ull)) {
+          x += 7;
+          continue;
+        }
+      }
+      int range = rng[x];
+      if (range < EDGE_MIN) continue;
+      int m = L[x], no = L[x - w], so = L[x + w], we = L[x - 1], ea = L[x + 1];
+      int lmax = m;
+      lmax = no > lmax ? no : lmax;
+      lmax = so > lmax ? so : lmax;
+      lmax = we > lmax ? we : lmax;
+      lmax = ea > lmax ? ea : lmax;
+      if ((float)range < EDGE_REL * (float)lmax) continue;
+
+      float M = (float)m, N = (float)no, S = (float)so, W = (float)we, E = (float)ea;
+      float NW = (float)L[x - w - 1], NE = (float)L[x - w + 1], SW = (float)L[x + w - 1], SE = (float)L[x + w + 1];
+      float eh = fabsf(-2 * W + NW + SW) + 2 * fabsf(-2 * M + N + S) + fabsf(-2 * E + NE + SE);
+      float ev = fabsf(-2 * N + NW + NE) + 2 * fabsf(-2 * M + W + E) + fabsf(-2 * S + SW + SE);
+      int horz = eh >= ev; /* the edge runs horizontally: blend with N or S */
+      float l1 = horz ? N : W, l2 = horz ? S : E;
+      float g1 = l1 - M, g2 = l2 - M;
+      int steep1 = fabsf(g1) >= fabsf(g2);
+      float gscaled = 0.25f * fmaxf(fabsf(g1), fabsf(g2));
+      float lside = steep1 ? l1 : l2;
+      float lavg = 0.5f * (lside + M);
+      /* offsets: across the edge to the side pixel, along the edge */
+      long across = horz ? (steep1 ? -w : w) : (steep1 ? -1 : 1);
+      long along = horz ? 1 : w;
+      int pos = horz ? x : y, lim = horz ? w : h;
+      const uint8_t *c = L + x;
+      float end1 = 0, end2 = 0;
+      int d1 = 0, d2 = 0, done1 = 0, done2 = 0;
+      for (int k = 1; k <= SEARCH && !(done1 && done2); k++) {
+        if (!done1) {
+          if (pos - k < 0) { done1 = 1; }
+          else {
+            end1 = 0.5f * ((float)c[-k * along] + (float)c[-k * along + across]) - lavg;
+            d1 = k;
+            if (fabsf(end1) >= gscaled) done1 = 1;
+          }
+        }
+        if (!done2) {
+          if (pos + k >= lim) { done2 = 1; }
+          else {
+            end2 = 0.5f * ((float)c[k * along] + (float)c[k * along + across]) - lavg;
+            d2 = k;
+            if (fabsf(end2) >= gscaled) done2 = 1;
+          }
+        }
+      }
+      float thick = (float)(d1 + d2);
+      int dir1 = d1 < d2;
+      float dmin = (float)(dir1 ? d1 : d2);
+      float off = thick > 0 ? 0.5f - dmin / thick : 0;
+      int center_smaller = M < lavg;
+      if (((dir1 ? end1 : end2) < 0) == center_smaller) off = 0;
+      /* sub-pixel aliasing: a lone bright or dark pixel */
+      float lall = (2 * (N + S + W + E) + NW + NE + SW + SE) / 12.0f;
+      float s1 = fminf(fabsf(lall - M) / (float)range, 1.0f);
+      float s2 = (-2 * s1 + 3) * s1 * s1;
+      float sub = s2 * s2 * SUBPIX;
+      if (sub > off) off = sub;
+      if (off <= 0) continue;
+      {
+        size_t i = (size_t)y * (size_t)w + (size_t)x;
+        const uint8_t *p = src + 3 * i, *q = src + 3 * (size_t)((long)i + across);
+        uint8_t *d = dst + 3 * i;
+        for (int ch = 0; ch < 3; ch++) d[ch] = (uint8_t)lrintf((float)p[ch] + off * ((float)q[ch] - (float)p[ch]));
+      }
+    }
+  }
+}

@@ -1,0 +1,24 @@
+/* aa.h: aliased RGB frame -> anti-aliased RGB frame (FXAA on the CPU).
+ *
+ * Why on the CPU: on llvmpipe a 4x multisampled 1280x720 frame costs about
+ * 15 ms more than a plain one, and an FXAA shader pass (nine filtered
+ * texture reads per pixel) about 30 ms, while this C version skips the flat
+ * areas that make up most of an illustration and runs in the PNG encoder
+ * threads, beside the next frame's rendering.  The algorithm follows
+ * Lottes' FXAA 3.11 (quality preset): local contrast test, edge direction,
+ * search for the edge's ends, sub-pixel blend.  Integer luma, float blend:
+ * deterministic. */
+#ifndef CP_AA_H
+#define CP_AA_H
+
+#include <stdint.h>
+
+/* Widest frame handled (the renderer's limit). */
+#define CP_AA_MAX_W 8192
+
+/* Anti-alias src into dst (both w*h*3, top row first; must not overlap).
+ * luma: scratch of w*h bytes.  Border pixels are copied unchanged; w must
+ * not exceed CP_AA_MAX_W (wider frames are copied unchanged). */
+void aa_fxaa_rgb(const uint8_t *src, uint8_t *dst, uint8_t *luma, int w, int h);
+
+#endif

@@ -1,0 +1,150 @@
+/* test_analyse.c: the per-case driver on a dimensionless near-resonant case:
+ * every product file is written with its label line, summary.json carries
+ * the branch counts, intervals and errors, the result arrays agree with the
+ * files, small divisors are warned about, and (with the exact FRC on) the
+ * corrected flow's resonance peak lies near the exact one while (34)'s
+ * branches differ. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "analyse.h"
+#include "check.h"
+#include "fs.h"
+#include "mms.h"
+
+static void setup(cp_case *c) {
+  case_defaults(c);
+  snprintf(c->name, sizeof c->name, "test-analyse");
+  c->given = CP_GIVEN_DIMLESS;
+  c->model = CP_MODEL_SMALL;
+  cp_params P = {0.02, 1.0, 0.97, 0.01, 0.01, 0.004, 1.02};
+  c->par = P;
+  c->y0[0] = 0.05;
+  c->y0[1] = 0.0;
+  c->y0[2] = 0.02;
+  c->y0[3] = 0.0;
+  c->tau0 = 0.0;
+  c->tau1 = 200.0;
+  c->dtau = 0.5;
+  c->analysis.sigma1_min = -0.1;
+  c->analysis.sigma1_max = 0.1;
+  c->analysis.sigma1_points = 101;
+  c->analysis.sigma2 = 0.03;
+  c->analysis.exact = 0;
+  c->analysis.sweeps = 0;
+}
+
+static char *slurp(const char *dir, const char *name) {
+  char path[1024], err[256];
+  char *data = NULL;
+  size_t n = 0;
+  if (fs_join(path, sizeof path, dir, name) != 0) return NULL;
+  if (fs_read_all(path, &data, &n, err, sizeof err) != 0) return NULL;
+  return data;
+}
+
+int main(void) {
+  char err[512] = "", dir[1024];
+  snprintf(dir, sizeof dir, "%s/test_analyse_out", CP_BINARY_DIR);
+  fs_remove_tree(dir);
+  cp_case c;
+  setup(&c);
+  cp_traj tr;
+  memset(&tr, 0, sizeof tr);
+  cp_sim_stats st;
+  CHECK_MSG(sim_trajectory(&c, &tr, &st, err, sizeof err) == 0, "%s", err);
+
+  cp_analysis_result r;
+  int rc = analyse_case(&c, &tr, dir, &r, err, sizeof err);
+  CHECK_MSG(rc == 0, "%s", err);
+  /* p = 1.02 is near the primary resonance: the MMS says so */
+  int divwarn = 0;
+  for (int i = 0; i < r.nwarn; i++) divwarn += strstr(r.warn[i], "1 - p^2 = -0.0404") != NULL;
+  CHECK(divwarn == 1);
+  CHECK(r.n_mms == tr.n);
+  CHECK(isfinite(r.mms_err_xi) && r.mms_err_xi > 0);
+  /* both slow flows integrated over the whole window */
+  CHECK(r.hist[SF_PAPER34].ok && r.hist[SF_PAPER34].n == tr.n);
+  CHECK(r.hist[SF_CORRECTED].ok && r.hist[SF_CORRECTED].n == tr.n);
+  /* the corrected flow's reconstruction beats (34)'s against the trajectory */
+  {
+    double e34 = 0, ec = 0;
+    for (size_t i = 0; i < tr.n; i++) {
+      double xi, th;
+      mms_slowflow_reconstruct(&r.sf, tr.tau[i], r.hist[SF_CORRECTED].u + 4 * i, &xi, &th);
+      ec = fmax(ec, fabs(xi - tr.y[4 * i]));
+      mms_slowflow_reconstruct(&r.sf, tr.tau[i], r.hist[SF_PAPER34].u + 4 * i, &xi, &th);
+      e34 = fmax(e34, fabs(xi - tr.y[4 * i]));
+    }
+    printf("reconstruction error vs trajectory: corrected %.3g, (34) %.3g; MMS order 2 %.3g\n", ec, e34, r.mms_err_xi);
+    CHECK(ec < e34);
+  }
+  CHECK(r.method[AN_PAPER34].nbranch >= 1);
+  CHECK(r.method[AN_CORRECTED].nbranch >= 1);
+  for (int m = 0; m < 2; m++)
+    for (int i = 0; i < r.method[m].nbranch; i++)
+      for (int j = 0; j < r.method[m].br[i].n; j++) {
+        CHECK(r.method[m].br[i].a[j] > 0 && r.method[m].br[i].b[j] > 0);
+        CHECK(m != AN_PAPER34 || r.method[m].br[i].stable[j] != 1); /* (34): never asymptotically stable */
+      }
+  printf("%s%s", r.method[AN_PAPER34].intervals, r.method[AN_CORRECTED].intervals);
+
+  /* files with label lines */
+  const char *files[] = {"mms.csv", "slowflow_paper34.csv", "slowflow_corrected.csv", "steady_paper34.csv",
+                         "steady_corrected.csv", "summary.json"};
+  const char *labels[] = {"multiple-scales", "paper eq. (34)", "corrected slow flow", "paper eq. (34)",
+                          "corrected slow flow", "\"steady\""};
+  for (int i = 0; i < 6; i++) {
+    char *txt = slurp(dir, files[i]);
+    CHECK_MSG(txt != NULL, "%s missing", files[i]);
+    if (!txt) continue;
+    CHECK_STR_CONTAINS(txt, labels[i]);
+    if (i < 5) CHECK(txt[0] == '#');
+    if (i == 0) {
+      /* one header, one label, one row per sample */
+      size_t lines = 0;
+      for (char *p = txt; *p; p++) lines += *p == '\n';
+      CHECK(lines == tr.n + 2);
+    }
+    if (i == 5) {
+      CHECK_STR_CONTAINS(txt, "\"max_abs_err_xi\": ");
+      CHECK_STR_CONTAINS(txt, "\"intervals\": [");
+      CHECK_STR_CONTAINS(txt, "\"warnings\": [");
+      char want[64];
+      snprintf(want, sizeof want, "\"branches\": %d", r.method[AN_PAPER34].nbranch);
+      CHECK_STR_CONTAINS(txt, want);
+    }
+    free(txt);
+  }
+  analysis_result_free(&r);
+  analysis_result_free(NULL);
+
+  /* with the exact FRC and sweeps on a narrower window */
+  c.analysis.exact = 1;
+  c.analysis.sweeps = 1;
+  c.analysis.sigma1_min = -0.06;
+  c.analysis.sigma1_max = 0.06;
+  c.analysis.sigma1_points = 25;
+  rc = analyse_case(&c, &tr, dir, &r, err, sizeof err);
+  CHECK_MSG(rc == 0, "%s", err);
+  CHECK(r.have_exact);
+  for (int i = 0; i < r.nwarn; i++) printf("warning: %s\n", r.warn[i]);
+  if (r.have_exact) {
+    printf("resonance peak a: exact %.5g at %.5g; corrected %.5g at %.5g; (34) %.5g at %.5g\n",
+           r.method[AN_EXACT].peak_a, r.method[AN_EXACT].peak_sigma1, r.method[AN_CORRECTED].peak_a,
+           r.method[AN_CORRECTED].peak_sigma1, r.method[AN_PAPER34].peak_a, r.method[AN_PAPER34].peak_sigma1);
+    /* mu alpha = 0.02: the corrected first-order flow is close to the truth */
+    CHECK_NEAR(r.method[AN_CORRECTED].peak_a, r.method[AN_EXACT].peak_a, 0.2 * r.method[AN_EXACT].peak_a);
+    CHECK_NEAR(r.method[AN_CORRECTED].peak_sigma1, r.method[AN_EXACT].peak_sigma1, 0.01);
+    char *txt = slurp(dir, "exact_frc.csv");
+    CHECK(txt && strstr(txt, "shooting"));
+    free(txt);
+  }
+  CHECK(r.sweep[0].n > 0 && r.sweep[1].n > 0);
+  analysis_result_free(&r);
+  traj_free(&tr);
+  fs_remove_tree(dir);
+  CHECK_DONE();
+}

@@ -1,0 +1,222 @@
+/* test_figures: the paper's figure types -> every requested format plus a
+ * CSV holding exactly the plotted data; branches kept in order (folds),
+ * stability as solid/dashed paths, and bad input refused with a message. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "check.h"
+#include "figures.h"
+#include "fs.h"
+
+static char outdir[1024];
+
+static const char *base(const char *name) {
+  static char p[1200];
+  snprintf(p, sizeof p, "%s/%s", outdir, name);
+  return p;
+}
+
+/* File bytes (NUL terminated) or NULL. */
+static char *slurp(const char *b, const char *ext, size_t *n) {
+  char path[1300], err[256];
+  char *d = NULL;
+  snprintf(path, sizeof path, "%s.%s", b, ext);
+  if (fs_read_all(path, &d, n, err, sizeof err)) return NULL;
+  return d;
+}
+
+static int count_lines(const char *s) {
+  int n = 0;
+  for (; *s; s++) n += *s == '\n';
+  return n;
+}
+
+static void check_outputs(const char *name, const char *header, int rows) {
+  size_t n;
+  const char *ext[3] = {"png", "svg", "pdf"};
+  for (int i = 0; i < 3; i++) {
+    char *d = slurp(base(name), ext[i], &n);
+    CHECK_MSG(d && n > 1000, "%s.%s missing or tiny", name, ext[i]);
+    free(d);
+  }
+  char *csv = slurp(base(name), "csv", &n);
+  CHECK_MSG(csv != NULL, "%s.csv missing", name);
+  if (!csv) return;
+  CHECK_MSG(strncmp(csv, header, strlen(header)) == 0 && csv[strlen(header)] == '\n',
+            "%s.csv header: %.80s", name, csv);
+  CHECK_MSG(count_lines(csv) == rows + 1, "%s.csv: %d lines, want %d", name, count_lines(csv), rows + 1);
+  free(csv);
+}
+
+int main(void) {
+  char err[1024];
+  snprintf(outdir, sizeof outdir, "%s/test_figures_out", CP_BINARY_DIR);
+  fs_remove_tree(outdir);
+  CHECK_MSG(fs_mkdirs(outdir, err, sizeof err) == 0, "%s", err);
+  fig_opts o;
+  fig_opts_default(&o);
+  o.dpi = 100; /* fast; sizes are checked in test_plot */
+
+  /* time histories: 3 cases, samples to tau = 250; the CSV keeps tau <= 200 */
+  enum { N = 2501 };
+  static double tau[N], xi[3][N], th[3][N];
+  for (int i = 0; i < N; i++) {
+    tau[i] = 0.1 * i;
+    for (int c = 0; c < 3; c++) {
+      xi[c][i] = 0.05 * exp(-0.01 * tau[i]) * cos((1 + 0.05 * c) * tau[i]);
+      th[c][i] = 0.1 * sin(0.84 * tau[i] + c);
+    }
+  }
+  fig_th_case tc[3] = {{"<i>ω</i><sub>1</sub> = 2.5 s<sup>−1</sup>", N, tau, xi[0], th[0]},
+                       {"c, with comma", N, tau, xi[1], th[1]},
+                       {NULL, N, tau, xi[2], th[2]}};
+  CHECK_MSG(fig_time_history(tc, 3, 100, 200, &o, base("th"), err, sizeof err) == 0, "%s", err);
+  check_outputs("th", "case,tau,xi,theta_rad", 3 * 2001);
+  size_t n;
+  char *csv = slurp(base("th"), "csv", &n);
+  CHECK_STR_CONTAINS(csv, "\nω1 = 2.5 s−1,0,0.05,"); /* markup flattened */
+  CHECK_STR_CONTAINS(csv, "\n\"c, with comma\",");  /* quoted */
+  CHECK_STR_CONTAINS(csv, "\ncase 3,");
+  free(csv);
+
+  /* modulation: amplitudes, phases and both */
+  static double ma[N], mb[N], md[N], mg[N];
+  for (int i = 0; i < N; i++) {
+    ma[i] = 0.04 * (1 + cos(0.03 * tau[i])) / 2;
+    mb[i] = 0.1 * (1 - cos(0.03 * tau[i])) / 2;
+    md[i] = 0.2 * sin(0.01 * tau[i]);
+    mg[i] = 0.3 * cos(0.01 * tau[i]);
+  }
+  fig_mod_case mc[2] = {{"case A", N, tau, ma, mb, md, mg}, {"case B", N, tau, mb, ma, mg, md}};
+  CHECK_MSG(fig_modulation(mc, 2, FIG_MOD_AMPLITUDES, "paper eq. (34)", &o, base("mod_a"), err,
+                           sizeof err) == 0, "%s", err);
+  check_outputs("mod_a", "case,tau,a,b", 2 * N);
+  CHECK_MSG(fig_modulation(mc, 2, FIG_MOD_BOTH, "corrected slow flow", &o, base("mod_ab"), err,
+                           sizeof err) == 0, "%s", err);
+  check_outputs("mod_ab", "case,tau,a,b,delta_rad,gamma_rad", 2 * N);
+  char *svg = slurp(base("mod_ab"), "svg", &n);
+  CHECK(svg != NULL);
+  free(svg);
+  fig_mod_case bad = {"x", N, tau, ma, mb, NULL, NULL};
+  CHECK(fig_modulation(&bad, 1, FIG_MOD_PHASES, "x", &o, base("mod_bad"), err, sizeof err) == -1);
+  CHECK_STR_CONTAINS(err, "lacks");
+
+  /* frequency response: a folded branch (S-shape), unstable middle part */
+  enum { NB = 300 };
+  static double s1[NB], a1[NB], b1[NB];
+  static unsigned char st[NB];
+  for (int i = 0; i < NB; i++) {
+    double u = (double)i / (NB - 1);           /* arclength-like parameter */
+    a1[i] = 0.01 + 0.1 * u;
+    s1[i] = 0.3 * (u - 0.5) - 2.0 * (u - 0.5) * (u - 0.5) * (u - 0.5) * 4; /* two folds */
+    b1[i] = 0.5 * a1[i];
+    double ds = 0.3 - 24.0 * (u - 0.5) * (u - 0.5);
+    st[i] = ds > 0; /* unstable where the branch runs backwards */
+  }
+  int folds = 0;
+  for (int i = 2; i < NB; i++) folds += (s1[i] - s1[i - 1]) * (s1[i - 1] - s1[i - 2]) < 0;
+  CHECK(folds == 2);
+  fig_branch br = {NB, s1, a1, b1, st};
+  double vl[2] = {-0.05, 0.04};
+  const char *vll[2] = {"<i>ω</i><sub>I</sub>", "<i>ω</i><sub>II</sub>"};
+  fig_frc_case fc = {"<i>c</i><sub>1</sub> = 0.03", 1, &br, 1, &br, 2, vl, vll};
+  CHECK_MSG(fig_frc(&fc, 1, "paper eq. (34)", &o, base("frc"), err, sizeof err) == 0, "%s", err);
+  check_outputs("frc", "case,curve,branch,sigma1,a,b,stable", 2 * NB);
+  /* the CSV keeps the branch order (folds), not sorted by sigma1 */
+  csv = slurp(base("frc"), "csv", &n);
+  if (csv) {
+    char *p = strchr(csv, '\n') + 1;
+    double prev2 = NAN, prev = NAN;
+    int turns = 0;
+    for (int i = 0; i < NB; i++) {
+      char *q = p;
+      for (int k = 0; k < 3; k++) q = strchr(q, ',') + 1;
+      double v = strtod(q, NULL);
+      if (i >= 2) turns += (v - prev) * (prev - prev2) < 0;
+      prev2 = prev;
+      prev = v;
+      p = strchr(p, '\n') + 1;
+    }
+    CHECK_MSG(turns == 2, "CSV branch has %d turns, want 2 (not sorted)", turns);
+  }
+  free(csv);
+  /* solid and dashed curve paths in the case colour (slow flow and exact) */
+  svg = slurp(base("frc"), "svg", &n);
+  if (svg) {
+    pl_rgb c = pl_palette_color(PL_BRIGHT, 0);
+    char want[96];
+    snprintf(want, sizeof want, "stroke:rgb(%.0f", c.r * 100.0);
+    int solid = 0, dashed = 0;
+    for (char *p = strstr(svg, "<path"); p; p = strstr(p + 1, "<path")) {
+      char *end = strchr(p, '>');
+      char *sty = strstr(p, "style=\"");
+      if (!sty || sty > end) continue;
+      char *col = strstr(sty, "stroke:rgb(");
+      if (!col || col > end) continue;
+      double r, g, b;
+      if (sscanf(col, "stroke:rgb(%lf%%,%lf%%,%lf%%)", &r, &g, &b) != 3) continue;
+      if (fabs(r / 100 - c.r) > 0.01 || fabs(g / 100 - c.g) > 0.01 || fabs(b / 100 - c.b) > 0.01) continue;
+      char *da = strstr(sty, "stroke-dasharray");
+      if (da && da < end) dashed++;
+      else solid++;
+    }
+    /* 2 panels x (slow flow + exact) each give one solid and one dashed;
+     * the legend sample and 2 x 2 marker lines add solid/dotted ones */
+    CHECK_MSG(dashed >= 4 && solid >= 4, "frc svg: %d solid, %d dashed", solid, dashed);
+  }
+  free(svg);
+  fig_branch nob = {5, NULL, a1, b1, NULL};
+  fig_frc_case bc = {"bad", 1, &nob, 0, NULL, 0, NULL, NULL};
+  CHECK(fig_frc(&bc, 1, NULL, &o, base("frc_bad"), err, sizeof err) == -1);
+  CHECK_STR_CONTAINS(err, "lacks");
+  CHECK(!fs_exists(base("frc_bad.png")));
+
+  /* empty and all-NaN branches: a sensible figure, not an error */
+  static double nanv[4] = {NAN, NAN, NAN, NAN};
+  fig_branch eb[2] = {{0, s1, a1, b1, NULL}, {4, nanv, nanv, nanv, NULL}};
+  fig_frc_case ec = {"empty", 2, eb, 0, NULL, 0, NULL, NULL};
+  CHECK_MSG(fig_frc(&ec, 1, NULL, &o, base("frc_empty"), err, sizeof err) == 0, "%s", err);
+  check_outputs("frc_empty", "case,curve,branch,sigma1,a,b,stable", 4);
+
+  /* MMS vs exact, log and linear differences */
+  static double xm[N], tm[N];
+  for (int i = 0; i < N; i++) {
+    xm[i] = xi[0][i] * (1 + 1e-3 * sin(tau[i]));
+    tm[i] = th[0][i] + 1e-4;
+  }
+  fig_compare_data cd = {"MMS vs exact", N, tau, xi[0], xm, th[0], tm};
+  CHECK_MSG(fig_compare(&cd, 1, &o, base("cmp_log"), err, sizeof err) == 0, "%s", err);
+  check_outputs("cmp_log", "tau,xi_exact,xi_mms,xi_diff,theta_exact_rad,theta_mms_rad,theta_diff_rad", N);
+  fig_compare_data cx = {NULL, N, tau, xi[0], xm, NULL, NULL};
+  CHECK_MSG(fig_compare(&cx, 0, &o, base("cmp_lin"), err, sizeof err) == 0, "%s", err);
+  check_outputs("cmp_lin", "tau,xi_exact,xi_mms,xi_diff", N);
+
+  /* bad input */
+  CHECK(fig_time_history(tc, 0, 100, 200, &o, base("none"), err, sizeof err) == -1);
+  CHECK_STR_CONTAINS(err, "no cases");
+  fig_th_case nul = {"x", 10, tau, NULL, th[0]};
+  CHECK(fig_time_history(&nul, 1, 100, 200, &o, base("none"), err, sizeof err) == -1);
+  fig_opts none = o;
+  none.formats = 0;
+  CHECK(fig_time_history(tc, 1, 100, 200, &none, base("none"), err, sizeof err) == -1);
+  CHECK_STR_CONTAINS(err, "no figure format");
+  fig_opts bigdpi = o;
+  bigdpi.dpi = 1e5;
+  CHECK(fig_time_history(tc, 1, 100, 200, &bigdpi, base("none"), err, sizeof err) == -1);
+  CHECK_STR_CONTAINS(err, "dpi");
+  CHECK(!fs_exists(base("none.png")));
+  fig_opts fo;
+  CHECK(fig_opts_from("png,svg", 85, 0, 0, 600, &fo, err, sizeof err) == 0);
+  CHECK(fo.formats == (PL_PNG | PL_SVG) && fo.width_mm == 85 && fo.dpi == 600 && fo.font_pt == 8);
+  CHECK(fig_opts_from("png,jpeg", 0, 0, 0, 0, &fo, err, sizeof err) == -1);
+
+  /* single column: the 2 x 2 figure still lays out */
+  fig_opts narrow = o;
+  narrow.width_mm = PL_WIDTH_SINGLE_MM;
+  CHECK_MSG(fig_time_history(tc, 3, 100, 200, &narrow, base("th_single"), err, sizeof err) == 0,
+            "%s", err);
+  pl_shutdown();
+  CHECK_DONE();
+}

@@ -1,0 +1,88 @@
+/* test_render_backends.c: OSMesa and EGL (surfaceless) give the same frame.
+ *
+ * Both run llvmpipe on Debian 12, so the pixels are expected to agree
+ * exactly; the tolerance allowed is a channel difference of at most 2 on at
+ * most 0.1 % of the bytes (a driver update could change rounding in one
+ * back end first).  Exits 77 (skipped) when either back end is missing,
+ * saying which and why. */
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "check.h"
+#include "render.h"
+
+#define W 480
+#define H 270
+
+static int draw(const char *backend, uint8_t *out, char *err, size_t errsz) {
+  cp_anim_opts o;
+  cp_scene s;
+  cp_render *r;
+  cp_frame f;
+  int rc;
+  render_opts_defaults(&o);
+  render_scene_defaults(&s, 0.6);
+  o.width = W;
+  o.height = H;
+  memset(&f, 0, sizeof f);
+  f.X_m = 0.05;
+  f.theta = -0.7;
+  f.force_N = 0.8;
+  f.force_max_N = 1;
+  f.t_s = 1.25;
+  f.label = "backends";
+  if (!(r = render_create(backend, &o, &s, err, errsz))) return 77;
+  printf("%s: %s\n", render_backend(r), render_gl_renderer(r));
+  CHECK(!strcmp(render_backend(r), backend));
+  rc = render_frame(r, &f, out, err, errsz);
+  render_destroy(r);
+  return rc;
+}
+
+int main(void) {
+  uint8_t *a = malloc(W * H * 3), *b = malloc(W * H * 3);
+  char err[2048];
+  long ndiff = 0;
+  int maxd = 0, rc;
+  if ((rc = draw("osmesa", a, err, sizeof err)) != 0) {
+    printf("%s: osmesa: %s\n", rc == 77 ? "SKIP" : "FAIL", err);
+    return rc == 77 ? 77 : 1;
+  }
+  if ((rc = draw("egl", b, err, sizeof err)) != 0) {
+    printf("%s: egl: %s\n", rc == 77 ? "SKIP" : "FAIL", err);
+    return rc == 77 ? 77 : 1;
+  }
+  for (size_t i = 0; i < (size_t)W * H * 3; i++) {
+    int d = abs((int)a[i] - (int)b[i]);
+    if (d) ndiff++;
+    if (d > maxd) maxd = d;
+  }
+  printf("osmesa vs egl: %ld of %d bytes differ, max difference %d\n", ndiff, W * H * 3, maxd);
+  CHECK(maxd <= 2);
+  CHECK(ndiff <= W * H * 3 / 1000);
+  /* a second OSMesa renderer after EGL still works (contexts switch cleanly) */
+  CHECK(draw("osmesa", b, err, sizeof err) == 0);
+  CHECK(memcmp(a, b, W * H * 3) == 0);
+  /* CARTPEND_GL picks the back end when the option is empty */
+  setenv("CARTPEND_GL", "egl", 1);
+  {
+    cp_anim_opts o;
+    cp_scene s;
+    cp_render *r;
+    render_opts_defaults(&o);
+    render_scene_defaults(&s, 0.6);
+    o.width = o.height = 32;
+    r = render_create(NULL, &o, &s, err, sizeof err);
+    CHECK_MSG(r && !strcmp(render_backend(r), "egl"), "%s", r ? render_backend(r) : err);
+    render_destroy(r);
+    setenv("CARTPEND_GL", "nonesuch", 1);
+    CHECK(render_create(NULL, &o, &s, err, sizeof err) == NULL);
+    CHECK_STR_CONTAINS(err, "'nonesuch' (expected \"osmesa\", \"egl\" or \"\") from CARTPEND_GL");
+  }
+  unsetenv("CARTPEND_GL");
+  free(a);
+  free(b);
+  CHECK_DONE();
+}
