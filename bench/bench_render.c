@@ -12,6 +12,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "anim.h"
@@ -19,6 +20,13 @@
 #include "log.h"
 #include "pngio.h"
 #include "render.h"
+
+/* CPU time of the whole process (all threads), s: the 2-core budget */
+static double cpu_now(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
 
 static void fill_frames(cp_frame *f, long n, double fps, double l) {
   for (long i = 0; i < n; i++) {
@@ -44,7 +52,7 @@ int main(int argc, char **argv) {
   uint8_t *raw, *out;
   char err[2048], dir[] = "/tmp/cartpend-bench-XXXXXX", path[1200];
   long n = 300;
-  double draw = 0, read = 0, t0, post_s, enc_s, nd;
+  double draw = 0, read = 0, t0, post_s, enc_s, nd, c0, cpu_render, cpu_e2e;
   int c;
   cp_png_opts po;
   render_opts_defaults(&o);
@@ -90,6 +98,7 @@ int main(int argc, char **argv) {
       return 1;
     }
   /* 1: render only */
+  c0 = cpu_now();
   for (long i = 0; i < n; i++) {
     cp_render_times t;
     if (render_frame_raw(r, &frames[i], raw, err, sizeof err) != 0) {
@@ -100,6 +109,7 @@ int main(int argc, char **argv) {
     draw += t.draw_s;
     read += t.readback_s;
   }
+  cpu_render = cpu_now() - c0;
   render_destroy(r);
   /* 2: CPU post-processing of the last frame, one thread */
   if (!(post = render_post_create(&o, err, sizeof err))) {
@@ -133,11 +143,13 @@ int main(int argc, char **argv) {
   /* 4: end to end through the frame writer */
   cp_log_level = 0;
   snprintf(path, sizeof path, "%s/frames", dir);
+  c0 = cpu_now();
   if (anim_write_frames(&o, &s, frames, n, path, &st, err, sizeof err) != 0) {
     fprintf(stderr, "bench_render: %s\n", err);
     fs_remove_tree(dir);
     return 1;
   }
+  cpu_e2e = cpu_now() - c0;
   fs_remove_tree(dir);
   nd = (double)n;
   printf("  %-34s %8.2f ms/frame %8.1f frames/s\n", "draw (incl. MSAA resolve)", 1e3 * draw / nd, nd / draw);
@@ -150,6 +162,8 @@ int main(int argc, char **argv) {
          nd / enc_s);
   printf("  %-34s %8.2f ms/frame %8.1f frames/s  (%d encoder threads, %.0f kB/frame)\n", "end to end", 1e3 / st.fps,
          st.fps, st.workers, st.bytes / 1e3 / (double)st.frames);
+  printf("  CPU time (all threads): render only %.2f ms/frame, end to end %.2f ms/frame\n", 1e3 * cpu_render / nd,
+         1e3 * cpu_e2e / nd);
   free(frames);
   free(raw);
   free(out);

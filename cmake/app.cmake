@@ -2,7 +2,7 @@
 add_library(cp_pipeline STATIC src/pipeline.c)
 target_link_libraries(cp_pipeline PUBLIC cp_core cp_analysis cp_figures cp_report_params cp_anim)
 add_executable(cartpend src/main.c)
-target_link_libraries(cartpend PRIVATE cp_pipeline cp_warnings)
+target_link_libraries(cartpend PRIVATE cp_pipeline cp_figures cp_warnings)
 
 # benchmarks: `cmake --build build --target bench` builds and runs every bench_*
 add_executable(bench_sim bench/bench_sim.c)
@@ -15,3 +15,9 @@ foreach(b ${CP_BENCHES})
   endif()
 endforeach()
 add_custom_target(bench ${CP_BENCH_CMDS} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} USES_TERMINAL)
+
+# the whole pipeline end to end (report, browser, cache, atomicity, bad input)
+add_test(NAME test_pipeline COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_pipeline.sh
+  $<TARGET_FILE:cartpend> ${CMAKE_SOURCE_DIR})
+set_tests_properties(test_pipeline PROPERTIES TIMEOUT 600
+  ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_SOURCE_DIR}/tests/lsan_plot.supp")

@@ -24,7 +24,10 @@ void main() {
   vec3 h = normalize(u_light + v);
   float kd = max(dot(n, u_light), 0.0);
   float fd = max(dot(n, fill), 0.0);
-  float ks = pow(max(dot(n, h), 0.0), u_shine) * step(0.0, kd);
+  // Schlick's rational form of pow(x, shine): one division instead of the
+  // exp2/log2 pair, which llvmpipe evaluates for every pixel
+  float x = max(dot(n, h), 0.0);
+  float ks = x / (u_shine - u_shine * x + x) * step(0.0, kd);
   // hemisphere ambient: brighter from the sky than from the floor
   float amb = 0.38 + 0.16 * n.y;
   vec3 c = u_color.rgb * (amb + 0.55 * kd + 0.18 * fd) + vec3(0.25 * ks);

@@ -252,6 +252,7 @@ typedef struct {
   char output[CP_PATH_MAX];
   yaml_mark_t output_mark;
   yaml_mark_t params_mark;
+  yaml_mark_t anim_mark;   /* the 'animation' key, for cross-key errors */
   int have_params;
 } walk;
 
@@ -479,6 +480,7 @@ static int walk_mapping(walk *w, cp_case *c, yaml_node_t *map, const char *secti
         w->params_mark = kn->start_mark;
         w->have_params = 1;
       }
+      if (!strcmp(key, "animation")) w->anim_mark = kn->start_mark;
       if (walk_mapping(w, c, vn, key) != 0) return -1;
       continue;
     }
@@ -653,11 +655,14 @@ static void sweep_label(char *out, size_t n, const char *key, double v) {
 
 /* ---- loading ----------------------------------------------------------- */
 
+static int check_animation(walk *w, const cp_case *c);
+
 static int build_case(walk *w, cp_case *c, const char *path, const char *base) {
   case_defaults(c);
   memset(&w->ps, 0, sizeof w->ps);
   w->output[0] = '\0';
   w->have_params = 0;
+  w->anim_mark = (yaml_mark_t){0, 0, 0};
   snprintf(c->source, sizeof c->source, "%s", path);
   yaml_node_t *root = yaml_document_get_root_node(w->doc);
   if (!root) return fail(w, (yaml_mark_t){0, 0, 0}, "empty case file");
@@ -684,8 +689,37 @@ static int build_case(walk *w, cp_case *c, const char *path, const char *base) {
     return fail(w, root->start_mark, "'analysis': sigma1_max must exceed sigma1_min");
   if (c->anim.png_level > 9) return fail(w, root->start_mark, "'animation': png_level must be 0..9");
   if (c->anim.png_filter > 5) return fail(w, root->start_mark, "'animation': png_filter must be 0..5");
+  if (check_animation(w, c) != 0) return -1;
   if (model_mass_det(&c->par, c->model, c->y0[2]) <= 0.0)
     return fail(w, root->start_mark, "singular mass matrix at the initial angle");
+  return 0;
+}
+
+/* Animation settings that can be judged before anything runs: picture size,
+ * the frame window against the simulated range, the frame count. */
+static int check_animation(walk *w, const cp_case *c) {
+  const cp_anim_opts *a = &c->anim;
+  yaml_mark_t m = w->anim_mark;
+  if (!a->enabled) return 0;
+  if (a->width < 16 || a->width > 8192 || a->height < 16 || a->height > 8192)
+    return fail(w, m, "'animation': picture %dx%d outside 16..8192 pixels per side", a->width, a->height);
+  if (a->msaa > 16) return fail(w, m, "'animation': msaa %d: at most 16 samples", a->msaa);
+  if (!a->time_in_tau && !c->physical)
+    return fail(w, m, "'animation': time_unit 'seconds' needs physical parameters (use 'tau')");
+  double unit = a->time_in_tau ? 1.0 : c->phys.omega1; /* tau per window unit */
+  const char *u = a->time_in_tau ? "tau" : "s";
+  if (a->t_end < a->t_start) return fail(w, m, "'animation': end (%g) before start (%g)", a->t_end, a->t_start);
+  double lo = c->tau0 / unit, hi = c->tau1 / unit;
+  if (a->t_start < lo - 1e-9 || a->t_end > hi + 1e-9)
+    return fail(w, m, "'animation': window [%g, %g] %s lies outside the simulated range [%g, %g] %s", a->t_start,
+                a->t_end, u, lo, hi, u);
+  if (a->still_at >= 0 && (a->still_at < lo - 1e-9 || a->still_at > hi + 1e-9))
+    return fail(w, m, "'animation': still_at = %g %s lies outside the simulated range [%g, %g] %s", a->still_at, u, lo,
+                hi, u);
+  double frames = floor((a->t_end - a->t_start) * a->fps + 1e-9) + 1;
+  if (frames > (double)a->max_frames && !a->force)
+    return fail(w, m, "'animation': %.0f frames exceed max_frames = %ld (set force: true to allow)", frames,
+                a->max_frames);
   return 0;
 }
 

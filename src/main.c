@@ -12,6 +12,7 @@
 #include "case.h"
 #include "log.h"
 #include "pipeline.h"
+#include "plot.h"
 #include "version.h"
 
 static void usage(FILE *fp) {
@@ -36,6 +37,7 @@ static void usage(FILE *fp) {
       "  -j, --jobs N         cases in parallel (default: number of cores)\n"
       "      --formats LIST   figure formats, e.g. png,svg,pdf (overrides the case files)\n"
       "      --dpi N          PNG resolution of figures\n"
+      "      --width W        figure width: single (85 mm), double (175 mm), or e.g. 120mm, 300pt\n"
       "      --backend NAME   render back end: osmesa or egl (also CARTPEND_GL)\n"
       "      --no-frames      skip the animation frames (still only)\n"
       "      --force          recompute cases even when cached results are current\n"
@@ -60,7 +62,7 @@ int main(int argc, char **argv) {
       {"quiet", no_argument, NULL, 'q'},       {"verbose", no_argument, NULL, 'v'},
       {"help", no_argument, NULL, 'h'},        {"version", no_argument, NULL, 'V'},
       {"formats", required_argument, NULL, 'F'}, {"dpi", required_argument, NULL, 'D'},
-      {"backend", required_argument, NULL, 'B'}, {"no-frames", no_argument, NULL, 'N'},
+      {"backend", required_argument, NULL, 'B'}, {"width", required_argument, NULL, 'W'}, {"no-frames", no_argument, NULL, 'N'},
       {"force", no_argument, NULL, 'f'},       {NULL, 0, NULL, 0},
   };
   int ch;
@@ -93,6 +95,14 @@ int main(int argc, char **argv) {
             return 2;
           }
           break;
+        case 'W': {
+          char werr[256];
+          if (pl_parse_width(optarg, &o.width_mm, werr, sizeof werr) != 0) {
+            fprintf(stderr, "cartpend: --width: %s\n", werr);
+            return 2;
+          }
+          break;
+        }
         case 'B': snprintf(o.backend, sizeof o.backend, "%s", optarg); break;
         case 'N': o.no_frames = 1; break;
         case 'f': o.force = 1; break;

@@ -93,7 +93,8 @@ int pipeline_set_command(pipe_opts *o, const char *w) {
 
 static int fig_options(const pipe_opts *o, const cp_case *c, fig_opts *fo, char *err, size_t errsz) {
   fig_opts_default(fo);
-  return fig_opts_from(o->formats[0] ? o->formats : c->plot.formats, c->plot.width_mm, c->plot.height_mm,
+  return fig_opts_from(o->formats[0] ? o->formats : c->plot.formats, o->width_mm > 0 ? o->width_mm : c->plot.width_mm,
+                       o->width_mm > 0 ? 0.0 : c->plot.height_mm,
                        c->plot.font_pt, o->dpi > 0 ? o->dpi : c->plot.dpi, fo, err, errsz);
 }
 
@@ -721,8 +722,8 @@ nomem:
  * change outputs. */
 static void group_key(const pipe_opts *o, const cp_group *g, char out[65]) {
   char buf[512];
-  int n = snprintf(buf, sizeof buf, "%s|%s|%s|%s|%g|%s|%d|%d", g->sha256, CP_VERSION, CP_GIT_COMMIT, o->formats, o->dpi,
-                   o->backend, o->no_frames, (int)o->upto);
+  int n = snprintf(buf, sizeof buf, "%s|%s|%s|%s|%g|%g|%s|%d|%d", g->sha256, CP_VERSION, CP_GIT_COMMIT, o->formats,
+                   o->dpi, o->width_mm, o->backend, o->no_frames, (int)o->upto);
   fs_sha256_hex(buf, (size_t)(n > 0 ? n : 0), out);
 }
 

@@ -15,6 +15,7 @@ typedef struct {
   int jobs;               /* worker threads */
   char formats[32];       /* "" = from the case */
   double dpi;             /* 0 = from the case */
+  double width_mm;        /* figure width; 0 = from the case */
   char backend[16];
   int no_frames;
   int force;              /* ignore the result cache */

@@ -343,13 +343,13 @@ static void test_shader_errors(const cp_scene *s, const char *dir) {
   CHECK_STR_CONTAINS(err, want);
   render_destroy(r);
   /* a missing file is named too */
-  snprintf(path, sizeof path, "%s/ground.frag", sd);
+  snprintf(path, sizeof path, "%s/flat.frag", sd);
   CHECK(remove(path) == 0);
   snprintf(path, sizeof path, "%s/scene.frag", sd);
   CHECK(fs_write_atomic(path, src, n, err, sizeof err) == 0);
   r = render_create(NULL, &o, s, err, sizeof err);
   CHECK(r == NULL);
-  CHECK_STR_CONTAINS(err, "ground.frag");
+  CHECK_STR_CONTAINS(err, "flat.frag");
   render_destroy(r);
   unsetenv("CARTPEND_SHADER_DIR");
   free(src);

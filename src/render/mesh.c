@@ -86,12 +86,6 @@ void mesh_cone_x(cp_mesh *m, int nseg) {
   }
 }
 
-void mesh_quad_y(cp_mesh *m) {
-  const double a[3] = {-0.5, 0, 0.5}, b[3] = {0.5, 0, 0.5}, c[3] = {0.5, 0, -0.5}, d[3] = {-0.5, 0, -0.5};
-  const double n[3] = {0, 1, 0};
-  quad(m, a, b, c, d, n);
-}
-
 void mesh_helix_x(cp_mesh *m, double x0, double x1, double R, double r, double ncoil, int seg, int sides) {
   int ns = (int)ceil(ncoil * seg);
   double L = x1 - x0;

@@ -1,6 +1,6 @@
 /* mesh.h: shape parameters -> triangle lists (position + normal) and 4x4 maths.
  *
- * Shapes are unit primitives (cube, cylinder and cone along +x, ground quad)
+ * Shapes are unit primitives (cube, cylinder and cone along +x)
  * placed by model matrices, plus the helix of the spring, rebuilt each frame
  * so that its coils stretch with the cart while the wire keeps its radius.
  * Matrices are column-major doubles, as OpenGL expects after conversion. */
@@ -29,8 +29,6 @@ void mesh_cube(cp_mesh *m);
 void mesh_cylinder_x(cp_mesh *m, int nseg);
 /* Cone along +x: base radius 1 at x = 0 (capped), apex at x = 1. */
 void mesh_cone_x(cp_mesh *m, int nseg);
-/* Square [-0.5, 0.5]^2 in the x-z plane facing +y. */
-void mesh_quad_y(cp_mesh *m);
 /* Tube of wire radius r along a helix of coil radius R about the x axis from
  * x0 to x1 (m, any order), ncoil turns, seg segments per turn, sides around. */
 void mesh_helix_x(cp_mesh *m, double x0, double x1, double R, double r, double ncoil, int seg, int sides);

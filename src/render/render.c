@@ -26,7 +26,7 @@
 enum { AA_NONE, AA_FXAA, AA_MSAA };
 
 /* Static shapes, ranges in the static vertex buffer. */
-enum { SH_CUBE, SH_CYL, SH_CONE, SH_QUAD, SH_COUNT, SH_HELIX = SH_COUNT };
+enum { SH_CUBE, SH_CYL, SH_CONE, SH_COUNT, SH_HELIX = SH_COUNT };
 
 /* One thing to draw this frame. */
 typedef struct {
@@ -43,7 +43,7 @@ typedef struct {
 /* A linked program and its uniforms (-1 where the shader has none). */
 typedef struct {
   GLuint id;
-  GLint model, normal, viewproj, color, eye, light, bg, fade, shine;
+  GLint model, normal, viewproj, color, eye, light, shine;
 } cp_prog;
 
 struct cp_render {
@@ -58,7 +58,7 @@ struct cp_render {
   GLuint fbo_res, rb_res;         /* single-sample result of the MSAA resolve */
   uint8_t *raw;                   /* read-back before post-processing (w*h*3) */
   cp_post *post;                  /* CPU anti-aliasing and overlay of render_frame */
-  cp_prog lit, flat, ground;       /* scene.frag, flat.frag, ground.frag */
+  cp_prog lit, flat;              /* scene.frag, flat.frag */
   GLuint vao, vbo_static, vbo_dyn;
   GLint first[SH_COUNT];          /* first vertex of each static shape */
   GLsizei count[SH_COUNT];        /* vertices of each static shape */
@@ -227,11 +227,11 @@ static item *add(item *it, int *n, int shape, unsigned id, const double rgb[3], 
   return p;
 }
 
-/* Everything but the ground, for frame f; also rebuilds the spring helix. */
+/* Everything to draw for frame f; also rebuilds the spring helix. */
 static int build_items(cp_render *r, const cp_frame *f, item *it) {
   static const double wall_c[3] = {0.74, 0.74, 0.72}, steel[3] = {0.46, 0.48, 0.52},
                       dark[3] = {0.22, 0.22, 0.24}, housing[3] = {0.58, 0.60, 0.64},
-                      rod[3] = {0.82, 0.82, 0.84};
+                      rod[3] = {0.82, 0.82, 0.84}, plate_c[3] = {0.80, 0.80, 0.78};
   layout L;
   int n = 0;
   item *p;
@@ -240,6 +240,11 @@ static int build_items(cp_render *r, const cp_frame *f, item *it) {
   xc = r->s.x_scale * f->X_m;
   xcl = xc - 0.5 * L.cw;
 
+  /* base plate: the floor under the apparatus (a full floor would cost
+   * llvmpipe a shaded pixel over half the frame) */
+  p = add(it, &n, SH_CUBE, CP_ID_BG, plate_c, 0, 4);
+  box_at(p->model, 0.5 * (L.xw + L.xend) - 0.05 * L.l, -0.02 * L.l, 0.15 * L.l, L.xend - L.xw + 0.7 * L.l, 0.04 * L.l,
+         1.5 * L.l);
   /* wall anchor, floor to above the cart */
   p = add(it, &n, SH_CUBE, CP_ID_OTHER, wall_c, 0, 8);
   box_at(p->model, L.xw - 0.04 * L.l, 0.8 * L.l, 0, 0.08 * L.l, 1.6 * L.l, 0.9 * L.l);
@@ -372,7 +377,6 @@ static int upload_static(cp_render *r, char *err, size_t errsz) {
   start = m.n; mesh_cube(&m); r->first[SH_CUBE] = (GLint)start; r->count[SH_CUBE] = (GLsizei)(m.n - start);
   start = m.n; mesh_cylinder_x(&m, 32); r->first[SH_CYL] = (GLint)start; r->count[SH_CYL] = (GLsizei)(m.n - start);
   start = m.n; mesh_cone_x(&m, 32); r->first[SH_CONE] = (GLint)start; r->count[SH_CONE] = (GLsizei)(m.n - start);
-  start = m.n; mesh_quad_y(&m); r->first[SH_QUAD] = (GLint)start; r->count[SH_QUAD] = (GLsizei)(m.n - start);
   if (m.oom) {
     mesh_free(&m);
     snprintf(err, errsz, "render: out of memory building meshes");
@@ -405,15 +409,16 @@ static void setup_camera(cp_render *r) {
   int autocam = r->o.cam_eye[0] == r->o.cam_target[0] && r->o.cam_eye[1] == r->o.cam_target[1] &&
                 r->o.cam_eye[2] == r->o.cam_target[2];
   get_layout(&r->s, &L);
+  /* frame the floor to the top of the link's reach (it may swing over) */
   W = (L.xend - L.xw) + 0.5 * L.l;
-  H = 2.0 * L.l;
+  H = L.yc + 1.1 * L.l;
   if (autocam) {
     tgt[0] = 0.5 * (L.xw + L.xend);
-    tgt[1] = 0.9 * L.l;
+    tgt[1] = 0.47 * H;
     tgt[2] = 0;
     if (r->o.fov_deg > 0) {
       double tv = tan(0.5 * r->o.fov_deg * M_PI / 180), d[3] = {0.15, 0.32, 1.0}, n;
-      dist = fmax(0.5 * H / tv, 0.5 * W / (tv * aspect)) * 1.08;
+      dist = fmax(0.5 * H / tv, 0.5 * W / (tv * aspect)) * 1.05;
       n = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
       for (int i = 0; i < 3; i++) eye[i] = tgt[i] + dist * d[i] / n;
     } else {
@@ -459,8 +464,6 @@ static int load_prog(cp_render *r, const char *dir, const char *fs, cp_prog *p, 
   p->color = gl->GetUniformLocation(p->id, "u_color");
   p->eye = gl->GetUniformLocation(p->id, "u_eye");
   p->light = gl->GetUniformLocation(p->id, "u_light");
-  p->bg = gl->GetUniformLocation(p->id, "u_bg");
-  p->fade = gl->GetUniformLocation(p->id, "u_fade");
   p->shine = gl->GetUniformLocation(p->id, "u_shine");
   if (p->model < 0 || p->viewproj < 0 || p->color < 0) {
     snprintf(err, errsz, "%s/scene.vert + %s: uniforms u_model, u_viewproj and u_color must be used", dir, fs);
@@ -531,8 +534,7 @@ cp_render *render_create(const char *backend, const cp_anim_opts *opts, const cp
     goto fail;
   }
   if (load_prog(r, dir, "scene.frag", &r->lit, err, errsz) != 0 ||
-      load_prog(r, dir, "flat.frag", &r->flat, err, errsz) != 0 ||
-      load_prog(r, dir, "ground.frag", &r->ground, err, errsz) != 0)
+      load_prog(r, dir, "flat.frag", &r->flat, err, errsz) != 0)
     goto fail;
   /* framebuffers: draw target (multisampled when asked) and resolve target */
   if (make_fbo(r, &r->fbo_draw, &r->rb_color, &r->rb_depth, r->aa == AA_MSAA ? r->samples : 1, err,
@@ -601,7 +603,7 @@ static void use_buffer(const cp_render *r, int shape, int *bound) {
 }
 
 /* make p current and give it the per-frame uniforms */
-static void use_prog(const cp_render *r, const cp_prog *p, const layout *L) {
+static void use_prog(const cp_render *r, const cp_prog *p) {
   const cp_gl *gl = &r->gl;
   float vp[16];
   for (int i = 0; i < 16; i++) vp[i] = (float)r->viewproj[i];
@@ -615,25 +617,15 @@ static void use_prog(const cp_render *r, const cp_prog *p, const layout *L) {
     float lf[3] = {(float)r->light[0], (float)r->light[1], (float)r->light[2]};
     gl->Uniform3fv(p->light, 1, lf);
   }
-  if (p->bg >= 0) {
-    float bg[3] = {(float)r->o.bg[0], (float)r->o.bg[1], (float)r->o.bg[2]};
-    gl->Uniform3fv(p->bg, 1, bg);
-  }
-  if (p->fade >= 0) {
-    float fade[3] = {(float)(0.5 * (L->xw + L->xend)), 0.0f, (float)(2.2 * L->l + 0.5 * (L->xend - L->xw))};
-    gl->Uniform3fv(p->fade, 1, fade);
-  }
 }
 
-/* Parts first, then the floor (hidden parts of it fail the early depth
- * test), then the shadows blended onto the floor. */
+/* Parts (base plate included), then the shadows blended onto the floor. */
 static void draw_scene(cp_render *r, const item *it, int n) {
   const cp_gl *gl = &r->gl;
   const cp_prog *parts = r->id_mode ? &r->flat : &r->lit;
   layout L;
   float c[4];
   int bound = -1;
-  cp_m4 ground;
   get_layout(&r->s, &L);
   /* the winding flips with the y-flipped projection */
   gl->Enable(GL_DEPTH_TEST);
@@ -646,7 +638,7 @@ static void draw_scene(cp_render *r, const item *it, int n) {
   gl->Disable(GL_STENCIL_TEST);
 
   /* the parts, lit (or flat in the test mode) */
-  use_prog(r, parts, &L);
+  use_prog(r, parts);
   for (int i = 0; i < n; i++) {
     if (r->id_mode) {
       id_rgb(it[i].id, c);
@@ -660,29 +652,16 @@ static void draw_scene(cp_render *r, const item *it, int n) {
     draw_shape(r, it[i].shape);
   }
 
-  /* ground: a large quad at y = 0 fading into the background */
-  box_at(ground, 0.5 * (L.xw + L.xend), 0, 0, 30 * L.l, 1, 30 * L.l);
-  use_buffer(r, SH_QUAD, &bound);
-  if (r->id_mode) {
-    use_prog(r, &r->flat, &L);
-    id_rgb(CP_ID_BG, c);
-    gl->Uniform4fv(r->flat.color, 1, c);
-    set_model(r, &r->flat, ground);
-    draw_shape(r, SH_QUAD);
-    return;
-  }
-  use_prog(r, &r->ground, &L);
-  c[0] = 0.88f; c[1] = 0.88f; c[2] = 0.87f; c[3] = 1;
-  gl->Uniform4fv(r->ground.color, 1, c);
-  set_model(r, &r->ground, ground);
-  draw_shape(r, SH_QUAD);
+  if (r->id_mode) return;
 
-  /* planar shadows: flattened onto the ground, blended once per pixel (stencil) */
+  /* planar shadows on the floor plane y = 0 (the base plate's top, and
+   * beyond it the background acts as a seamless floor), blended once per
+   * pixel (stencil).  Culling stays on: a closed mesh flattened onto the
+   * plane covers its shadow twice, once per winding, and one is enough. */
   {
     cp_m4 sh, m;
     m4_shadow(sh, r->light, 0.0);
-    use_prog(r, &r->flat, &L);
-    gl->Disable(GL_CULL_FACE);
+    use_prog(r, &r->flat);
     gl->DepthMask(GL_FALSE);
     gl->DepthFunc(GL_LEQUAL);
     gl->Enable(GL_POLYGON_OFFSET_FILL);
@@ -789,7 +768,6 @@ void render_destroy(cp_render *r) {
       if (r->vao) gl->DeleteVertexArrays(1, &r->vao);
       if (r->lit.id) gl->DeleteProgram(r->lit.id);
       if (r->flat.id) gl->DeleteProgram(r->flat.id);
-      if (r->ground.id) gl->DeleteProgram(r->ground.id);
       if (r->fbo_draw) gl->DeleteFramebuffers(1, &r->fbo_draw);
       if (r->fbo_res) gl->DeleteFramebuffers(1, &r->fbo_res);
       if (r->rb_color) gl->DeleteRenderbuffers(1, &r->rb_color);

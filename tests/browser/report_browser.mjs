@@ -15,8 +15,11 @@ import { join, resolve } from "node:path";
 import { pathToFileURL } from "node:url";
 
 const SKIP = 77;
-const reportDir = resolve(process.argv[2] || "");
-const shotDir = process.argv[3] ? resolve(process.argv[3]) : join(reportDir, "..", "screens");
+// --any: a real report of any content (the pipeline's): index and every page it links
+const anyMode = process.argv.includes("--any");
+const argv = process.argv.filter((a) => a !== "--any");
+const reportDir = resolve(argv[2] || "");
+const shotDir = argv[3] ? resolve(argv[3]) : join(reportDir, "..", "screens");
 const chromiumPath = process.env.CHROMIUM || "/usr/bin/chromium";
 
 function skip(why) {
@@ -120,6 +123,37 @@ async function openChecked(file) {
   if (b.dominant > 0.97 || b.colours < 20) fail(file, `screenshot looks blank: ${JSON.stringify(b)}`);
   console.log(`ok ${file}: ${bad.n} images, screenshot ${b.width}x${b.height}, ${b.colours} colours`);
   return page;
+}
+
+if (anyMode) {
+  try {
+    const index = await openChecked("index.html");
+    const hrefs = await index.locator("article.card h2 a").evaluateAll((as) => as.map((a) => a.getAttribute("href")));
+    if (hrefs.length < 1) fail("index.html", "no case cards");
+    await index.close();
+    for (const h of hrefs) {
+      const file = decodeURIComponent(h);
+      const p = await openChecked(file);
+      // a page with an animation: play advances the frame
+      if ((await p.locator(".player-play").count()) > 0) {
+        const src0 = await p.evaluate(() => document.querySelector(".player-frame").src);
+        await p.locator(".player-play").click();
+        await p.waitForFunction((s0) => document.querySelector(".player-frame").src !== s0, src0, { timeout: 5000 })
+          .catch(() => fail(file, "play did not advance the frame"));
+        await p.locator(".player-play").click();
+      }
+      await p.close();
+    }
+  } finally {
+    await context.close();
+    rmSync(userDataDir, { recursive: true, force: true });
+  }
+  if (failures.length) {
+    console.error(`${failures.length} failure(s)`);
+    process.exit(1);
+  }
+  console.log("report in the browser: all pages ok");
+  process.exit(0);
 }
 
 try {

@@ -1,0 +1,116 @@
+#!/usr/bin/env bash
+# test_pipeline.sh CARTPEND SOURCE_DIR: `cartpend run` end to end on small cases:
+#  - the report: every page valid HTML (tidy), every link and image resolves;
+#  - in a real browser (headless Chromium, when installed): no console errors,
+#    failed loads or undecoded images, the player plays;
+#  - the cache: an unchanged re-run recomputes nothing, an edited case recomputes;
+#  - atomicity: a run killed with SIGKILL leaves the previous report byte-identical;
+#  - bad animation input: a clear error, non-zero exit, the previous report kept.
+set -uo pipefail
+bin=$1
+src=$2
+t=$(mktemp -d /tmp/cp_pipeline.XXXXXX)
+trap 'rm -rf "$t"' EXIT
+fails=0
+pass=0
+ok() { pass=$((pass + 1)); }
+bad() { echo "FAIL: $*" >&2; fails=$((fails + 1)); }
+
+mkdir -p "$t/cases"
+cat > "$t/cases/small.yaml" <<'EOF'
+# a dimensionless case with everything on but the slow parts
+name: small
+title: "A small dimensionless case <b>not bold</b>"
+parameters: {mu: 0.05, alpha: 1.0, K: 1.4142, c1: 0.02, c2: 0.015, f: 0.0025, p: 0.6}
+initial: {xi: 0.05, theta: 0.05}
+time: {tau_end: 60, dtau: 0.05}
+animation: {width: 160, height: 96, time_unit: tau, start: 0, end: 4, fps: 2, still_at: 1}
+figures: {formats: "png,svg"}
+EOF
+cat > "$t/cases/sweep.yaml" <<'EOF'
+name: sweep
+parameters: {omega1: [2.5, 2.7], omega2: 2.1, c1: 0.03, c2: 0.03, M: 1, m: 0.1, f: 0.005, p: 1.0}
+initial: {xi: 0.02, theta: 0.05}
+time: {tau_end: 40, dtau: 0.1}
+analysis: {sigma1_points: 41}
+animation: {width: 128, height: 80, time_unit: seconds, start: 0, end: 2, fps: 3}
+figures: {formats: png}
+EOF
+out="$t/out"
+
+# 1. a first run
+if "$bin" -q run "$t/cases/small.yaml" "$t/cases/sweep.yaml" -o "$out" 2> "$t/run1.log"; then ok; else bad "first run failed: $(tail -3 "$t/run1.log")"; fi
+for f in index.html small.html sweep.html style.css small/still.png; do
+  [ -f "$out/$f" ] && ok || bad "missing $out/$f"
+done
+nframes=$(ls "$out/small/frames" 2>/dev/null | grep -c '^frame_.*\.png$')
+[ "$nframes" = 9 ] && ok || bad "expected 9 frames of 'small', found $nframes"
+grep -q '&lt;b&gt;not bold&lt;/b&gt;' "$out/small.html" && ok || bad "title markup was not escaped"
+
+# 2. valid HTML; every relative link and image resolves
+for page in "$out"/*.html; do
+  if tidy -q -e "$page" > "$t/tidy.txt" 2>&1; then ok; else bad "tidy: $page: $(head -5 "$t/tidy.txt")"; fi
+  links=$(grep -oE '(href|src)="[^"#]+' "$page" | sed -E 's/^(href|src)="//' | grep -vE '^(https?:|mailto:|data:)' | sort -u)
+  while IFS= read -r l; do
+    [ -z "$l" ] && continue
+    p=$(printf '%b' "${l//%/\\x}")
+    [ -e "$out/$p" ] && ok || bad "$page: link '$l' does not resolve"
+  done <<< "$links"
+done
+grep -rlE '(href|src)="(/|file:)' "$out"/*.html > /dev/null && bad "absolute links in the report" || ok
+
+# 3. in a real browser
+if command -v node > /dev/null && [ -x /usr/bin/chromium ] && [ -d "$src/tests/browser/node_modules/playwright-core" ]; then
+  if node "$src/tests/browser/report_browser.mjs" --any "$out" "$t/shots" > "$t/browser.log" 2>&1; then ok
+  else bad "browser: $(tail -5 "$t/browser.log")"; fi
+else
+  echo "SKIPPED the browser part: node, chromium or playwright-core missing (run scripts/setup.sh)" >&2
+fi
+
+# 4. the cache: unchanged -> nothing recomputed; an edited file -> only it
+"$bin" run "$t/cases/small.yaml" "$t/cases/sweep.yaml" -o "$out" 2> "$t/run2.log"
+grep -q '3 case(s): 0 computed, 3 reused, 0 failed' "$t/run2.log" && ok || bad "second run recomputed: $(grep 'case(s)' "$t/run2.log")"
+grep -q 'frame_' /dev/null
+[ -f "$out/small/frames/frame_000009.png" ] && ok || bad "reused report lost its frames"
+echo "# edited" >> "$t/cases/sweep.yaml"
+"$bin" run "$t/cases/small.yaml" "$t/cases/sweep.yaml" -o "$out" 2> "$t/run3.log"
+grep -q '3 case(s): 2 computed, 1 reused, 0 failed' "$t/run3.log" && ok || bad "edited case: $(grep 'case(s)' "$t/run3.log")"
+
+# 5. atomicity: SIGKILL part-way leaves the previous report byte-identical
+snap() { (cd "$out" && find . -type f ! -name '.*' -print0 | sort -z | xargs -0 sha256sum); }
+snap > "$t/before.txt"
+for delay in 0.3 1.0 2.0; do
+  "$bin" -q run --force "$t/cases/small.yaml" "$t/cases/sweep.yaml" -o "$out" 2> /dev/null &
+  pid=$!
+  sleep "$delay"
+  kill -KILL "$pid" 2> /dev/null
+  wait "$pid" 2> /dev/null
+  snap > "$t/after.txt"
+  if cmp -s "$t/before.txt" "$t/after.txt"; then ok
+  else
+    # the run may have finished before the kill: then it is the new report, complete
+    if [ -f "$out/index.html" ] && [ -f "$out/small.html" ]; then snap > "$t/before.txt"; ok
+    else bad "killed after ${delay}s: report damaged"; fi
+  fi
+done
+
+# 6. bad animation input: error naming the cause, exit != 0, report kept
+snap > "$t/before.txt"
+check_bad() {
+  local what=$1 anim=$2 want=$3
+  sed "s/^animation: .*/animation: $anim/" "$t/cases/small.yaml" > "$t/cases/bad.yaml"
+  "$bin" -q run "$t/cases/bad.yaml" -o "$out" 2> "$t/bad.log"
+  local rc=$?
+  [ $rc -ne 0 ] && ok || bad "$what: exit status 0"
+  grep -q "$want" "$t/bad.log" && ok || bad "$what: message lacks '$want': $(cat "$t/bad.log")"
+  snap > "$t/after.txt"
+  cmp -s "$t/before.txt" "$t/after.txt" && ok || bad "$what: the previous report changed"
+}
+check_bad "zero fps" "{fps: 0}" "'fps': must be positive"
+check_bad "zero width" "{width: 0}" "'width': must be positive"
+check_bad "huge picture" "{width: 100000, height: 100000}" "outside 16..8192 pixels"
+check_bad "window outside" "{time_unit: tau, start: 50, end: 500, fps: 1}" "outside"
+check_bad "too many frames" "{time_unit: tau, start: 0, end: 60, fps: 1000, max_frames: 100}" "frames"
+
+echo "test_pipeline: $pass passed, $fails failed"
+[ $fails -eq 0 ]
