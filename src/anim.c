@@ -69,12 +69,7 @@ double anim_frame_time(const cp_anim_opts *o, long i) { return o->t_start + (dou
 
 /* picture size and PNG options: what a still needs too */
 static int check_picture(const cp_anim_opts *o, char *err, size_t errsz) {
-  if (o->width < CP_RENDER_MIN_DIM || o->height < CP_RENDER_MIN_DIM || o->width > CP_RENDER_MAX_DIM ||
-      o->height > CP_RENDER_MAX_DIM) {
-    snprintf(err, errsz, "animation: picture size %dx%d outside %d..%d pixels per side", o->width, o->height,
-             CP_RENDER_MIN_DIM, CP_RENDER_MAX_DIM);
-    return -1;
-  }
+  if (render_check_size(o->width, o->height, err, errsz) != 0) return -1;
   if (o->png_level < 0 || o->png_level > 9 || o->png_filter < 0 || o->png_filter > CP_PNG_FILTER_ALL) {
     snprintf(err, errsz, "animation: png level %d (0..9) or filter %d (0..5) out of range", o->png_level,
              o->png_filter);
@@ -246,9 +241,10 @@ static void *worker_main(void *arg) {
 }
 
 /* Encoder threads: one per online CPU (at least 1, at most 8), or
- * $CARTPEND_ENCODERS.  With 2 cores two encoders beat one: llvmpipe's
- * rasteriser threads idle while the render thread reads back and builds
- * the next frame, and the encoders fill those gaps. */
+ * $CARTPEND_ENCODERS.  With 2 cores two encoders beat one (bench_render at
+ * 1280x720: 128 against 115 frames/s): llvmpipe's rasteriser threads idle
+ * while the render thread reads back and builds the next frame, and the
+ * encoders fill those gaps. */
 static int encoder_count(void) {
   const char *e = getenv("CARTPEND_ENCODERS");
   long n = e && e[0] ? strtol(e, NULL, 10) : sysconf(_SC_NPROCESSORS_ONLN);

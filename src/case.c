@@ -199,7 +199,7 @@ static const keydef KEYS[] = {
     {"animation", "start", T_NUM, OFF(anim.t_start), 0, 0, 0, ""},
     {"animation", "end", T_NUM, OFF(anim.t_end), 0, 0, 0, ""},
     {"animation", "still_at", T_NUM, OFF(anim.still_at), 0, 0, 0, ""},
-    {"animation", "msaa", T_INT, OFF(anim.msaa), 0, C_POS, 0, ""},
+    {"animation", "msaa", T_INT, OFF(anim.msaa), 0, C_NONNEG, 0, "0 none, 1 FXAA, >=2 MSAA samples"},
     {"animation", "overlay", T_BOOL, OFF(anim.overlay), 0, 0, 0, ""},
     {"animation", "x_scale", T_NUM, OFF(anim.x_scale), 0, C_POS, 0, ""},
     {"animation", "camera_eye", T_VEC3, OFF(anim.cam_eye), 0, 0, 0, ""},

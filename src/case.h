@@ -60,7 +60,7 @@ typedef struct {
   int time_in_tau;        /* 1: window and fps are in tau; 0: in seconds */
   double t_start, t_end;  /* frame window */
   double still_at;        /* time of the still (same unit); <0: none */
-  int msaa;               /* samples (1 = off) */
+  int msaa;               /* anti-aliasing: 0 none, 1 FXAA (CPU, fast), >= 2 multisample FBO samples */
   int overlay;            /* draw the text overlay */
   double x_scale;         /* exaggerate the cart displacement in the picture */
   double cam_eye[3], cam_target[3]; /* metres, scene units */

@@ -609,6 +609,10 @@ static int write_group_page(const pipe_opts *o, cp_report *rep, group_run *gr, c
     if (gr->runs[i].have_cmp) add_figure(rep, figs, &nfig, &gr->runs[i].fig_cmp);
   page.figures = figs;
   page.nfig = nfig;
+  /* the index thumbnail: the frequency response where that is the point of the page */
+  if (c0->analysis.exact)
+    for (int i = 0; i < nfig; i++)
+      if (figs[i].png && strstr(figs[i].png, "fig_frc_paper34")) page.thumbnail = figs[i].png;
 
   /* the animation of the group's first case */
   const case_run *ra = &gr->runs[0];

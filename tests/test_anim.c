@@ -188,6 +188,9 @@ int main(int argc, char **argv) {
     b.height = 20000;
     CHECK(anim_write_frames(&b, &s, f, NF, d4, NULL, err, sizeof err) != 0);
     CHECK_STR_CONTAINS(err, "outside");
+    b.width = b.height = 8000;
+    CHECK(anim_write_frames(&b, &s, f, NF, d4, NULL, err, sizeof err) != 0);
+    CHECK_STR_CONTAINS(err, "more than");
     b = o;
     b.fps = -1;
     CHECK(anim_write_frames(&b, &s, f, NF, d4, NULL, err, sizeof err) != 0);
@@ -199,7 +202,8 @@ int main(int argc, char **argv) {
     CHECK(!fs_exists(d4));
     /* a huge run is refused by the disk estimate unless forced */
     b = o;
-    b.width = b.height = 8192;
+    b.width = 7680;
+    b.height = 4320;
     b.max_frames = 0;
     CHECK(anim_check(&b, 5000000, d4, err, sizeof err) != 0);
     CHECK_STR_CONTAINS(err, "GB");

@@ -25,7 +25,7 @@
 #define ORTHO_H 1.2      /* metres visible vertically */
 #define PX_PER_M (H / ORTHO_H)
 
-static void test_opts(cp_anim_opts *o, const cp_scene *s, cp_render *probe) {
+static void test_opts(cp_anim_opts *o, const cp_render *probe) {
   double hinge[3];
   render_opts_defaults(o);
   o->width = W;
@@ -34,7 +34,6 @@ static void test_opts(cp_anim_opts *o, const cp_scene *s, cp_render *probe) {
   o->overlay = 0;
   o->fov_deg = 0;
   o->ortho_height = ORTHO_H;
-  (void)s;
   /* front view centred on the hinge at X = 0 */
   if (probe) {
     render_hinge_pos(probe, 0, hinge);
@@ -115,9 +114,8 @@ static int dump(const char *path) {
   return rc;
 }
 
-static void test_geometry(cp_render *r, const cp_render *unused) {
+static void test_geometry(cp_render *r) {
   uint8_t *a = malloc(W * H * 3), *b = malloc(W * H * 3);
-  (void)unused;
   /* cart centroid moves by dX * px/m to the right */
   {
     cp_frame f0 = frame(0, 0, 0), f1 = frame(0.1, 0, 0), f2 = frame(-0.08, 0, 0);
@@ -388,14 +386,14 @@ int main(int argc, char **argv) {
   char err[2048], dir[] = "/tmp/cp-test-render-XXXXXX";
   if (argc == 3 && !strcmp(argv[1], "--dump")) return dump(argv[2]);
   render_scene_defaults(&s, L_M);
-  test_opts(&o, &s, NULL);
+  test_opts(&o, NULL);
   probe = render_create(NULL, &o, &s, err, sizeof err);
   if (!probe) {
     printf("SKIP: no OpenGL back end: %s\n", err);
     return 77;
   }
   printf("back end %s: %s\n", render_backend(probe), render_gl_renderer(probe));
-  test_opts(&o, &s, probe);
+  test_opts(&o, probe);
   render_destroy(probe);
   CHECK(mkdtemp(dir) != NULL);
 
@@ -403,7 +401,7 @@ int main(int argc, char **argv) {
   CHECK_MSG(r != NULL, "%s", err);
   if (r) {
     render_set_id_mode(r, 1);
-    test_geometry(r, NULL);
+    test_geometry(r);
     render_destroy(r);
   }
   /* x_scale exaggerates the displacement, and only that */

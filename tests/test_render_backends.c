@@ -65,6 +65,44 @@ int main(void) {
   /* a second OSMesa renderer after EGL still works (contexts switch cleanly) */
   CHECK(draw("osmesa", b, err, sizeof err) == 0);
   CHECK(memcmp(a, b, W * H * 3) == 0);
+  /* the two back ends are not alive together (glvnd patches the GL entry
+   * points OSMesa uses): the second is refused, and two of one kind work */
+  {
+    cp_anim_opts o;
+    cp_scene s;
+    cp_render *r1, *r2, *r3;
+    cp_frame f;
+    uint8_t *c = malloc(64 * 64 * 3), *d = malloc(64 * 64 * 3);
+    render_opts_defaults(&o);
+    render_scene_defaults(&s, 0.6);
+    o.width = o.height = 64;
+    memset(&f, 0, sizeof f);
+    f.theta = 0.4;
+    r1 = render_create("osmesa", &o, &s, err, sizeof err);
+    r2 = render_create("egl", &o, &s, err, sizeof err);
+    CHECK(r1 != NULL && r2 == NULL);
+    CHECK_STR_CONTAINS(err, "cannot create an EGL context while an OSMesa renderer is alive");
+    r3 = render_create("", &o, &s, err, sizeof err); /* automatic: the live kind */
+    CHECK(r3 && !strcmp(render_backend(r3), "osmesa"));
+    if (r1 && r3 && c && d) {
+      CHECK(render_frame(r1, &f, c, err, sizeof err) == 0);
+      CHECK(render_frame(r3, &f, d, err, sizeof err) == 0);
+      CHECK(memcmp(c, d, 64 * 64 * 3) == 0);
+      render_destroy(r3);
+      r3 = NULL;
+      memset(d, 0, 64 * 64 * 3);
+      CHECK_MSG(render_frame(r1, &f, d, err, sizeof err) == 0, "%s", err);
+      CHECK(memcmp(c, d, 64 * 64 * 3) == 0);
+    }
+    render_destroy(r1);
+    render_destroy(r3);
+    /* after the last OSMesa renderer, EGL is allowed again */
+    r2 = render_create("egl", &o, &s, err, sizeof err);
+    CHECK_MSG(r2 != NULL, "%s", err);
+    render_destroy(r2);
+    free(c);
+    free(d);
+  }
   /* CARTPEND_GL picks the back end when the option is empty */
   setenv("CARTPEND_GL", "egl", 1);
   {

@@ -1,9 +1,11 @@
 /* aa.h: aliased RGB frame -> anti-aliased RGB frame (FXAA on the CPU).
  *
- * Why on the CPU: on llvmpipe a 4x multisampled 1280x720 frame costs about
- * 15 ms more than a plain one, and an FXAA shader pass (nine filtered
- * texture reads per pixel) about 30 ms, while this C version skips the flat
- * areas that make up most of an illustration and runs in the PNG encoder
+ * Why on the CPU: on llvmpipe (2 cores) a 4x multisampled 1280x720 frame
+ * takes 13.4 ms to draw and resolve instead of 4.6 ms, and 25 ms of CPU
+ * instead of 7 (end to end 53 instead of 127 frames/s, bench_render); an
+ * FXAA shader pass (nine filtered texture reads per pixel) cost about 30 ms.
+ * This C version skips the flat areas that make up most of an illustration
+ * (about 3 ms per frame with the overlay) and runs in the PNG encoder
  * threads, beside the next frame's rendering.  The algorithm follows
  * Lottes' FXAA 3.11 (quality preset): local contrast test, edge direction,
  * search for the edge's ends, sub-pixel blend.  Integer luma, float blend:

@@ -1,31 +1,75 @@
 /* glctx.c: back-end choice by name or CARTPEND_GL. */
 #include "glctx.h"
 
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+/* Live contexts per back end.  OSMesa and EGL must not be alive together in
+ * one process: with libglvnd, making an EGL context current patches the
+ * entry points of Mesa's shared libglapi, which OSMesa's functions are, so
+ * OSMesa calls would land in the EGL context (seen on Debian 12 / Mesa
+ * 22.3).  One after the other is fine. */
+static pthread_mutex_t live_lock = PTHREAD_MUTEX_INITIALIZER;
+static int live_osmesa = 0, live_egl = 0;
+
+static int create_kind(cp_glctx *c, int egl, char *err, size_t errsz) {
+  int rc;
+  pthread_mutex_lock(&live_lock);
+  if (egl ? live_osmesa : live_egl) {
+    pthread_mutex_unlock(&live_lock);
+    snprintf(err, errsz, "cannot create an %s context while an %s renderer is alive in this process "
+             "(libglvnd and OSMesa share GL entry points); destroy it first", egl ? "EGL" : "OSMesa",
+             egl ? "OSMesa" : "EGL");
+    return -1;
+  }
+  rc = egl ? glctx_egl_create(c, err, errsz) : glctx_osmesa_create(c, err, errsz);
+  if (rc == 0) {
+    if (egl)
+      live_egl++;
+    else
+      live_osmesa++;
+  }
+  pthread_mutex_unlock(&live_lock);
+  return rc;
+}
+
 int glctx_create(cp_glctx *c, const char *backend, char *err, size_t errsz) {
   char e1[512] = "", e2[512] = "";
   const char *env = getenv("CARTPEND_GL");
+  int first_egl;
   memset(c, 0, sizeof *c);
   /* an explicit option wins over the environment, which wins over auto */
   if (!backend || !backend[0]) backend = (env && env[0]) ? env : "";
-  if (!strcmp(backend, "osmesa")) return glctx_osmesa_create(c, err, errsz);
-  if (!strcmp(backend, "egl")) return glctx_egl_create(c, err, errsz);
+  if (!strcmp(backend, "osmesa")) return create_kind(c, 0, err, errsz);
+  if (!strcmp(backend, "egl")) return create_kind(c, 1, err, errsz);
   if (backend[0]) {
     snprintf(err, errsz, "unknown render back end '%s' (expected \"osmesa\", \"egl\" or \"\")%s",
              backend, (env && !strcmp(env, backend)) ? " from CARTPEND_GL" : "");
     return -1;
   }
-  if (glctx_osmesa_create(c, e1, sizeof e1) == 0) return 0;
-  if (glctx_egl_create(c, e2, sizeof e2) == 0) return 0;
-  snprintf(err, errsz, "no OpenGL back end available: osmesa: %s; egl: %s", e1, e2);
+  /* automatic: OSMesa first, unless EGL contexts are already alive */
+  pthread_mutex_lock(&live_lock);
+  first_egl = live_egl > 0;
+  pthread_mutex_unlock(&live_lock);
+  if (create_kind(c, first_egl, e1, sizeof e1) == 0) return 0;
+  if (create_kind(c, !first_egl, e2, sizeof e2) == 0) return 0;
+  snprintf(err, errsz, "no OpenGL back end available: %s: %s; %s: %s", first_egl ? "egl" : "osmesa", e1,
+           first_egl ? "osmesa" : "egl", e2);
   return -1;
 }
 
 void glctx_destroy(cp_glctx *c) {
   if (!c) return;
-  if (c->destroy && c->impl) c->destroy(c->impl);
+  if (c->destroy && c->impl) {
+    c->destroy(c->impl);
+    pthread_mutex_lock(&live_lock);
+    if (c->name && !strcmp(c->name, "egl"))
+      live_egl--;
+    else
+      live_osmesa--;
+    pthread_mutex_unlock(&live_lock);
+  }
   memset(c, 0, sizeof *c);
 }

@@ -29,8 +29,10 @@ int glctx_osmesa_create(cp_glctx *c, char *err, size_t errsz);
 int glctx_egl_create(cp_glctx *c, char *err, size_t errsz);
 
 /* Create a context by name: "osmesa", "egl", or "" / NULL for automatic
- * (environment CARTPEND_GL if set, else OSMesa, then EGL).  Returns 0 or -1;
- * on failure err names the back end(s) tried and why. */
+ * (environment CARTPEND_GL if set, else OSMesa, then EGL).  Contexts of the
+ * two back ends cannot be alive together in one process (see glctx.c): the
+ * second kind is refused, and automatic choice follows the live kind.
+ * Returns 0 or -1; on failure err names the back end(s) tried and why. */
 int glctx_create(cp_glctx *c, const char *backend, char *err, size_t errsz);
 
 /* Release a context created by glctx_create (accepts a zeroed c). */

@@ -20,7 +20,9 @@ typedef struct {
 /* Column-major 4x4 matrix. */
 typedef double cp_m4[16];
 
+/* Free the vertices and zero m (accepts a zeroed m). */
 void mesh_free(cp_mesh *m);
+/* Drop the vertices but keep the allocation (for per-frame rebuilds). */
 void mesh_clear(cp_mesh *m);
 
 /* Unit cube [-0.5, 0.5]^3, flat normals, counter-clockwise outside. */
@@ -33,10 +35,13 @@ void mesh_cone_x(cp_mesh *m, int nseg);
  * x0 to x1 (m, any order), ncoil turns, seg segments per turn, sides around. */
 void mesh_helix_x(cp_mesh *m, double x0, double x1, double R, double r, double ncoil, int seg, int sides);
 
+/* a = identity. */
 void m4_identity(cp_m4 a);
 /* out = a * b (out may alias a or b). */
 void m4_mul(cp_m4 out, const cp_m4 a, const cp_m4 b);
+/* a = translation by (x, y, z), m. */
 void m4_translate(cp_m4 a, double x, double y, double z);
+/* a = scaling by (x, y, z) along the axes. */
 void m4_scale(cp_m4 a, double x, double y, double z);
 /* Rotation by angle (rad) about the z, y or x axis, right-handed. */
 void m4_rot_z(cp_m4 a, double ang);

@@ -454,6 +454,19 @@ void render_project(const cp_render *r, const double p[3], double px[2]) {
   px[1] = (c[1] / c[3] * 0.5 + 0.5) * r->h;
 }
 
+int render_check_size(int w, int h, char *err, size_t errsz) {
+  if (w < CP_RENDER_MIN_DIM || h < CP_RENDER_MIN_DIM || w > CP_RENDER_MAX_DIM || h > CP_RENDER_MAX_DIM) {
+    snprintf(err, errsz, "render: picture size %dx%d outside %d..%d pixels per side", w, h, CP_RENDER_MIN_DIM,
+             CP_RENDER_MAX_DIM);
+    return -1;
+  }
+  if ((double)w * (double)h > (double)CP_RENDER_MAX_PIXELS) {
+    snprintf(err, errsz, "render: picture size %dx%d has more than %d pixels (8K UHD)", w, h, CP_RENDER_MAX_PIXELS);
+    return -1;
+  }
+  return 0;
+}
+
 /* build scene.vert + fs into p and look up its uniforms */
 static int load_prog(cp_render *r, const char *dir, const char *fs, cp_prog *p, char *err, size_t errsz) {
   const cp_gl *gl = &r->gl;
@@ -478,12 +491,7 @@ cp_render *render_create(const char *backend, const cp_anim_opts *opts, const cp
   char dir[1024];
   const char *ver, *ren;
   GLint major = 0, minor = 0, maxs = 1, maxrb = 0;
-  if (opts->width < CP_RENDER_MIN_DIM || opts->height < CP_RENDER_MIN_DIM || opts->width > CP_RENDER_MAX_DIM ||
-      opts->height > CP_RENDER_MAX_DIM) {
-    snprintf(err, errsz, "render: picture size %dx%d outside %d..%d pixels per side", opts->width, opts->height,
-             CP_RENDER_MIN_DIM, CP_RENDER_MAX_DIM);
-    return NULL;
-  }
+  if (render_check_size(opts->width, opts->height, err, errsz) != 0) return NULL;
   if (!(scene->l_m > 0) || !isfinite(scene->x_scale) || !(scene->spring_rest_m > 0)) {
     snprintf(err, errsz, "render: scene needs link length > 0, spring rest length > 0, finite x_scale");
     return NULL;
@@ -777,7 +785,8 @@ void render_destroy(cp_render *r) {
     }
     glctx_destroy(&r->ctx);
   }
-  if (tl_current == r) tl_current = NULL;
+  /* whatever was current on this thread is not any more */
+  tl_current = NULL;
   render_post_destroy(r->post);
   free(r->raw);
   mesh_free(&r->helix);

@@ -1,8 +1,9 @@
 /* render.h: frame state (cart position, link angle, force, time) -> RGB pixels.
  *
- * Off-screen OpenGL 3.3 core rendering of the paper's Fig. 1 in 3D: wall,
- * spring and dashpot, the cart on its rail, the hinged link and the force
- * arrow at its lower end, lit and anti-aliased (multisample FBO resolved by
+ * Off-screen OpenGL 3.3 core rendering of the paper's Fig. 1 in 3D: floor
+ * plate, wall, spring and dashpot, the cart on its rail, the hinged link and
+ * the force arrow at its lower end, Blinn-Phong lit with planar shadows,
+ * anti-aliased (FXAA on the CPU by default, or a multisample FBO resolved by
  * glBlitFramebuffer), with an optional Pango/cairo text overlay.  The
  * renderer sees only cp_frame, never solver types.
  *
@@ -56,6 +57,11 @@ void render_opts_defaults(cp_anim_opts *o);
 /* Limits on the picture size, pixels. */
 #define CP_RENDER_MIN_DIM 16
 #define CP_RENDER_MAX_DIM 8192
+#define CP_RENDER_MAX_PIXELS (7680 * 4320)
+
+/* 0 if a w x h picture is within the limits above, else -1 with the size
+ * and the limit in err. */
+int render_check_size(int w, int h, char *err, size_t errsz);
 
 typedef struct cp_render cp_render;
 
@@ -112,7 +118,7 @@ void render_set_id_mode(cp_render *r, int on);
 #define CP_ID_ARROW 0x0000ffu  /* force arrow */
 #define CP_ID_SPRING 0xffff00u /* spring helix */
 #define CP_ID_OTHER 0x808080u  /* wall, rail, dashpot, hinge */
-#define CP_ID_BG 0xffffffu     /* background and ground */
+#define CP_ID_BG 0xffffffu     /* background and floor plate */
 
 /* Timings of the most recent render_frame. */
 cp_render_times render_last_times(const cp_render *r);
