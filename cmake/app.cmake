@@ -20,4 +20,4 @@ add_custom_target(bench ${CP_BENCH_CMDS} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} U
 add_test(NAME test_pipeline COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_pipeline.sh
   $<TARGET_FILE:cartpend> ${CMAKE_SOURCE_DIR})
 set_tests_properties(test_pipeline PROPERTIES TIMEOUT 600
-  ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_SOURCE_DIR}/tests/lsan_plot.supp")
+  ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_SOURCE_DIR}/tests/test_render_lsan.supp")

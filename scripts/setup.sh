@@ -4,7 +4,7 @@
 set -euo pipefail
 
 PKGS=(
-  build-essential cmake pkg-config git
+  build-essential cmake pkg-config git bc
   libsundials-dev          # CVODE/CVODES/KINSOL: ODE integration, sensitivities, Newton
   liblapack-dev libblas-dev # dense eigenvalues (dgeev/dhseqr) for Jacobians and companion matrices
   nettle-dev               # SHA-256 of case files (provenance, result cache)

@@ -965,6 +965,15 @@ int pipeline_main(pipe_opts *o, const char *const *paths, int npaths) {
       goto done;
     }
   }
+  {
+    double ts = 0, ta = 0, tf = 0, tr = 0;
+    for (int i = 0; i < nrun; i++)
+      ts += fmax(runs[i].t_sim, 0), ta += fmax(runs[i].t_an, 0), tf += fmax(runs[i].t_figs, 0),
+          tr += fmax(runs[i].t_frames, 0);
+    for (int i = 0; i < npaths; i++) tf += grs[i].t_figs;
+    log_info("run", "stage totals (summed over workers): simulate %.2f s, analyse %.2f s, figures %.2f s, frames %.2f s",
+             ts, ta, tf, tr);
+  }
   log_info("run", "%d case(s): %d computed, %d reused, %d failed; %.2f s; output in %s", nrun, nrun - nreused,
            nreused, nfail, cp_now() - t0, o->outdir);
   if (rep) log_info("run", "report: %s/index.html", o->outdir);
