@@ -385,6 +385,23 @@ static int do_exact(const cp_case *c, const char *outdir, cp_analysis_result *r,
       ab->b[j] = aux[SHOOT_AUX_AMP_TH];
       ab->stable[j] = b->stable[j] == -2 ? -1 : b->stable[j];
     }
+    /* stability intervals along the branch, from the Floquet multipliers */
+    {
+      static const char *cls[3] = {"unstable", "neutrally stable", "asymptotically stable"};
+      int w = snprintf(m->intervals + len, len < sizeof m->intervals ? sizeof m->intervals - len : 0,
+                       "branch %d (%d orbits):", i + 1, ab->n);
+      if (w > 0) len += (size_t)w;
+      int j0 = 0;
+      for (int j = 1; j <= ab->n; j++) {
+        if (j < ab->n && ab->stable[j] == ab->stable[j0]) continue;
+        double lo = fmin(ab->sigma1[j0], ab->sigma1[j - 1]), hi = fmax(ab->sigma1[j0], ab->sigma1[j - 1]);
+        if (j < ab->n) hi = fmax(hi, ab->sigma1[j]), lo = fmin(lo, ab->sigma1[j]);
+        w = snprintf(m->intervals + len, len < sizeof m->intervals ? sizeof m->intervals - len : 0, " %s [%.6g, %.6g]%s",
+                     cls[ab->stable[j0] + 1], lo, hi, j < ab->n ? ";" : "\n");
+        if (w > 0) len += (size_t)w;
+        j0 = j;
+      }
+    }
     for (int e = 0; e < b->nev; e++) {
       if (b->ev[e].kind == CONT_EV_FOLD)
         m->nfold++;

@@ -9,21 +9,12 @@
 #include <string.h>
 
 #include "fs.h"
+#include "log.h"
 
 #define XI "<i>ξ</i>"
 #define THETA "<i>θ</i>"
 #define TAU "<i>τ</i>"
 #define SIGMA1 "<i>σ</i><sub>1</sub>"
-
-static void set_err(char *err, size_t errsz, const char *fmt, ...)
-    __attribute__((format(printf, 3, 4)));
-static void set_err(char *err, size_t errsz, const char *fmt, ...) {
-  if (!err || errsz == 0) return;
-  va_list ap;
-  va_start(ap, fmt);
-  vsnprintf(err, errsz, fmt, ap);
-  va_end(ap);
-}
 
 void fig_opts_default(fig_opts *o) {
   memset(o, 0, sizeof *o);
@@ -69,14 +60,14 @@ static int save_all(pl_figure *f, const fig_opts *o, const char *outbase, char *
     const char *ext;
   } fmts[3] = {{PL_PNG, "png"}, {PL_SVG, "svg"}, {PL_PDF, "pdf"}};
   if (!(o->formats & (PL_PNG | PL_SVG | PL_PDF))) {
-    set_err(err, errsz, "%s: no figure format requested", outbase);
+    cp_errf(err, errsz, "%s: no figure format requested", outbase);
     return -1;
   }
   for (int i = 0; i < 3; i++) {
     if (!(o->formats & (unsigned)fmts[i].f)) continue;
     char path[1100];
     if (snprintf(path, sizeof path, "%s.%s", outbase, fmts[i].ext) >= (int)sizeof path) {
-      set_err(err, errsz, "%s: output path too long", outbase);
+      cp_errf(err, errsz, "%s: output path too long", outbase);
       return -1;
     }
     if (pl_figure_save(f, path, fmts[i].f, o->dpi > 0 ? o->dpi : 300.0, err, errsz)) return -1;
@@ -119,7 +110,7 @@ static void csv_num(FILE *fp, double v) {
 static int csv_open(cp_ofile *of, const char *outbase, char *err, size_t errsz) {
   char path[1100];
   if (snprintf(path, sizeof path, "%s.csv", outbase) >= (int)sizeof path) {
-    set_err(err, errsz, "%s: output path too long", outbase);
+    cp_errf(err, errsz, "%s: output path too long", outbase);
     return -1;
   }
   return ofile_open(of, path, err, errsz);
@@ -127,7 +118,7 @@ static int csv_open(cp_ofile *of, const char *outbase, char *err, size_t errsz) 
 
 static int csv_close(cp_ofile *of, char *err, size_t errsz) {
   if (ferror(of->fp)) {
-    set_err(err, errsz, "%s: write error", of->path);
+    cp_errf(err, errsz, "%s: write error", of->path);
     ofile_abort(of);
     return -1;
   }
@@ -145,14 +136,14 @@ static const char *label_or(const char *l, int i, char *buf, size_t n) {
 int fig_time_history(const fig_th_case *c, int ncase, double w1, double w2, const fig_opts *o,
                      const char *outbase, char *err, size_t errsz) {
   if (!c || ncase < 1 || !o || !outbase) {
-    set_err(err, errsz, "fig_time_history: no cases");
+    cp_errf(err, errsz, "fig_time_history: no cases");
     return -1;
   }
   if (!(w1 > 0) || !isfinite(w1)) w1 = 100.0;
   if (!(w2 > 0) || !isfinite(w2)) w2 = 200.0;
   for (int i = 0; i < ncase; i++) {
     if (c[i].n > 0 && (!c[i].tau || !c[i].xi || !c[i].theta)) {
-      set_err(err, errsz, "fig_time_history: case %d has %zu samples but no tau/xi/theta", i + 1,
+      cp_errf(err, errsz, "fig_time_history: case %d has %zu samples but no tau/xi/theta", i + 1,
               c[i].n);
       return -1;
     }
@@ -203,7 +194,7 @@ int fig_time_history(const fig_th_case *c, int ncase, double w1, double w2, cons
   rc = 0;
   goto done;
 oom:
-  set_err(err, errsz, "fig_time_history: out of memory");
+  cp_errf(err, errsz, "fig_time_history: out of memory");
 done:
   pl_figure_destroy(f);
   return rc;
@@ -214,11 +205,11 @@ done:
 int fig_modulation(const fig_mod_case *c, int ncase, fig_mod_kind kind, const char *flow,
                    const fig_opts *o, const char *outbase, char *err, size_t errsz) {
   if (!c || ncase < 1 || !o || !outbase) {
-    set_err(err, errsz, "fig_modulation: no cases");
+    cp_errf(err, errsz, "fig_modulation: no cases");
     return -1;
   }
   if (kind != FIG_MOD_AMPLITUDES && kind != FIG_MOD_PHASES && kind != FIG_MOD_BOTH) {
-    set_err(err, errsz, "fig_modulation: unknown kind %d", (int)kind);
+    cp_errf(err, errsz, "fig_modulation: unknown kind %d", (int)kind);
     return -1;
   }
   /* the quantities shown, in panel order */
@@ -239,7 +230,7 @@ int fig_modulation(const fig_mod_case *c, int ncase, fig_mod_kind kind, const ch
       if (c[i].n > 0 && !arr[q[k]]) goto missing;
     continue;
   missing:
-    set_err(err, errsz, "fig_modulation: case %d lacks tau or a plotted quantity", i + 1);
+    cp_errf(err, errsz, "fig_modulation: case %d lacks tau or a plotted quantity", i + 1);
     return -1;
   }
   int rc = -1;
@@ -292,7 +283,7 @@ int fig_modulation(const fig_mod_case *c, int ncase, fig_mod_kind kind, const ch
   rc = 0;
   goto done;
 oom:
-  set_err(err, errsz, "fig_modulation: out of memory");
+  cp_errf(err, errsz, "fig_modulation: out of memory");
 done:
   pl_figure_destroy(f);
   return rc;
@@ -311,12 +302,12 @@ static unsigned char *unstable_flags(const fig_branch *b) {
 static int check_branches(const fig_branch *b, int n, int ci, const char *what, char *err,
                           size_t errsz) {
   if (n > 0 && !b) {
-    set_err(err, errsz, "fig_frc: case %d: %d %s branches but no array", ci + 1, n, what);
+    cp_errf(err, errsz, "fig_frc: case %d: %d %s branches but no array", ci + 1, n, what);
     return -1;
   }
   for (int k = 0; k < n; k++) {
     if (b[k].n > 0 && (!b[k].sigma1 || !b[k].a || !b[k].b)) {
-      set_err(err, errsz, "fig_frc: case %d: %s branch %d lacks sigma1, a or b", ci + 1, what,
+      cp_errf(err, errsz, "fig_frc: case %d: %s branch %d lacks sigma1, a or b", ci + 1, what,
               k + 1);
       return -1;
     }
@@ -327,7 +318,7 @@ static int check_branches(const fig_branch *b, int n, int ci, const char *what, 
 int fig_frc(const fig_frc_case *c, int ncase, const char *flow, const fig_opts *o,
             const char *outbase, char *err, size_t errsz) {
   if (!c || ncase < 1 || !o || !outbase) {
-    set_err(err, errsz, "fig_frc: no cases");
+    cp_errf(err, errsz, "fig_frc: no cases");
     return -1;
   }
   int any_exact = 0, any_unstable = 0;
@@ -336,7 +327,7 @@ int fig_frc(const fig_frc_case *c, int ncase, const char *flow, const fig_opts *
         check_branches(c[i].exact, c[i].nexact, i, "exact", err, errsz))
       return -1;
     if (c[i].nvline > 0 && !c[i].vline) {
-      set_err(err, errsz, "fig_frc: case %d: %d marker lines but no array", i + 1, c[i].nvline);
+      cp_errf(err, errsz, "fig_frc: case %d: %d marker lines but no array", i + 1, c[i].nvline);
       return -1;
     }
     for (int k = 0; k < c[i].nexact; k++) any_exact |= c[i].exact[k].n > 0;
@@ -438,7 +429,7 @@ int fig_frc(const fig_frc_case *c, int ncase, const char *flow, const fig_opts *
   rc = 0;
   goto done;
 oom:
-  set_err(err, errsz, "fig_frc: out of memory");
+  cp_errf(err, errsz, "fig_frc: out of memory");
 done:
   pl_figure_destroy(f);
   return rc;
@@ -449,12 +440,12 @@ done:
 int fig_compare(const fig_compare_data *d, int log_diff, const fig_opts *o, const char *outbase,
                 char *err, size_t errsz) {
   if (!d || !o || !outbase) {
-    set_err(err, errsz, "fig_compare: no data");
+    cp_errf(err, errsz, "fig_compare: no data");
     return -1;
   }
   int has_th = d->theta_exact && d->theta_mms;
   if (d->n > 0 && (!d->tau || !d->xi_exact || !d->xi_mms)) {
-    set_err(err, errsz, "fig_compare: %zu samples but no tau, xi_exact or xi_mms", d->n);
+    cp_errf(err, errsz, "fig_compare: %zu samples but no tau, xi_exact or xi_mms", d->n);
     return -1;
   }
   int cols = has_th ? 2 : 1;
@@ -531,7 +522,7 @@ int fig_compare(const fig_compare_data *d, int log_diff, const fig_opts *o, cons
   rc = 0;
   goto done;
 oom:
-  set_err(err, errsz, "fig_compare: out of memory");
+  cp_errf(err, errsz, "fig_compare: out of memory");
 done:
   free(diff);
   pl_figure_destroy(f);

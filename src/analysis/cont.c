@@ -20,15 +20,7 @@
 #include <string.h>
 
 #include "linalg.h"
-
-static void set_err(char *err, size_t errsz, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
-static void set_err(char *err, size_t errsz, const char *fmt, ...) {
-  if (!err || errsz == 0) return;
-  va_list ap;
-  va_start(ap, fmt);
-  vsnprintf(err, errsz, fmt, ap);
-  va_end(ap);
-}
+#include "log.h"
 
 void cont_opts_default(cont_opts *o) {
   o->ds0 = 1e-2;
@@ -266,13 +258,13 @@ int cont_newton(const cont_problem *pb, const cont_opts *o, double *x, double la
                 char *err, size_t errsz) {
   ws_t ws;
   if (ws_init(&ws, pb, o) != 0) {
-    set_err(err, errsz, "cont_newton: out of memory");
+    cp_errf(err, errsz, "cont_newton: out of memory");
     return -1;
   }
   double *z = malloc(sizeof(double) * (size_t)ws.N);
   if (!z) {
     ws_free(&ws);
-    set_err(err, errsz, "cont_newton: out of memory");
+    cp_errf(err, errsz, "cont_newton: out of memory");
     return -1;
   }
   memcpy(z, x, sizeof(double) * (size_t)pb->n);
@@ -281,7 +273,7 @@ int cont_newton(const cont_problem *pb, const cont_opts *o, double *x, double la
   if (rc == 0)
     memcpy(x, z, sizeof(double) * (size_t)pb->n);
   else
-    set_err(err, errsz, "cont_newton: no convergence to %.3g in %d iterations at lam=%.6g (|F|=%.3g)",
+    cp_errf(err, errsz, "cont_newton: no convergence to %.3g in %d iterations at lam=%.6g (|F|=%.3g)",
             o->tol, o->newton_max, lam, norm_inf(pb->n, ws.F));
   free(z);
   ws_free(&ws);
@@ -731,12 +723,12 @@ int cont_trace(const cont_problem *pb, const cont_opts *o, const double *x0, dou
                cont_branch **out, char *err, size_t errsz) {
   *out = NULL;
   if (!pb || !pb->res || pb->n < 1) {
-    set_err(err, errsz, "cont_trace: invalid problem");
+    cp_errf(err, errsz, "cont_trace: invalid problem");
     return -1;
   }
   ws_t ws;
   if (ws_init(&ws, pb, o) != 0) {
-    set_err(err, errsz, "cont_trace: out of memory");
+    cp_errf(err, errsz, "cont_trace: out of memory");
     return -1;
   }
   int n = pb->n, N = n + 1, rc = -1;
@@ -744,7 +736,7 @@ int cont_trace(const cont_problem *pb, const cont_opts *o, const double *x0, dou
   cont_branch *bf = NULL, *bb = NULL;
   double *z0 = malloc(sizeof(double) * ((size_t)N + nJ));
   if (!z0) {
-    set_err(err, errsz, "cont_trace: out of memory");
+    cp_errf(err, errsz, "cont_trace: out of memory");
     goto done;
   }
   double *J0 = z0 + N;
@@ -752,7 +744,7 @@ int cont_trace(const cont_problem *pb, const cont_opts *o, const double *x0, dou
   z0[n] = ws.w * lam0;
   int it = 0;
   if (newton_fixed(&ws, z0, &it) != 0) {
-    set_err(err, errsz, "cont_trace: first point does not converge at lam=%.6g (|F|=%.3g)", lam0,
+    cp_errf(err, errsz, "cont_trace: first point does not converge at lam=%.6g (|F|=%.3g)", lam0,
             norm_inf(n, ws.F));
     goto done;
   }
@@ -760,24 +752,24 @@ int cont_trace(const cont_problem *pb, const cont_opts *o, const double *x0, dou
 
   bf = branch_new(pb);
   if (!bf) {
-    set_err(err, errsz, "cont_trace: out of memory");
+    cp_errf(err, errsz, "cont_trace: out of memory");
     goto done;
   }
   int d0 = (o->dir < 0) ? -1 : 1;
   if (trace_dir(&ws, z0, J0, d0, bf, &bf->stop[0]) != 0) {
-    set_err(err, errsz, "cont_trace: out of memory or test callback failed near lam=%.6g",
+    cp_errf(err, errsz, "cont_trace: out of memory or test callback failed near lam=%.6g",
             bf->np ? bf->lam[bf->np - 1] : lam0);
     goto done;
   }
   if (o->dir == 0 && bf->stop[0] != CONT_STOP_LOOP) {
     bb = branch_new(pb);
     if (!bb || trace_dir(&ws, z0, J0, -1, bb, &bb->stop[0]) != 0) {
-      set_err(err, errsz, "cont_trace: out of memory or test callback failed (backward)");
+      cp_errf(err, errsz, "cont_trace: out of memory or test callback failed (backward)");
       goto done;
     }
     cont_branch *j = join(pb, bb, bf);
     if (!j) {
-      set_err(err, errsz, "cont_trace: out of memory joining the two directions");
+      cp_errf(err, errsz, "cont_trace: out of memory joining the two directions");
       goto done;
     }
     cont_branch_destroy(bf);

@@ -12,15 +12,6 @@
 #include "linalg.h"
 #include "log.h"
 
-static void set_err(char *err, size_t errsz, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
-static void set_err(char *err, size_t errsz, const char *fmt, ...) {
-  if (!err || errsz == 0) return;
-  va_list ap;
-  va_start(ap, fmt);
-  vsnprintf(err, errsz, fmt, ap);
-  va_end(ap);
-}
-
 void frc_opts_default(frc_opts *o) {
   o->sigma1_min = -0.1;
   o->sigma1_max = 0.1;
@@ -252,7 +243,7 @@ static int trace_from(sf_params *P, const cont_opts *co0, const double z[4], dou
   if (cont_trace(&pb, &co, z, s, &b, err, errsz) != 0) return -1;
   if (add_branch(r, b) != 0) {
     cont_branch_destroy(b);
-    set_err(err, errsz, "frc_trace: out of memory");
+    cp_errf(err, errsz, "frc_trace: out of memory");
     return -1;
   }
   return 0;
@@ -292,7 +283,7 @@ int frc_trace(const sf_params *P0, const frc_opts *o, frc_result *out, char *err
   double zlo[4], zhi[4];
   int nlo, nhi;
   if (small_state(&P, o->sigma1_min, zlo, &nlo) != 0 || small_state(&P, o->sigma1_max, zhi, &nhi) != 0) {
-    set_err(err, errsz, "frc_trace: no equilibrium at the ends of [%g, %g] (degenerate c1 = sigma1 = 0?)",
+    cp_errf(err, errsz, "frc_trace: no equilibrium at the ends of [%g, %g] (degenerate c1 = sigma1 = 0?)",
             o->sigma1_min, o->sigma1_max);
     return -1;
   }

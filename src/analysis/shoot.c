@@ -36,19 +36,10 @@ struct shooter {
   char err[256];       /* last failure, for the continuation callbacks */
 };
 
-static void set_err(char *err, size_t errsz, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
-static void set_err(char *err, size_t errsz, const char *fmt, ...) {
-  if (!err || errsz == 0) return;
-  va_list ap;
-  va_start(ap, fmt);
-  vsnprintf(err, errsz, fmt, ap);
-  va_end(ap);
-}
-
 /* "CVode: CV_TOO_MUCH_WORK at s=1.2" */
 static void cv_err(char *err, size_t errsz, const char *call, int flag, double s) {
   char *name = CVodeGetReturnFlagName((long)flag);
-  set_err(err, errsz, "%s: %s at s=%.6g", call, name ? name : "?", s);
+  cp_errf(err, errsz, "%s: %s at s=%.6g", call, name ? name : "?", s);
   free(name);
 }
 
@@ -123,7 +114,7 @@ int shoot_create(const cp_params *P, cp_model model, const shoot_opts *o, shoote
   *out = NULL;
   shooter *s = calloc(1, sizeof(*s));
   if (!s) {
-    set_err(err, errsz, "shoot_create: out of memory");
+    cp_errf(err, errsz, "shoot_create: out of memory");
     return -1;
   }
   s->P = *P;
@@ -136,25 +127,25 @@ int shoot_create(const cp_params *P, cp_model model, const shoot_opts *o, shoote
   if (s->o.nsamples < 8) s->o.nsamples = 8;
   int flag;
   if ((flag = SUNContext_Create(NULL, &s->ctx)) != 0) {
-    set_err(err, errsz, "SUNContext_Create: flag %d", flag);
+    cp_errf(err, errsz, "SUNContext_Create: flag %d", flag);
     goto fail;
   }
   s->y = N_VNew_Serial(4, s->ctx);
   if (!s->y) {
-    set_err(err, errsz, "N_VNew_Serial: NULL");
+    cp_errf(err, errsz, "N_VNew_Serial: NULL");
     goto fail;
   }
   N_VConst(0.0, s->y);
   s->yS = N_VCloneVectorArray(NS, s->y);
   if (!s->yS) {
-    set_err(err, errsz, "N_VCloneVectorArray: NULL");
+    cp_errf(err, errsz, "N_VCloneVectorArray: NULL");
     goto fail;
   }
   for (int k = 0; k < NS; k++) N_VConst(0.0, s->yS[k]);
   /* Adams: the equations are not stiff; Newton with the analytic Jacobian */
   s->cv = CVodeCreate(CV_ADAMS, s->ctx);
   if (!s->cv) {
-    set_err(err, errsz, "CVodeCreate: NULL");
+    cp_errf(err, errsz, "CVodeCreate: NULL");
     goto fail;
   }
   if ((flag = CVodeInit(s->cv, rhs, 0.0, s->y)) != CV_SUCCESS) {
@@ -176,7 +167,7 @@ int shoot_create(const cp_params *P, cp_model model, const shoot_opts *o, shoote
   s->A = SUNDenseMatrix(4, 4, s->ctx);
   s->LS = s->A ? SUNLinSol_Dense(s->y, s->A, s->ctx) : NULL;
   if (!s->LS) {
-    set_err(err, errsz, "SUNDenseMatrix/SUNLinSol_Dense: NULL");
+    cp_errf(err, errsz, "SUNDenseMatrix/SUNLinSol_Dense: NULL");
     goto fail;
   }
   if ((flag = CVodeSetLinearSolver(s->cv, s->LS, s->A)) != CVLS_SUCCESS) {
@@ -223,7 +214,7 @@ int shoot_flow(shooter *s, double p, const double y0[4], double yT[4], double *M
                char *err, size_t errsz) {
   int flag, want_sens = (M || dydp);
   if (!(p > 0.0) || !isfinite(p)) {
-    set_err(err, errsz, "shoot_flow: forcing frequency p=%g not positive", p);
+    cp_errf(err, errsz, "shoot_flow: forcing frequency p=%g not positive", p);
     return -1;
   }
   s->P.p = p;
@@ -272,7 +263,7 @@ int shoot_flow(shooter *s, double p, const double y0[4], double yT[4], double *M
   for (int i = 0; i < 4; i++) {
     yT[i] = y[i];
     if (!isfinite(y[i])) {
-      set_err(err, errsz, "shoot_flow: state not finite at s=2pi (p=%g)", p);
+      cp_errf(err, errsz, "shoot_flow: state not finite at s=2pi (p=%g)", p);
       return -1;
     }
   }
@@ -309,7 +300,7 @@ int shoot_describe(shooter *s, double p, const double y0[4], shoot_orbit *orb, c
   int ns = s->o.nsamples;
   double *samp = malloc(sizeof(double) * (size_t)ns * 4);
   if (!samp) {
-    set_err(err, errsz, "shoot_describe: out of memory");
+    cp_errf(err, errsz, "shoot_describe: out of memory");
     return -1;
   }
   double yT[4];
@@ -318,7 +309,7 @@ int shoot_describe(shooter *s, double p, const double y0[4], shoot_orbit *orb, c
     orb->sigma1 = p - 1.0;
     memcpy(orb->y0, y0, sizeof(double) * 4);
     if (la_eig(4, orb->M, orb->mult_re, orb->mult_im) != 0) {
-      set_err(err, errsz, "la_eig: monodromy eigenvalues failed (p=%g)", p);
+      cp_errf(err, errsz, "la_eig: monodromy eigenvalues failed (p=%g)", p);
       rc = -1;
     }
   }
@@ -420,7 +411,7 @@ int shoot_orbit_solve(shooter *s, double p, double y0[4], shoot_orbit *orb, char
   int it = 0;
   s->err[0] = '\0';
   if (cont_newton(&pb, &co, y0, p - 1.0, &it, err, errsz) != 0) {
-    if (s->err[0]) set_err(err, errsz, "shoot_orbit_solve: %s", s->err);
+    if (s->err[0]) cp_errf(err, errsz, "shoot_orbit_solve: %s", s->err);
     return -1;
   }
   return shoot_describe(s, p, y0, orb, err, errsz);
@@ -468,15 +459,15 @@ int shoot_frc_trace(shooter *s, const shoot_frc_opts *o, shoot_frc *out, char *e
   cn.newton_max = 30;
   if (cont_newton(&pb, &cn, yhi, o->sigma1_max, &it, err, errsz) != 0 ||
       cont_newton(&pb, &cn, ylo, o->sigma1_min, &it, err, errsz) != 0) {
-    if (s->err[0]) set_err(err, errsz, "shoot_frc_trace: at the range ends: %s", s->err);
+    if (s->err[0]) cp_errf(err, errsz, "shoot_frc_trace: at the range ends: %s", s->err);
     return -1;
   }
 
   cont_branch *b = NULL;
   co.dir = 1;
   if (cont_trace(&pb, &co, ylo, o->sigma1_min, &b, err, errsz) != 0 || frc_add(out, b) != 0) {
-    if (b) set_err(err, errsz, "shoot_frc_trace: out of memory");
-    else if (s->err[0]) set_err(err, errsz, "shoot_frc_trace: %s", s->err);
+    if (b) cp_errf(err, errsz, "shoot_frc_trace: out of memory");
+    else if (s->err[0]) cp_errf(err, errsz, "shoot_frc_trace: %s", s->err);
     cont_branch_destroy(b);
     shoot_frc_free(out);
     return -1;

@@ -840,11 +840,14 @@ size_t st_intervals_text(const st_diagram *d, char *buf, size_t n) {
       double at = b->pt[i + 1].sigma1;
       for (int e = 0; e < d->nevent; e++)
         if (d->ev[e].branch == ib && (d->ev[e].index == i || d->ev[e].index == i + 1)) at = d->ev[e].sigma1;
-      OUT(" %s [%.6g, %.6g];", st_class_name(cur), start, at);
+      /* intervals in increasing sigma1; a part traversed backwards (past a fold) says so */
+      OUT(" %s [%.6g, %.6g]%s;", st_class_name(cur), fmin(start, at), fmax(start, at), start > at ? " (folded back)" : "");
       start = at;
       cur = b->pt[i + 1].cls;
     }
-    OUT(" %s [%.6g, %.6g]\n", st_class_name(cur), start, b->pt[b->n - 1].sigma1);
+    double last = b->pt[b->n - 1].sigma1;
+    OUT(" %s [%.6g, %.6g]%s\n", st_class_name(cur), fmin(start, last), fmax(start, last),
+        start > last ? " (folded back)" : "");
   }
   for (int e = 0; e < d->nevent; e++) {
     const st_event *v = &d->ev[e];

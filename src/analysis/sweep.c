@@ -10,15 +10,6 @@
 
 #include "log.h"
 
-static void set_err(char *err, size_t errsz, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
-static void set_err(char *err, size_t errsz, const char *fmt, ...) {
-  if (!err || errsz == 0) return;
-  va_list ap;
-  va_start(ap, fmt);
-  vsnprintf(err, errsz, fmt, ap);
-  va_end(ap);
-}
-
 void sweep_opts_default(sweep_opts *o) {
   o->sigma1_min = -0.1;
   o->sigma1_max = 0.1;
@@ -70,7 +61,7 @@ int sweep_run(shooter *s, const sweep_opts *o, int dir, const double *y_start, s
   int n = o->npoints >= 2 ? o->npoints : 2;
   sweep_result *r = alloc_result(n);
   if (!r) {
-    set_err(err, errsz, "sweep_run: out of memory");
+    cp_errf(err, errsz, "sweep_run: out of memory");
     return -1;
   }
   r->dir = dir < 0 ? -1 : 1;

@@ -14,6 +14,7 @@
 
 #include "fs.h"
 #include "plot_int.h"
+#include "log.h"
 
 #define PT_PER_MM (72.0 / 25.4)
 #define MAX_ABS 1e300      /* larger values are not plottable (spans overflow) */
@@ -78,16 +79,6 @@ struct pl_figure {
   double W, H; /* pt */
 };
 
-static void set_err(char *err, size_t errsz, const char *fmt, ...)
-    __attribute__((format(printf, 3, 4)));
-static void set_err(char *err, size_t errsz, const char *fmt, ...) {
-  if (!err || errsz == 0) return;
-  va_list ap;
-  va_start(ap, fmt);
-  vsnprintf(err, errsz, fmt, ap);
-  va_end(ap);
-}
-
 static char *dup_or_null(const char *s) {
   if (!s) return NULL;
   size_t n = strlen(s) + 1;
@@ -136,7 +127,7 @@ pl_figure_opts pl_figure_defaults(void) {
 
 int pl_parse_width(const char *s, double *mm, char *err, size_t errsz) {
   if (!s || !*s) {
-    set_err(err, errsz, "empty figure width");
+    cp_errf(err, errsz, "empty figure width");
     return -1;
   }
   if (strcmp(s, "single") == 0) {
@@ -151,7 +142,7 @@ int pl_parse_width(const char *s, double *mm, char *err, size_t errsz) {
   errno = 0;
   double v = strtod(s, &end);
   if (end == s || errno || !isfinite(v) || v <= 0) {
-    set_err(err, errsz, "figure width '%s': expected single, double or a length like 120mm", s);
+    cp_errf(err, errsz, "figure width '%s': expected single, double or a length like 120mm", s);
     return -1;
   }
   while (*end && isspace((unsigned char)*end)) end++;
@@ -161,7 +152,7 @@ int pl_parse_width(const char *s, double *mm, char *err, size_t errsz) {
   else if (strcmp(end, "in") == 0) f = 25.4;
   else if (strcmp(end, "cm") == 0) f = 10.0;
   else {
-    set_err(err, errsz, "figure width '%s': unknown unit '%s' (mm, cm, pt, in)", s, end);
+    cp_errf(err, errsz, "figure width '%s': unknown unit '%s' (mm, cm, pt, in)", s, end);
     return -1;
   }
   *mm = v * f;
@@ -182,13 +173,13 @@ int pl_parse_formats(const char *list, unsigned *mask, char *err, size_t errsz) 
     else if (n == 3 && strncmp(p, "svg", 3) == 0) *mask |= PL_SVG;
     else if (n == 3 && strncmp(p, "pdf", 3) == 0) *mask |= PL_PDF;
     else {
-      set_err(err, errsz, "figure format '%.*s': expected png, svg or pdf", (int)n, p);
+      cp_errf(err, errsz, "figure format '%.*s': expected png, svg or pdf", (int)n, p);
       return -1;
     }
     p = q;
   }
   if (*mask == 0) {
-    set_err(err, errsz, "no figure format in '%s' (expected e.g. png,svg,pdf)", list);
+    cp_errf(err, errsz, "no figure format in '%s' (expected e.g. png,svg,pdf)", list);
     return -1;
   }
   return 0;
@@ -196,26 +187,26 @@ int pl_parse_formats(const char *list, unsigned *mask, char *err, size_t errsz) 
 
 pl_figure *pl_figure_create(const pl_figure_opts *o, char *err, size_t errsz) {
   if (!o) {
-    set_err(err, errsz, "pl_figure_create: no options");
+    cp_errf(err, errsz, "pl_figure_create: no options");
     return NULL;
   }
   if (!(o->width_mm >= 10.0 && o->width_mm <= 1000.0) ||
       !(o->height_mm >= 10.0 && o->height_mm <= 1000.0)) {
-    set_err(err, errsz, "figure size %g x %g mm is outside 10..1000 mm", o->width_mm, o->height_mm);
+    cp_errf(err, errsz, "figure size %g x %g mm is outside 10..1000 mm", o->width_mm, o->height_mm);
     return NULL;
   }
   if (!(o->font_pt >= 4.0 && o->font_pt <= 30.0)) {
-    set_err(err, errsz, "font size %g pt is outside 4..30 pt", o->font_pt);
+    cp_errf(err, errsz, "font size %g pt is outside 4..30 pt", o->font_pt);
     return NULL;
   }
   if (o->rows < 1 || o->rows > PL_MAX_ROWS || o->cols < 1 || o->cols > PL_MAX_COLS) {
-    set_err(err, errsz, "panel grid %d x %d is outside 1..%d x 1..%d", o->rows, o->cols,
+    cp_errf(err, errsz, "panel grid %d x %d is outside 1..%d x 1..%d", o->rows, o->cols,
             PL_MAX_ROWS, PL_MAX_COLS);
     return NULL;
   }
   pl_figure *f = calloc(1, sizeof *f);
   if (!f) {
-    set_err(err, errsz, "pl_figure_create: out of memory");
+    cp_errf(err, errsz, "pl_figure_create: out of memory");
     return NULL;
   }
   f->o = *o;
@@ -334,12 +325,12 @@ void pl_axes_set_legend(pl_axes *a, pl_legend_pos pos) { a->legend = pos; }
 
 static int style_ok(const pl_style *st, char *err, size_t errsz) {
   if (!st) {
-    set_err(err, errsz, "no style given");
+    cp_errf(err, errsz, "no style given");
     return -1;
   }
   if (!(st->width_pt >= 0.0 && st->width_pt <= 20.0) ||
       !(st->marker_pt >= 0.0 && st->marker_pt <= 40.0)) {
-    set_err(err, errsz, "style: line width %g pt or marker size %g pt out of range",
+    cp_errf(err, errsz, "style: line width %g pt or marker size %g pt out of range",
             st->width_pt, st->marker_pt);
     return -1;
   }
@@ -350,11 +341,11 @@ int pl_axes_add_series(pl_axes *a, const double *x, const double *y, const unsig
                        size_t n, const pl_style *st, const char *label, char *err, size_t errsz) {
   if (style_ok(st, err, errsz)) return -1;
   if (n > 0 && (!x || !y)) {
-    set_err(err, errsz, "pl_axes_add_series: %zu points but no x or y array", n);
+    cp_errf(err, errsz, "pl_axes_add_series: %zu points but no x or y array", n);
     return -1;
   }
   if (n > (size_t)100000000) {
-    set_err(err, errsz, "pl_axes_add_series: %zu points is more than 1e8", n);
+    cp_errf(err, errsz, "pl_axes_add_series: %zu points is more than 1e8", n);
     return -1;
   }
   if (a->ns == a->scap) {
@@ -395,7 +386,7 @@ int pl_axes_add_series(pl_axes *a, const double *x, const double *y, const unsig
   a->s[a->ns++] = s;
   return 0;
 oom:
-  set_err(err, errsz, "pl_axes_add_series: out of memory for %zu points", n);
+  cp_errf(err, errsz, "pl_axes_add_series: out of memory for %zu points", n);
   return -1;
 }
 
@@ -407,14 +398,14 @@ int pl_axes_add_vline(pl_axes *a, double x, const char *label, const pl_style *s
                       size_t errsz) {
   if (style_ok(st, err, errsz)) return -1;
   if (!isfinite(x)) {
-    set_err(err, errsz, "pl_axes_add_vline: x = %g is not finite", x);
+    cp_errf(err, errsz, "pl_axes_add_vline: x = %g is not finite", x);
     return -1;
   }
   if (a->nv == a->vcap) {
     int cap = a->vcap ? 2 * a->vcap : 4;
     vline *v = realloc(a->v, (size_t)cap * sizeof *v);
     if (!v) {
-      set_err(err, errsz, "pl_axes_add_vline: out of memory");
+      cp_errf(err, errsz, "pl_axes_add_vline: out of memory");
       return -1;
     }
     a->v = v;
@@ -422,7 +413,7 @@ int pl_axes_add_vline(pl_axes *a, double x, const char *label, const pl_style *s
   }
   vline v = {x, NULL, *st};
   if (label && !(v.label = dup_or_null(label))) {
-    set_err(err, errsz, "pl_axes_add_vline: out of memory");
+    cp_errf(err, errsz, "pl_axes_add_vline: out of memory");
     return -1;
   }
   a->v[a->nv++] = v;
@@ -504,20 +495,20 @@ static int text_make(textctx *tc, const char *markup, double pt, int bold, text 
    * ignores the layout's font size */
   char *mk = rewrite_scripts(markup, pt);
   if (!mk) {
-    set_err(tc->err, tc->errsz, "text_make: out of memory");
+    cp_errf(tc->err, tc->errsz, "text_make: out of memory");
     return -1;
   }
   int ok = pango_parse_markup(mk, -1, 0, &attrs, &plain, NULL, &ge);
   free(mk);
   if (!ok) {
-    set_err(tc->err, tc->errsz, "pango_parse_markup: label \"%s\": %s", markup,
+    cp_errf(tc->err, tc->errsz, "pango_parse_markup: label \"%s\": %s", markup,
             ge ? ge->message : "invalid markup");
     if (ge) g_error_free(ge);
     return -1;
   }
   t->l = pango_layout_new(tc->pc);
   if (!t->l) {
-    set_err(tc->err, tc->errsz, "pango_layout_new failed");
+    cp_errf(tc->err, tc->errsz, "pango_layout_new failed");
     pango_attr_list_unref(attrs);
     g_free(plain);
     return -1;
@@ -835,16 +826,16 @@ static int axes_limits(pl_axes *a, char *err, size_t errsz) {
   panel_name(a, name, sizeof name);
   for (int i = 0; i < 2; i++) {
     if (isinf(a->xlim[i]) || isinf(a->ylim[i]) || (!isnan(a->ylim[i]) && a->ylog && !(a->ylim[i] > 0))) {
-      set_err(err, errsz, "%s: axis limit is infinite or not positive on a log axis", name);
+      cp_errf(err, errsz, "%s: axis limit is infinite or not positive on a log axis", name);
       return -1;
     }
   }
   if (!isnan(a->xlim[0]) && !isnan(a->xlim[1]) && !(a->xlim[0] < a->xlim[1])) {
-    set_err(err, errsz, "%s: x limits [%g, %g] are not increasing", name, a->xlim[0], a->xlim[1]);
+    cp_errf(err, errsz, "%s: x limits [%g, %g] are not increasing", name, a->xlim[0], a->xlim[1]);
     return -1;
   }
   if (!isnan(a->ylim[0]) && !isnan(a->ylim[1]) && !(a->ylim[0] < a->ylim[1])) {
-    set_err(err, errsz, "%s: y limits [%g, %g] are not increasing", name, a->ylim[0], a->ylim[1]);
+    cp_errf(err, errsz, "%s: y limits [%g, %g] are not increasing", name, a->ylim[0], a->ylim[1]);
     return -1;
   }
   /* x: exact data range of the points that can be drawn */
@@ -1000,12 +991,12 @@ static int layout_all(pl_figure *f, textctx *tc, double top, char *err, size_t e
       if (ph < 15.0) {
         char name[32];
         panel_name(a, name, sizeof name);
-        set_err(err, errsz, "figure too small: %s would be %.0f pt high (need 15); "
+        cp_errf(err, errsz, "figure too small: %s would be %.0f pt high (need 15); "
                 "enlarge the figure or reduce font_pt", name, ph);
         return -1;
       }
       if (fit_yticks(a, ph, hx)) {
-        set_err(err, errsz, "no y ticks for range [%g, %g]", a->y0, a->y1);
+        cp_errf(err, errsz, "no y ticks for range [%g, %g]", a->y0, a->y1);
         return -1;
       }
       double yw;
@@ -1029,14 +1020,14 @@ static int layout_all(pl_figure *f, textctx *tc, double top, char *err, size_t e
         if (pw < 20.0) {
           char name[32];
           panel_name(a, name, sizeof name);
-          set_err(err, errsz, "figure too small: %s would be %.0f pt wide (need 20); "
+          cp_errf(err, errsz, "figure too small: %s would be %.0f pt wide (need 20); "
                   "enlarge the figure or reduce font_pt", name, pw);
           return -1;
         }
         int rc = fit_xticks(tc, a, pw);
         if (rc == -2) return -1;
         if (rc) {
-          set_err(err, errsz, "no x ticks for range [%g, %g]", a->x0, a->x1);
+          cp_errf(err, errsz, "no x ticks for range [%g, %g]", a->x0, a->x1);
           return -1;
         }
         if (a->xt.n > 0 && !a->hide_xtl) {
@@ -1417,7 +1408,7 @@ static int render(pl_figure *f, cairo_t *cr, double colw, char *err, size_t errs
   int rc = -1;
   PangoFontMap *fm = pl_font_map();
   if (!fm) {
-    set_err(err, errsz, "pango_cairo_font_map_new_for_font_type: no font map");
+    cp_errf(err, errsz, "pango_cairo_font_map_new_for_font_type: no font map");
     return -1;
   }
   textctx tc;
@@ -1429,7 +1420,7 @@ static int render(pl_figure *f, cairo_t *cr, double colw, char *err, size_t errs
   cairo_font_options_t *fo = cairo_font_options_create();
   tc.fd = pango_font_description_from_string("DejaVu Sans");
   if (!tc.pc || !fo || !tc.fd) {
-    set_err(err, errsz, "pango_font_map_create_context: out of memory");
+    cp_errf(err, errsz, "pango_font_map_create_context: out of memory");
     goto done;
   }
   /* unhinted metrics: the same layout at every resolution and format */
@@ -1459,7 +1450,7 @@ static int render(pl_figure *f, cairo_t *cr, double colw, char *err, size_t errs
   double top;
   if (draw_header(&tc, cr, f, 0, &top)) goto done;
   if (top > 0.4 * f->H) {
-    set_err(err, errsz, "figure too small: title and legend take %.0f of %.0f pt height", top, f->H);
+    cp_errf(err, errsz, "figure too small: title and legend take %.0f of %.0f pt height", top, f->H);
     goto done;
   }
   if (layout_all(f, &tc, top, err, errsz)) goto done;
@@ -1484,7 +1475,7 @@ static int render(pl_figure *f, cairo_t *cr, double colw, char *err, size_t errs
   }
   cairo_status_t st = cairo_status(cr);
   if (st != CAIRO_STATUS_SUCCESS) {
-    set_err(err, errsz, "cairo drawing: %s", cairo_status_to_string(st));
+    cp_errf(err, errsz, "cairo drawing: %s", cairo_status_to_string(st));
     goto done;
   }
   rc = 0;
@@ -1505,7 +1496,7 @@ static cairo_status_t write_cb(void *closure, const unsigned char *data, unsigne
 int pl_figure_save(pl_figure *f, const char *path, pl_format fmt, double dpi, char *err,
                    size_t errsz) {
   if (!f || !path) {
-    set_err(err, errsz, "pl_figure_save: no figure or path");
+    cp_errf(err, errsz, "pl_figure_save: no figure or path");
     return -1;
   }
   cp_ofile of;
@@ -1516,19 +1507,19 @@ int pl_figure_save(pl_figure *f, const char *path, pl_format fmt, double dpi, ch
   int wpx = 0, hpx = 0;
   if (fmt == PL_PNG) {
     if (!(dpi >= 50.0 && dpi <= 2400.0)) {
-      set_err(err, errsz, "%s: dpi %g is outside 50..2400", path, dpi);
+      cp_errf(err, errsz, "%s: dpi %g is outside 50..2400", path, dpi);
       return -1;
     }
     wpx = (int)lround(f->W / 72.0 * dpi);
     hpx = (int)lround(f->H / 72.0 * dpi);
     if (wpx > 32767 || hpx > 32767 || (double)wpx * hpx > MAX_PIXELS) {
-      set_err(err, errsz, "%s: %d x %d pixels is too large (at most %.0f Mpixel, 32767 a side); "
+      cp_errf(err, errsz, "%s: %d x %d pixels is too large (at most %.0f Mpixel, 32767 a side); "
               "lower the dpi or the size", path, wpx, hpx, MAX_PIXELS / 1e6);
       return -1;
     }
     colw = 72.0 / dpi;
   } else if (fmt != PL_SVG && fmt != PL_PDF) {
-    set_err(err, errsz, "%s: unknown format %d", path, (int)fmt);
+    cp_errf(err, errsz, "%s: unknown format %d", path, (int)fmt);
     return -1;
   }
   if (ofile_open(&of, path, err, errsz)) return -1;
@@ -1548,21 +1539,21 @@ int pl_figure_save(pl_figure *f, const char *path, pl_format fmt, double dpi, ch
   }
   cairo_status_t st = cairo_surface_status(sf);
   if (st != CAIRO_STATUS_SUCCESS) {
-    set_err(err, errsz, "%s: cairo_%s_surface_create: %s", path,
+    cp_errf(err, errsz, "%s: cairo_%s_surface_create: %s", path,
             fmt == PL_PNG ? "image" : fmt == PL_SVG ? "svg" : "pdf", cairo_status_to_string(st));
     goto done;
   }
   cr = cairo_create(sf);
   st = cairo_status(cr);
   if (st != CAIRO_STATUS_SUCCESS) {
-    set_err(err, errsz, "%s: cairo_create: %s", path, cairo_status_to_string(st));
+    cp_errf(err, errsz, "%s: cairo_create: %s", path, cairo_status_to_string(st));
     goto done;
   }
   if (fmt == PL_PNG) cairo_scale(cr, dpi / 72.0, dpi / 72.0);
   if (render(f, cr, colw, err, errsz)) {
     char tmp[512];
     snprintf(tmp, sizeof tmp, "%s", err ? err : "");
-    set_err(err, errsz, "%s: %s", path, tmp);
+    cp_errf(err, errsz, "%s: %s", path, tmp);
     goto done;
   }
   cairo_destroy(cr);
@@ -1571,7 +1562,7 @@ int pl_figure_save(pl_figure *f, const char *path, pl_format fmt, double dpi, ch
     cairo_surface_flush(sf);
     st = cairo_surface_write_to_png_stream(sf, write_cb, of.fp);
     if (st != CAIRO_STATUS_SUCCESS) {
-      set_err(err, errsz, "%s: cairo_surface_write_to_png_stream: %s", path,
+      cp_errf(err, errsz, "%s: cairo_surface_write_to_png_stream: %s", path,
               cairo_status_to_string(st));
       goto done;
     }
@@ -1579,7 +1570,7 @@ int pl_figure_save(pl_figure *f, const char *path, pl_format fmt, double dpi, ch
     cairo_surface_finish(sf);
     st = cairo_surface_status(sf);
     if (st != CAIRO_STATUS_SUCCESS) {
-      set_err(err, errsz, "%s: cairo_surface_finish: %s", path, cairo_status_to_string(st));
+      cp_errf(err, errsz, "%s: cairo_surface_finish: %s", path, cairo_status_to_string(st));
       goto done;
     }
   }

@@ -49,3 +49,11 @@ double cp_now(void) {
   clock_gettime(CLOCK_MONOTONIC, &ts);
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
+
+void cp_errf(char *err, size_t errsz, const char *fmt, ...) {
+  if (!err || errsz == 0) return;
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(err, errsz, fmt, ap);
+  va_end(ap);
+}
