@@ -478,6 +478,14 @@ int fig_compare(const fig_compare_data *d, int log_diff, const fig_opts *o, cons
     for (size_t i = 0; i < d->n; i++) diff[i] = log_diff ? fabs(mm[i] - ex[i]) : mm[i] - ex[i];
     if (pl_axes_add_series(bot, d->tau, diff, NULL, d->n, &sd, NULL, err, errsz)) goto done;
     pl_axes_set_ylog(bot, log_diff);
+    if (log_diff) {
+      /* the difference vanishes where the initial conditions are matched
+       * (tau = 0): show five decades below the largest error, not 1e-16 */
+      double mx = 0;
+      for (size_t i = 0; i < d->n; i++)
+        if (isfinite(diff[i]) && diff[i] > mx) mx = diff[i];
+      if (mx > 0) pl_axes_set_ylim(bot, mx * 1e-5, mx * 2.0);
+    }
     if (d->n > 1 && isfinite(d->tau[0]) && isfinite(d->tau[d->n - 1]) && d->tau[0] < d->tau[d->n - 1]) {
       pl_axes_set_xlim(top, d->tau[0], d->tau[d->n - 1]);
       pl_axes_set_xlim(bot, d->tau[0], d->tau[d->n - 1]);

@@ -27,6 +27,7 @@
 #include "fs.h"
 #include "log.h"
 #include "meta.h"
+#include "plot.h"
 #include "report.h"
 #include "report_params.h"
 #include "sim.h"
@@ -991,5 +992,6 @@ done:
   for (int i = 0; i < npaths; i++) group_free(&groups[i]);
   free(groups);
   if (used_glob) globfree(&gl);
+  pl_shutdown();
   return rc;
 }

@@ -13,9 +13,13 @@
 
 #include "log.h"
 
+/* One fontconfig set for the process (read-only once built), but one Pango
+ * font map per thread: PangoFcFontMap is not thread-safe, and the pipeline
+ * draws figures of several cases at once. */
 static pthread_once_t font_once = PTHREAD_ONCE_INIT;
-static PangoFontMap *font_map = NULL;
+static FcConfig *font_cfg = NULL;
 static int font_private = 0;
+static pthread_key_t map_key;
 
 static const char *const font_dirs[] = {
     "/usr/share/fonts/truetype/dejavu",
@@ -27,7 +31,12 @@ static const char *const font_files[] = {
     "DejaVuSans-BoldOblique.ttf",
 };
 
+static void map_free(void *m) {
+  if (m) g_object_unref(m);
+}
+
 static void font_init(void) {
+  pthread_key_create(&map_key, map_free);
   FcConfig *cfg = FcConfigCreate();
   int added = 0;
   for (size_t d = 0; cfg && d < sizeof font_dirs / sizeof font_dirs[0] && !added; d++) {
@@ -37,25 +46,29 @@ static void font_init(void) {
       if (FcConfigAppFontAddFile(cfg, (const FcChar8 *)path)) added++;
     }
   }
-  font_map = pango_cairo_font_map_new_for_font_type(CAIRO_FONT_TYPE_FT);
-  if (!font_map) {
-    if (cfg) FcConfigDestroy(cfg);
-    return;
-  }
   if (added > 0) {
-    /* the font map takes its own reference to the configuration */
-    pango_fc_font_map_set_config(PANGO_FC_FONT_MAP(font_map), cfg);
+    font_cfg = cfg;
     font_private = 1;
   } else {
+    if (cfg) FcConfigDestroy(cfg);
     log_warn("plot", "DejaVu Sans not found (install fonts-dejavu-core); "
                      "using the system fonts, output may differ between machines");
   }
-  if (cfg) FcConfigDestroy(cfg);
 }
 
 PangoFontMap *pl_font_map(void) {
   pthread_once(&font_once, font_init);
-  return font_map;
+  PangoFontMap *m = pthread_getspecific(map_key);
+  if (m) return m;
+  m = pango_cairo_font_map_new_for_font_type(CAIRO_FONT_TYPE_FT);
+  if (!m) return NULL;
+  /* the font map takes its own reference to the configuration */
+  if (font_cfg) pango_fc_font_map_set_config(PANGO_FC_FONT_MAP(m), font_cfg);
+  if (pthread_setspecific(map_key, m) != 0) {
+    g_object_unref(m);
+    return NULL;
+  }
+  return m;
 }
 
 int pl_font_private(void) {
@@ -64,8 +77,10 @@ int pl_font_private(void) {
 }
 
 void pl_shutdown(void) {
-  if (font_map) {
-    g_object_unref(font_map);
-    font_map = NULL;
+  pthread_once(&font_once, font_init);
+  PangoFontMap *m = pthread_getspecific(map_key);
+  if (m) {
+    pthread_setspecific(map_key, NULL);
+    g_object_unref(m);
   }
 }
