@@ -48,7 +48,7 @@ void case_defaults(cp_case *c) {
   a->eps = 0.0;
   a->a0 = -1.0; /* <0: from the initial conditions */
   a->b0 = -1.0;
-  a->exact = 0; /* shooting + continuation of the full equations: opt in */
+  a->exact = 1; /* the exact periodic responses (shooting + continuation), ~1-2 s a case */
   a->sweeps = 0; /* slow (integration to steady state per sigma1): opt in */
 
   /* the renderer's suggested look (render_opts_defaults), animation on:

@@ -454,35 +454,48 @@ int shoot_frc_trace(shooter *s, const shoot_frc_opts *o, shoot_frc *out, char *e
   shoot_linear_guess(&s->P, 1.0 + o->sigma1_max, yhi);
   int it;
   s->err[0] = '\0';
-  /* end states: more Newton iterations than a continuation step gets */
+  /* end states: more Newton iterations than a continuation step gets.  An end
+   * sitting on a resonance peak may not converge from the linear guess; the
+   * branch traced from the other end then covers it. */
   cont_opts cn = co;
   cn.newton_max = 30;
-  if (cont_newton(&pb, &cn, yhi, o->sigma1_max, &it, err, errsz) != 0 ||
-      cont_newton(&pb, &cn, ylo, o->sigma1_min, &it, err, errsz) != 0) {
-    if (s->err[0]) cp_errf(err, errsz, "shoot_frc_trace: at the range ends: %s", s->err);
+  char e_hi[512] = "", e_lo[512] = "";
+  int ok_hi = cont_newton(&pb, &cn, yhi, o->sigma1_max, &it, e_hi, sizeof e_hi) == 0;
+  int ok_lo = cont_newton(&pb, &cn, ylo, o->sigma1_min, &it, e_lo, sizeof e_lo) == 0;
+  if (!ok_hi && !ok_lo) {
+    cp_errf(err, errsz, "shoot_frc_trace: no periodic orbit at either end of the range: %s%s%s",
+            s->err[0] ? s->err : e_lo, s->err[0] ? "" : "; ", s->err[0] ? "" : e_hi);
     return -1;
   }
+  if (!ok_lo) log_warn("analysis", "exact FRC: no orbit from the linear guess at sigma1 = %g (%s); tracing from %g",
+                       o->sigma1_min, e_lo, o->sigma1_max);
+  if (!ok_hi) log_warn("analysis", "exact FRC: no orbit from the linear guess at sigma1 = %g (%s); tracing from %g",
+                       o->sigma1_max, e_hi, o->sigma1_min);
 
   cont_branch *b = NULL;
-  co.dir = 1;
-  if (cont_trace(&pb, &co, ylo, o->sigma1_min, &b, err, errsz) != 0 || frc_add(out, b) != 0) {
-    if (b) cp_errf(err, errsz, "shoot_frc_trace: out of memory");
-    else if (s->err[0]) cp_errf(err, errsz, "shoot_frc_trace: %s", s->err);
-    cont_branch_destroy(b);
-    shoot_frc_free(out);
-    return -1;
+  int reached = 0;
+  if (ok_lo) {
+    co.dir = 1;
+    if (cont_trace(&pb, &co, ylo, o->sigma1_min, &b, err, errsz) != 0 || frc_add(out, b) != 0) {
+      if (b) cp_errf(err, errsz, "shoot_frc_trace: out of memory");
+      else if (s->err[0]) cp_errf(err, errsz, "shoot_frc_trace: %s", s->err);
+      cont_branch_destroy(b);
+      shoot_frc_free(out);
+      return -1;
+    }
+    /* did the branch from below reach the upper end (its small-amplitude state, if known)? */
+    const double *xe = b->x + (size_t)(b->np - 1) * 4;
+    double d = 0.0, sc = 0.0;
+    for (int i = 0; i < 4; i++) {
+      d = fmax(d, fabs(xe[i] - yhi[i]));
+      sc = fmax(sc, fabs(yhi[i]));
+    }
+    reached = fabs(b->lam[b->np - 1] - o->sigma1_max) < 1e-12 && (!ok_hi || d <= 1e-6 * (1.0 + sc));
+    if (!reached && b->stop[0] == CONT_STOP_FAIL)
+      log_warn("analysis", "exact FRC: branch from sigma1=%g stopped at %g (%s)", o->sigma1_min, b->lam[b->np - 1],
+               s->err);
   }
-  /* did the branch from below reach the upper end's small-amplitude state? */
-  const double *xe = b->x + (size_t)(b->np - 1) * 4;
-  double d = 0.0, sc = 0.0;
-  for (int i = 0; i < 4; i++) {
-    d = fmax(d, fabs(xe[i] - yhi[i]));
-    sc = fmax(sc, fabs(yhi[i]));
-  }
-  int reached = fabs(b->lam[b->np - 1] - o->sigma1_max) < 1e-12 && d <= 1e-6 * (1.0 + sc);
-  if (!reached) {
-    if (b->stop[0] == CONT_STOP_FAIL) log_warn("analysis", "exact FRC: branch from sigma1=%g stopped at %g (%s)",
-                                                o->sigma1_min, b->lam[b->np - 1], s->err);
+  if (!reached && ok_hi) {
     cont_branch *b2 = NULL;
     co.dir = -1;
     if (cont_trace(&pb, &co, yhi, o->sigma1_max, &b2, err, errsz) != 0 || frc_add(out, b2) != 0) {
