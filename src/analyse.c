@@ -269,6 +269,15 @@ static int do_history(const cp_case *c, const sf_params *P, sf_kind k, const dou
   } else {
     mms_slowflow_ic(P, c->y0, u0);
   }
+  /* the polar form is singular at a = 0 or b = 0 (a state at rest): start
+   * just off it, as the forcing would within the first instant, and say so */
+  const double a_floor = 1e-6;
+  if (fabs(u0[0]) < a_floor || fabs(u0[1]) < a_floor) {
+    warn(r, "%s: initial amplitudes a = %.3g, b = %.3g lie on the polar form's singularity; started from %g instead",
+         sf_name(k), u0[0], u0[1], a_floor);
+    if (fabs(u0[0]) < a_floor) u0[0] = a_floor;
+    if (fabs(u0[1]) < a_floor) u0[1] = a_floor;
+  }
   size_t nout = 0;
   h->ok = sf_integrate(k, P, u0, tau, n, h->u, &nout, h->err, sizeof h->err) == 0;
   h->n = nout;

@@ -217,6 +217,11 @@ static const keydef KEYS[] = {
     {"animation", "force", T_BOOL, OFF(anim.force), 0, 0, 0, ""},
     {"animation", "backend", T_STR, OFF(anim.backend), SZ(anim.backend), 0, 0, "osmesa | egl"},
 
+    {"paper_figures", "time_history", T_STR, OFF(pfig_time_history), SZ(pfig_time_history), 0, 0, "e.g. Fig. 2"},
+    {"paper_figures", "modulation", T_STR, OFF(pfig_modulation), SZ(pfig_modulation), 0, 0, "e.g. Figs 6-7"},
+    {"paper_figures", "frequency_response", T_STR, OFF(pfig_frc), SZ(pfig_frc), 0, 0, "e.g. Figs 10-11"},
+    {"paper_figures", "model", T_STR, OFF(pfig_model), SZ(pfig_model), 0, 0, "e.g. Fig. 1"},
+
     {"figures", "enabled", T_BOOL, OFF(plot.enabled), 0, 0, 0, ""},
     {"figures", "formats", T_STR, OFF(plot.formats), SZ(plot.formats), 0, 0, "png,svg,pdf"},
     {"figures", "width_mm", T_NUM, OFF(plot.width_mm), 0, C_POS, 0, ""},
@@ -227,7 +232,8 @@ static const keydef KEYS[] = {
 };
 #define NKEYS (sizeof KEYS / sizeof KEYS[0])
 
-static const char *SECTIONS[] = {"parameters", "initial", "time", "solver", "analysis", "animation", "figures"};
+static const char *SECTIONS[] = {"parameters", "initial", "time",    "solver",
+                                 "analysis",   "animation", "figures", "paper_figures"};
 #define NSECTIONS (sizeof SECTIONS / sizeof SECTIONS[0])
 
 /* ---- walking context --------------------------------------------------- */

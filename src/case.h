@@ -95,6 +95,8 @@ typedef struct {
   char source[CP_PATH_MAX];     /* case file path */
   char paper_claim[CP_TEXT_MAX];/* what the paper states (shown beside our answer) */
   char figure_note[CP_TEXT_MAX];/* caption note: what was assumed */
+  /* the paper's figure numbers these outputs reproduce ("" if none), for captions */
+  char pfig_time_history[64], pfig_modulation[64], pfig_frc[64], pfig_model[64];
   char outdir[CP_PATH_MAX];     /* folder under OUT for this case's files (relative) */
   char sweep_key[64];           /* key that varies in the group ("" if none) */
   double sweep_value;

@@ -309,11 +309,15 @@ typedef struct {
   double t_figs;
 } group_run;
 
-static fig_made *new_fig(group_run *gr, const char *file, const char *title) {
+/* A new group figure; paper names the paper's figure it reproduces ("" if none). */
+static fig_made *new_fig(group_run *gr, const char *file, const char *title, const char *paper) {
   if (gr->nfig >= MAX_FIGS) return NULL;
   fig_made *f = &gr->figs[gr->nfig];
   fs_join(f->base, sizeof f->base, gr->dir, file);
-  snprintf(f->title, sizeof f->title, "%s", title);
+  if (paper && paper[0])
+    snprintf(f->title, sizeof f->title, "%s — reproduces the paper's %s", title, paper);
+  else
+    snprintf(f->title, sizeof f->title, "%s", title);
   f->caption[0] = '\0';
   return f;
 }
@@ -354,7 +358,7 @@ static int group_figures(const pipe_opts *o, group_run *gr, char *err, size_t er
     off += r->traj.n;
     k++;
   }
-  fig_made *f = new_fig(gr, "fig_time_history", "Time histories ξ(τ), θ(τ)");
+  fig_made *f = new_fig(gr, "fig_time_history", "Time histories ξ(τ), θ(τ)", c0->pfig_time_history);
   if (f) {
     if (fig_time_history(th, k, c0->plot.windows[0], c0->plot.windows[1], &fo, f->base, err, errsz) != 0) goto done;
     snprintf(f->caption, sizeof f->caption,
@@ -389,8 +393,9 @@ static int group_figures(const pipe_opts *o, group_run *gr, char *err, size_t er
       mc[k].label = labels[k];
       k++;
     }
-    if (k > 0 && (f = new_fig(gr, flowfile[fl], fl == 0 ? "Amplitudes and phases: paper's eq. (34)"
-                                                         : "Amplitudes and phases: corrected slow flow"))) {
+    if (k > 0 && (f = new_fig(gr, flowfile[fl],
+                                fl == 0 ? "Amplitudes and phases: paper's eq. (34)" : "Amplitudes and phases: corrected slow flow",
+                                fl == 0 ? c0->pfig_modulation : ""))) {
       int frc = fig_modulation(mc, k, FIG_MOD_BOTH, fl == 0 ? "paper eq. (34)" : "corrected slow flow", &fo, f->base,
                                err, errsz);
       for (int q = 0; q < nb; q++) free(bufs[q]);
@@ -447,7 +452,9 @@ static int group_figures(const pipe_opts *o, group_run *gr, char *err, size_t er
     }
     int frc_rc = 0;
     if (k > 0 && any > 0 &&
-        (f = new_fig(gr, frcfile[fl], fl == 0 ? "Frequency response: paper's eq. (34)" : "Frequency response: corrected slow flow"))) {
+        (f = new_fig(gr, frcfile[fl],
+                     fl == 0 ? "Frequency response: paper's eq. (34)" : "Frequency response: corrected slow flow",
+                     fl == 0 ? c0->pfig_frc : ""))) {
       frc_rc = fig_frc(fc, k, fl == 0 ? "paper eq. (34)" : "corrected slow flow", &fo, f->base, err, errsz);
       if (frc_rc == 0) {
         snprintf(f->caption, sizeof f->caption,
@@ -598,7 +605,10 @@ static int write_group_page(const pipe_opts *o, cp_report *rep, group_run *gr, c
     if (!r->have_still) continue;
     fig_made st;
     fs_join(st.base, sizeof st.base, r->dir, "still");
-    snprintf(st.title, sizeof st.title, "The model, rendered (paper's Fig. 1) — %s", r->c->label);
+    if (r->c->pfig_model[0])
+      snprintf(st.title, sizeof st.title, "The model, rendered — reproduces the paper's %s", r->c->pfig_model);
+    else
+      snprintf(st.title, sizeof st.title, "The model, rendered — %s", r->c->label);
     snprintf(st.caption, sizeof st.caption,
              "Cart on spring and dashpot, uniform link hinged to it, the horizontal force F(t) at its lower end (arrow), "
              "at t = %g %s of the simulation; cart displacement drawn ×%g.",

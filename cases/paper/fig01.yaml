@@ -10,6 +10,7 @@ description: >
   The paper's Fig. 1 (a schematic of the model) as a rendered still: cart on spring and
   dashpot, uniform link hinged to it, horizontal force F(t) at the link's lower end.
   Parameters as Fig. 2 with ω₁ = 2.5 s⁻¹; a larger initial swing makes the motion visible.
+paper_figures: {model: "Fig. 1"}
 model: full
 parameters: {omega1: 2.5, omega2: 2.1, c1: 0.02, c2: 0.03, M: 1.0, m: 0.1, f: 0.005, p: 1.0}
 initial: {xi: 0.05, xi_dot: 0, theta: 0.35, theta_dot: 0}

@@ -11,6 +11,7 @@ description: >
   The paper's Fig. 2: ξ(τ) and θ(τ) on τ ∈ [0, 100] and [0, 200] with ω₂ = 2.1 s⁻¹,
   c₁ = 0.02, c₂ = 0.03, for three cart frequencies ω₁. The same cases give the slow-flow
   amplitudes and phases of Figs 6 and 7 (a, c).
+paper_figures: {time_history: "Fig. 2", modulation: "Figs 6 and 7 (a, c)"}
 model: full
 parameters: {omega1: [2.5, 2.7, 2.8], omega2: 2.1, c1: 0.02, c2: 0.03, M: 1.0, m: 0.1, f: 0.005, p: 0.6}
 initial: {xi: 0.05, xi_dot: 0, theta: 0.1, theta_dot: 0}

@@ -11,6 +11,7 @@ description: >
   The paper's Fig. 3: the pendulum frequency ω₂ varies (the link length l = 3g/2ω₂² with it),
   ω₁ = 2.5 s⁻¹ assumed (the paper does not restate it), c₁ = 0.02, c₂ = 0.03.
   The same cases give Figs 6 and 7 (b, d).
+paper_figures: {time_history: "Fig. 3", modulation: "Figs 6 and 7 (b, d)"}
 model: full
 parameters: {omega1: 2.5, omega2: [2.1, 2.2, 2.3], c1: 0.02, c2: 0.03, M: 1.0, m: 0.1, f: 0.005, p: 0.6}
 initial: {xi: 0.05, xi_dot: 0, theta: 0.1, theta_dot: 0}

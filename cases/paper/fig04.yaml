@@ -10,6 +10,7 @@ title: "Fig. 4 — time histories of ξ and θ for c₁ = 0.03, 0.04, 0.05"
 description: >
   The paper's Fig. 4: cart damping c₁ varies with ω₂ = 2.2 s⁻¹; ω₁ = 2.5 s⁻¹ and c₂ = 0.03
   assumed. The same cases give the amplitudes and phases of Figs 8 and 9 (a, c).
+paper_figures: {time_history: "Fig. 4", modulation: "Figs 8 and 9 (a, c)"}
 model: full
 parameters: {omega1: 2.5, omega2: 2.2, c1: [0.03, 0.04, 0.05], c2: 0.03, M: 1.0, m: 0.1, f: 0.005, p: 0.6}
 initial: {xi: 0.05, xi_dot: 0, theta: 0.1, theta_dot: 0}

@@ -11,6 +11,7 @@ description: >
   The paper's Fig. 5: hinge damping c₂ varies; ω₁ = 2.5 s⁻¹, ω₂ = 2.2 s⁻¹ and c₁ = 0.02
   assumed. The same cases give Figs 8 and 9 (b, d). (The paper's unit m⁻² for c₂ is wrong:
   c₂ is dimensionless.)
+paper_figures: {time_history: "Fig. 5", modulation: "Figs 8 and 9 (b, d)"}
 model: full
 parameters: {omega1: 2.5, omega2: 2.2, c1: 0.02, c2: [0.01, 0.02, 0.03], M: 1.0, m: 0.1, f: 0.005, p: 0.6}
 initial: {xi: 0.05, xi_dot: 0, theta: 0.1, theta_dot: 0}

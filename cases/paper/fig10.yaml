@@ -15,6 +15,7 @@ paper_claim: >
   (Sec. 6, Figs 10–11, c1 = 0.03, σ2 = 0.003) the fixed points are stable for −0.1 ≤ σ1 ≤ −0.052 at
   ω1 = 2.5, −0.1 ≤ σ1 ≤ −0.068 at ω1 = 2.7 and −0.1 ≤ σ1 ≤ −0.079 at ω1 = 2.8, and unstable above
   (the printed instability interval for ω1 = 2.7, "−0.068 < σ1 ≤ −0.1", is itself empty).
+paper_figures: {frequency_response: "Figs 10 and 11"}
 model: full
 parameters: {omega1: [2.5, 2.7, 2.8], omega2: 2.1, c1: 0.03, c2: 0.03, M: 1.0, m: 0.1, f: 0.005, p: 1.0}
 analysis: {sigma1_min: -0.1, sigma1_max: 0.1, sigma1_points: 201, sigma2: 0.003, exact: true, sweeps: true}

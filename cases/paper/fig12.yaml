@@ -12,6 +12,7 @@ description: >
 paper_claim: >
   (Sec. 6, Figs 12–13, ω1 = 2.5, σ2 = 0.003) the fixed points are stable for −0.1 ≤ σ1 ≤ −0.051 at
   c1 = 0.03, −0.1 ≤ σ1 ≤ −0.08 at c1 = 0.04 and −0.1 ≤ σ1 ≤ −0.098 at c1 = 0.05, and unstable above.
+paper_figures: {frequency_response: "Figs 12 and 13"}
 model: full
 parameters: {omega1: 2.5, omega2: 2.1, c1: [0.03, 0.04, 0.05], c2: 0.03, M: 1.0, m: 0.1, f: 0.005, p: 1.0}
 analysis: {sigma1_min: -0.1, sigma1_max: 0.1, sigma1_points: 201, sigma2: 0.003, exact: true, sweeps: true}
