@@ -56,10 +56,11 @@ cp_add_test(test_png cp_png)
 cp_add_test(test_render cp_render cp_png)
 cp_add_test(test_render_backends cp_render)
 cp_add_test(test_anim cp_anim)
-set_tests_properties(test_render test_render_backends test_anim PROPERTIES SKIP_RETURN_CODE 77)
+cp_add_test(test_still_labels cp_anim)
+set_tests_properties(test_render test_render_backends test_anim test_still_labels PROPERTIES SKIP_RETURN_CODE 77)
 if(CARTPEND_SANITIZE)
   # fontconfig and Mesa keep process-lifetime allocations; see the file
-  set_tests_properties(test_png test_render test_render_backends test_anim PROPERTIES
+  set_tests_properties(test_png test_render test_render_backends test_anim test_still_labels PROPERTIES
     ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_SOURCE_DIR}/tests/test_render_lsan.supp:print_suppressions=0")
 endif()
 

@@ -11,7 +11,9 @@
  * sequence, the overlay unhinted text, and libpng writes no time stamps. */
 #include "anim.h"
 
+#include <cairo.h>
 #include <errno.h>
+#include <pango/pangocairo.h>
 #include <math.h>
 #include <pthread.h>
 #include <spawn.h>
@@ -427,6 +429,133 @@ int anim_write_still(const cp_anim_opts *o, const cp_scene *s, const cp_frame *f
   free(rgb);
   render_destroy(r);
   if (rc == 0) log_info("render", "still %dx%d -> %s", o->width, o->height, path);
+  return rc;
+}
+
+/* One label with a white halo, centred on (x, y) pixels. */
+static void draw_label(cairo_t *cr, PangoLayout *lay, const char *markup, double x, double y) {
+  int w, h;
+  pango_layout_set_markup(lay, markup, -1);
+  pango_layout_get_pixel_size(lay, &w, &h);
+  cairo_move_to(cr, x - 0.5 * w, y - 0.5 * h);
+  pango_cairo_layout_path(cr, lay);
+  cairo_set_source_rgb(cr, 1, 1, 1);
+  cairo_set_line_width(cr, 0.35 * (double)h / 4.0);
+  cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+  cairo_stroke(cr);
+  cairo_move_to(cr, x - 0.5 * w, y - 0.5 * h);
+  cairo_set_source_rgb(cr, 0.08, 0.08, 0.10);
+  pango_cairo_show_layout(cr, lay);
+}
+
+int anim_write_labelled_still(const cp_anim_opts *o, const cp_scene *s, const cp_frame *f, const char *path,
+                              char *err, size_t errsz) {
+  cp_anim_opts q = *o;
+  q.overlay = 0;
+  cp_render *r;
+  cp_png_opts po = {q.png_level, q.png_filter};
+  int rc = -1, W = q.width, H = q.height;
+  if (check_picture(&q, err, errsz) != 0) return -1;
+  if (!(r = render_create(NULL, &q, s, err, errsz))) return -1;
+  uint8_t *rgb = malloc((size_t)W * (size_t)H * 3);
+  cairo_surface_t *cs = NULL;
+  cairo_t *cr = NULL;
+  PangoLayout *lay = NULL;
+  if (!rgb) {
+    snprintf(err, errsz, "still: out of memory");
+    goto done;
+  }
+  if (render_frame(r, f, rgb, err, errsz) != 0) goto done;
+  /* the frame into a cairo surface (xRGB), labels drawn, and back */
+  cs = cairo_image_surface_create(CAIRO_FORMAT_RGB24, W, H);
+  if (cairo_surface_status(cs) != CAIRO_STATUS_SUCCESS) {
+    snprintf(err, errsz, "cairo_image_surface_create: %s", cairo_status_to_string(cairo_surface_status(cs)));
+    goto done;
+  }
+  int stride = cairo_image_surface_get_stride(cs);
+  unsigned char *px = cairo_image_surface_get_data(cs);
+  for (int y = 0; y < H; y++)
+    for (int x = 0; x < W; x++) {
+      const uint8_t *p = rgb + 3 * ((size_t)y * (size_t)W + (size_t)x);
+      uint32_t v = (uint32_t)p[0] << 16 | (uint32_t)p[1] << 8 | p[2];
+      memcpy(px + (size_t)y * (size_t)stride + 4 * (size_t)x, &v, 4);
+    }
+  cairo_surface_mark_dirty(cs);
+  cr = cairo_create(cs);
+  if (cairo_status(cr) != CAIRO_STATUS_SUCCESS) {
+    snprintf(err, errsz, "cairo_create: %s", cairo_status_to_string(cairo_status(cr)));
+    goto done;
+  }
+  lay = pango_cairo_create_layout(cr);
+  PangoFontDescription *fd = pango_font_description_from_string("DejaVu Sans");
+  pango_font_description_set_absolute_size(fd, (double)H / 26.0 * PANGO_SCALE);
+  pango_layout_set_font_description(lay, fd);
+  pango_font_description_free(fd);
+
+  /* anchor points in the scene (m), projected with the renderer's camera */
+  double xs = s->x_scale * f->X_m, cw = s->cart_w_m, ch = s->cart_h_m, l = s->l_m;
+  double c[3], h[3], e[3], mid[3], sp[3], dp[3], px2[2], a[2], b[2];
+  render_cart_center(r, f->X_m, c);
+  render_hinge_pos(r, f->X_m, h);
+  for (int i = 0; i < 3; i++) e[i] = h[i];
+  e[0] += l * sin(f->theta);
+  e[1] -= l * cos(f->theta);
+  for (int i = 0; i < 3; i++) mid[i] = 0.5 * (h[i] + e[i]);
+  double xwall = -0.5 * cw - s->spring_rest_m, xleft = xs - 0.5 * cw;
+  sp[0] = 0.5 * (xwall + xleft), sp[1] = c[1] + 0.45 * ch, sp[2] = c[2];
+  dp[0] = sp[0], dp[1] = c[1] - 0.05 * ch, dp[2] = c[2];
+  double u = (double)H / 22.0; /* label offset, pixels */
+  render_project(r, c, px2);
+  draw_label(cr, lay, "<i>M</i>", px2[0], px2[1] - 2.2 * u);
+  render_project(r, sp, px2);
+  draw_label(cr, lay, "<i>k</i>", px2[0], px2[1] - 1.2 * u);
+  render_project(r, dp, px2);
+  draw_label(cr, lay, "<i>b</i>₁", px2[0], px2[1] + 1.1 * u);
+  render_project(r, h, a);
+  draw_label(cr, lay, "<i>b</i>₂", a[0] + 1.3 * u, a[1] - 0.6 * u);
+  render_project(r, mid, px2);
+  double side = sin(f->theta) >= 0 ? 1.0 : -1.0; /* outside the angle theta */
+  draw_label(cr, lay, "<i>m</i>, <i>l</i>", px2[0] + side * 1.9 * u, px2[1]);
+  render_project(r, e, b);
+  /* theta between the vertical through the hinge and the link */
+  double r_arc = 2.6 * u, down = M_PI / 2, ang = atan2(b[1] - a[1], b[0] - a[0]);
+  cairo_set_source_rgb(cr, 0.08, 0.08, 0.10);
+  cairo_set_line_width(cr, (double)H / 500.0 + 0.5);
+  cairo_move_to(cr, a[0], a[1]);
+  cairo_line_to(cr, a[0], a[1] + 1.35 * r_arc);
+  cairo_stroke(cr);
+  if (ang < down)
+    cairo_arc(cr, a[0], a[1], r_arc, ang, down);
+  else
+    cairo_arc(cr, a[0], a[1], r_arc, down, ang);
+  cairo_stroke(cr);
+  double am = 0.5 * (ang + down);
+  draw_label(cr, lay, "<i>θ</i>", a[0] + 1.45 * r_arc * cos(am), a[1] + 1.45 * r_arc * sin(am));
+  if (f->force_max_N > 0) {
+    double dir = f->force_N >= 0 ? 1.0 : -1.0;
+    draw_label(cr, lay, "<i>F</i>(<i>t</i>)", b[0] + dir * 3.2 * u, b[1] + 1.1 * u);
+  }
+  cairo_surface_flush(cs);
+  if (cairo_status(cr) != CAIRO_STATUS_SUCCESS) {
+    snprintf(err, errsz, "cairo: %s", cairo_status_to_string(cairo_status(cr)));
+    goto done;
+  }
+  for (int y = 0; y < H; y++)
+    for (int x = 0; x < W; x++) {
+      uint32_t v;
+      memcpy(&v, px + (size_t)y * (size_t)stride + 4 * (size_t)x, 4);
+      uint8_t *p = rgb + 3 * ((size_t)y * (size_t)W + (size_t)x);
+      p[0] = (uint8_t)(v >> 16), p[1] = (uint8_t)(v >> 8), p[2] = (uint8_t)v;
+    }
+  if (png_write_rgb(path, rgb, W, H, &po, err, errsz) != 0) goto done;
+  rc = 0;
+  log_info("render", "labelled still %dx%d -> %s", W, H, path);
+done:
+  if (lay) g_object_unref(lay);
+  if (cr) cairo_destroy(cr);
+  if (cs) cairo_surface_destroy(cs);
+  free(rgb);
+  render_destroy(r);
   return rc;
 }
 

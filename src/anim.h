@@ -58,6 +58,12 @@ int anim_write_frames(const cp_anim_opts *o, const cp_scene *s, const cp_frame *
 int anim_write_still(const cp_anim_opts *o, const cp_scene *s, const cp_frame *f, const char *path, char *err,
                      size_t errsz);
 
+/* The still as a figure, like the paper's Fig. 1: the frame with the model's
+ * parts labelled (M, k, b₁, m and l, θ, b₂, F(t)), no running-number overlay.
+ * Returns 0 or -1 + err (path untouched on failure). */
+int anim_write_labelled_still(const cp_anim_opts *o, const cp_scene *s, const cp_frame *f, const char *path,
+                              char *err, size_t errsz);
+
 /* Encode outdir's frames into an H.264 mp4 at fps with ffmpeg, written under
  * a temporary name and renamed to path.  Returns 0 when made, 1 when ffmpeg
  * is not installed (nothing done, reason in err), -1 on failure (+ err). */

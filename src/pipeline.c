@@ -221,9 +221,8 @@ static int stage_frames(const pipe_opts *o, case_run *r) {
     if (frame_states(r, &ts, 1, &f1) != 0) goto done;
     char path[1300];
     fs_join(path, sizeof path, r->dir, "still.png");
-    cp_anim_opts big = a;
-    big.overlay = 0; /* a figure: no running numbers */
-    if (anim_write_still(&big, &scene, &f1, path, r->err, sizeof r->err) != 0) goto done;
+    /* a figure: parts labelled as in the paper's Fig. 1, no running numbers */
+    if (anim_write_labelled_still(&a, &scene, &f1, path, r->err, sizeof r->err) != 0) goto done;
     r->have_still = 1;
   }
   rc = 0;
