@@ -527,9 +527,32 @@ static int differs_paragraphs(cp_report *rep, const group_run *gr, const char **
       worst_xi = fmax(worst_xi, r->an.mms_err_xi);
     }
   }
-  if (c0->paper_claim[0] && n < max)
-    out[n++] = report_fmt(rep, "The paper states: %s The stability table above gives what the equations actually "
-                               "give at the same parameters.", c0->paper_claim);
+  if (c0->paper_claim[0] && n < max) {
+    /* what (34) gives, case by case, beside the claim */
+    char got[6000] = "";
+    size_t len = 0;
+    for (int i = 0; i < gr->g->ncase && len + 1 < sizeof got; i++) {
+      const case_run *r = &gr->runs[i];
+      if (!r->have_an) continue;
+      const char *t = r->an.method[AN_PAPER34].intervals;
+      const char *nl = strchr(t, '\n'); /* skip the heading line */
+      t = nl ? nl + 1 : t;
+      int w = snprintf(got + len, sizeof got - len, "%s%s: ", len ? " — " : "", r->c->label);
+      if (w > 0) len += (size_t)w;
+      for (; *t && len + 2 < sizeof got; t++) {
+        if (*t == '\n') {
+          if (t[1]) got[len++] = ';', got[len++] = ' ';
+        } else {
+          got[len++] = *t;
+        }
+      }
+      got[len] = '\0';
+    }
+    out[n++] = report_fmt(rep,
+                          "The paper states: %s What (34) actually gives at the same parameters (\"stable\" in the "
+                          "paper can only mean neutrally stable, see below): %s",
+                          c0->paper_claim, got[0] ? got : "not computed");
+  }
   if (any_an && n < max)
     out[n++] = report_fmt(rep,
                           "The paper's modulation equations (34) have no amplitude damping, so their Jacobian has zero "
