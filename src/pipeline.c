@@ -642,8 +642,9 @@ static int write_group_page(const pipe_opts *o, cp_report *rep, group_run *gr, c
     if (gr->runs[i].have_cmp) add_figure(rep, figs, &nfig, &gr->runs[i].fig_cmp);
   page.figures = figs;
   page.nfig = nfig;
-  /* the index thumbnail: the frequency response where that is the point of the page */
-  if (c0->analysis.exact)
+  /* the index thumbnail: the first figure (the still, or the time histories),
+   * or the frequency response where that is what the page reproduces */
+  if (c0->pfig_frc[0])
     for (int i = 0; i < nfig; i++)
       if (figs[i].png && strstr(figs[i].png, "fig_frc_paper34")) page.thumbnail = figs[i].png;
 
