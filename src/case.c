@@ -570,11 +570,11 @@ static int resolve_params(walk *w, cp_case *c) {
     P->omega1 = ps->v[G_omega1];
     P->omega2 = ps->v[G_omega2];
     P->l = 3.0 * P->g / (2.0 * P->omega2 * P->omega2);
-    P->I = P->m * P->l * P->l / 3.0;
+    P->Ilink = P->m * P->l * P->l / 3.0;
     P->k = P->J * P->omega1 * P->omega1;
     double c1 = pv(w, G_c1, 0.0), c2 = pv(w, G_c2, 0.0), f = pv(w, G_f, 0.0);
     P->b1 = c1 * P->J * P->omega1;
-    P->b2 = c2 * P->I * P->omega1;
+    P->b2 = c2 * P->Ilink * P->omega1;
     P->F = f * P->J * P->l * P->omega1 * P->omega1;
     P->Omega = ps->have[G_Omega] ? ps->v[G_Omega] : pv(w, G_p, 1.0) * P->omega1;
   } else {
@@ -588,7 +588,7 @@ static int resolve_params(walk *w, cp_case *c) {
     P->b1 = pv(w, G_b1, 0.0);
     P->b2 = pv(w, G_b2, 0.0);
     P->F = pv(w, G_F, 0.0);
-    P->I = P->m * P->l * P->l / 3.0;
+    P->Ilink = P->m * P->l * P->l / 3.0;
     P->omega1 = sqrt(P->k / P->J);
     P->omega2 = sqrt(3.0 * P->g / (2.0 * P->l));
     P->Omega = pv(w, G_Omega, P->omega1);
@@ -605,15 +605,15 @@ int case_derive(cp_case *c, char *err, size_t errsz) {
     return -1;
   }
   P->J = P->M + P->m;
-  P->I = P->m * P->l * P->l / 3.0;
+  P->Ilink = P->m * P->l * P->l / 3.0;
   P->omega1 = sqrt(P->k / P->J);
   P->omega2 = sqrt(3.0 * P->g / (2.0 * P->l));
   /* eq. (5), with the misprints read as in NOTES.md s1: alpha = J l^2 / I = 3J/m */
   c->par.mu = P->m / (2.0 * P->J);
-  c->par.alpha = P->J * P->l * P->l / P->I;
+  c->par.alpha = P->J * P->l * P->l / P->Ilink;
   c->par.K = P->omega2 / P->omega1;
   c->par.c1 = P->b1 / (P->J * P->omega1);
-  c->par.c2 = P->b2 / (P->I * P->omega1);
+  c->par.c2 = P->b2 / (P->Ilink * P->omega1);
   c->par.f = P->F / (P->J * P->l * P->omega1 * P->omega1);
   c->par.p = P->Omega / P->omega1;
   return 0;

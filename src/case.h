@@ -33,7 +33,7 @@ typedef struct {
   double Omega;      /* rad/s: forcing frequency */
   double g;          /* m/s^2 */
   /* derived */
-  double J, I;       /* kg, kg m^2: M + m, m l^2/3 */
+  double J, Ilink;   /* kg, kg m^2: M + m, link inertia about the hinge m l^2/3 */
   double omega1;     /* rad/s: sqrt(k/J), time unit tau = omega1 t */
   double omega2;     /* rad/s: sqrt(3g/2l) */
 } cp_physical;

@@ -77,7 +77,7 @@ int meta_write(const cp_case *c, const cp_sim_stats *st, const char *path, char 
     kv(fp, "Omega_rad_per_s", P->Omega, 0);
     kv(fp, "g_m_per_s2", P->g, 0);
     kv(fp, "J_kg", P->J, 0);
-    kv(fp, "I_kg_m2", P->I, 0);
+    kv(fp, "I_kg_m2", P->Ilink, 0);
     kv(fp, "omega1_rad_per_s", P->omega1, 0);
     kv(fp, "omega2_rad_per_s", P->omega2, 1);
     fputs("  },\n", fp);

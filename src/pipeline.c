@@ -54,6 +54,7 @@ typedef struct {
   cp_analysis_result an;
   int have_an;
   long nframes;           /* frames written (0: none) */
+  int have_mp4;           /* animation.mp4 made (ffmpeg installed) */
   cp_anim_stats anst;
   int have_still;
   fig_made fig_cmp;       /* MMS vs exact, when made */
@@ -210,6 +211,16 @@ static int stage_frames(const pipe_opts *o, case_run *r) {
     if (frame_states(r, tau, n, fr) != 0) goto done;
     if (anim_write_frames(&a, &scene, fr, n, fdir, &r->anst, r->err, sizeof r->err) != 0) goto done;
     r->nframes = n;
+    /* a video as well where ffmpeg is installed (never required) */
+    char mp4[1300], verr[512];
+    fs_join(mp4, sizeof mp4, r->dir, "animation.mp4");
+    int v = anim_make_video(fdir, a.fps, mp4, verr, sizeof verr);
+    if (v == 0)
+      r->have_mp4 = 1;
+    else if (v < 0)
+      log_warn("render", "%s: %s", c->name, verr);
+    else
+      log_debug("render", "%s: %s", c->name, verr);
   }
   if (a.still_at >= 0) {
     cp_frame f1;
@@ -282,6 +293,7 @@ static void run_case(const pipe_opts *o, case_run *r) {
   return;
 failed:
   r->failed = 1;
+  rmdir(r->dir); /* a case that failed before writing anything leaves no empty folder */
   log_error("run", "%s: %s", r->c->name, r->err);
 }
 
@@ -663,6 +675,7 @@ static int write_group_page(const pipe_opts *o, cp_report *rep, group_run *gr, c
     page.frames.time_unit = ra->c->anim.time_in_tau ? "τ" : "s";
     page.frames.width = ra->c->anim.width;
     page.frames.height = ra->c->anim.height;
+    if (ra->have_mp4) page.frames.mp4 = report_fmt(rep, "%s/animation.mp4", ra->dir);
   }
 
   /* stability intervals per case and method */

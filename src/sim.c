@@ -44,6 +44,13 @@ static int jac(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix Jm, void *ud, N
   return 0;
 }
 
+static void cv_quiet(int code, const char *module, const char *function, char *msg, void *user) {
+  (void)user;
+  log_debug("cvode", "%s: %s (%d): %s", module, function, code, msg);
+}
+
+int sim_cvode_quiet(void *cvode_mem) { return CVodeSetErrHandlerFn(cvode_mem, cv_quiet, NULL); }
+
 static const char *cv_flag(int flag) {
   char *name = CVodeGetReturnFlagName(flag);
   static _Thread_local char buf[64];
@@ -101,6 +108,7 @@ int sim_run(const cp_case *c, const double *tau_out, size_t n, double *y_out, cp
     snprintf(err, errsz, "CVodeCreate failed");
     goto cleanup;
   }
+  CHECK_CV(sim_cvode_quiet(mem));
   CHECK_CV(CVodeInit(mem, rhs, c->tau0, y));
   CHECK_CV(CVodeSetUserData(mem, &d));
   CHECK_CV(CVodeSStolerances(mem, c->rtol, c->atol));

@@ -17,6 +17,7 @@
 
 #include "linalg.h"
 #include "log.h"
+#include "sim.h"
 
 #define NS 5 /* sensitivities: 4 initial conditions + p */
 #define TWO_PI 6.283185307179586476925286766559
@@ -146,6 +147,10 @@ int shoot_create(const cp_params *P, cp_model model, const shoot_opts *o, shoote
   s->cv = CVodeCreate(CV_ADAMS, s->ctx);
   if (!s->cv) {
     cp_errf(err, errsz, "CVodeCreate: NULL");
+    goto fail;
+  }
+  if ((flag = sim_cvode_quiet(s->cv)) != CV_SUCCESS) {
+    cv_err(err, errsz, "CVodeSetErrHandlerFn", flag, 0.0);
     goto fail;
   }
   if ((flag = CVodeInit(s->cv, rhs, 0.0, s->y)) != CV_SUCCESS) {

@@ -1,6 +1,7 @@
 /* slowflow.c: the paper's modulation equations (34) and the corrected slow flow
  * (NOTES §7), their analytic Jacobians, and CVODE integration over tau. */
 #include "slowflow.h"
+#include "sim.h"
 
 #include <cvodes/cvodes.h>
 #include <math.h>
@@ -196,6 +197,7 @@ int sf_ode_solve(int n, sf_ode_fn f, sf_ode_jac_fn jac, void *user, const double
     flag_msg(err, errsz, call, flag, t[0]);    \
     goto done;                                 \
   }
+  CVCHK("CVodeSetErrHandlerFn", sim_cvode_quiet(mem));
   CVCHK("CVodeInit", CVodeInit(mem, cv_rhs, t[0], y));
   CVCHK("CVodeSStolerances", CVodeSStolerances(mem, rtol, atol));
   CVCHK("CVodeSetUserData", CVodeSetUserData(mem, &d));

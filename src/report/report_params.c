@@ -95,7 +95,7 @@ int report_params_fill(cp_report *r, const cp_case *cases, int n, report_case *p
         {"forcing frequency", "Ω", "rad/s", offsetof(cp_physical, Omega)},
         {"gravity", "g", "m/s²", offsetof(cp_physical, g)},
         {"total mass", "J = M + m", "kg", offsetof(cp_physical, J)},
-        {"link inertia", "I = m l²/3", "kg m²", offsetof(cp_physical, I)},
+        {"link inertia", "I = m l²/3", "kg m²", offsetof(cp_physical, Ilink)},
         {"cart frequency", "ω1 = √(k/J)", "rad/s", offsetof(cp_physical, omega1)},
         {"link frequency", "ω2 = √(3g/2l)", "rad/s", offsetof(cp_physical, omega2)},
     };
