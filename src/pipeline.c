@@ -609,21 +609,49 @@ static int write_group_page(const pipe_opts *o, cp_report *rep, group_run *gr, c
   page.title = c0->title[0] ? c0->title : g->name;
   page.description = c0->description;
 
-  /* status and warnings: load-time, analysis, failures */
+  /* status and warnings: load-time, analysis, failures; a message that
+   * several cases share is shown once, naming them (or none: all cases) */
   int nfail = 0;
-  const char *warns[256];
-  int nw = 0;
+  const char *msg[256];
+  unsigned long long who[256]; /* bit i: case i has it */
+  int nm = 0;
   for (int i = 0; i < g->ncase; i++) {
     const case_run *r = &gr->runs[i];
-    const char *who = g->ncase > 1 ? r->c->label : NULL;
+    const char *mine[64];
+    int nmine = 0;
     if (r->failed) {
       nfail++;
-      if (nw < 256) warns[nw++] = report_fmt(rep, "%s%sfailed: %s", who ? who : "", who ? ": " : "", r->err);
+      mine[nmine++] = report_fmt(rep, "failed: %s", r->err);
     }
-    for (int w = 0; w < r->c->nwarn && nw < 256; w++)
-      warns[nw++] = report_fmt(rep, "%s%s%s", who ? who : "", who ? ": " : "", r->c->warn[w]);
-    for (int w = 0; r->have_an && w < r->an.nwarn && nw < 256; w++)
-      warns[nw++] = report_fmt(rep, "%s%s%s", who ? who : "", who ? ": " : "", r->an.warn[w]);
+    for (int w = 0; w < r->c->nwarn && nmine < 64; w++) mine[nmine++] = r->c->warn[w];
+    for (int w = 0; r->have_an && w < r->an.nwarn && nmine < 64; w++) mine[nmine++] = r->an.warn[w];
+    for (int k = 0; k < nmine; k++) {
+      int j = 0;
+      while (j < nm && strcmp(msg[j], mine[k]) != 0) j++;
+      if (j == nm) {
+        if (nm == 256) break;
+        msg[nm] = mine[k];
+        who[nm++] = 0;
+      }
+      if (i < 64) who[j] |= 1ull << i;
+    }
+  }
+  const char *warns[256];
+  int nw = 0;
+  unsigned long long all = g->ncase >= 64 ? ~0ull : (1ull << g->ncase) - 1;
+  for (int j = 0; j < nm; j++) {
+    if (g->ncase == 1 || who[j] == all) {
+      warns[nw++] = report_fmt(rep, "%s%s", g->ncase > 1 ? "all cases: " : "", msg[j]);
+      continue;
+    }
+    char names[1024] = "";
+    size_t len = 0;
+    for (int i = 0; i < g->ncase && i < 64; i++)
+      if (who[j] >> i & 1) {
+        int w = snprintf(names + len, sizeof names - len, "%s%s", len ? ", " : "", gr->runs[i].c->label);
+        if (w > 0 && (size_t)w < sizeof names - len) len += (size_t)w;
+      }
+    warns[nw++] = report_fmt(rep, "%s: %s", names, msg[j]);
   }
   page.warnings = warns;
   page.nwarn = nw;
