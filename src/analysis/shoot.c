@@ -438,6 +438,24 @@ static int frc_add(shoot_frc *out, cont_branch *b) {
   return 0;
 }
 
+/* Integrate whole forcing periods from y until the once-per-period state
+ * stops changing (relative 1e-6) or 400 periods pass; y is updated. */
+static int settle(shooter *s, double p, double y[4]) {
+  char e[256];
+  for (int k = 0; k < 400; k++) {
+    double yT[4], d = 0, sc = 0;
+    if (shoot_flow(s, p, y, yT, NULL, NULL, NULL, e, sizeof e) != 0) return -1;
+    for (int i = 0; i < 4; i++) {
+      d = fmax(d, fabs(yT[i] - y[i]));
+      sc = fmax(sc, fabs(yT[i]));
+      y[i] = yT[i];
+    }
+    if (!isfinite(d)) return -1;
+    if (d <= 1e-6 * (1.0 + sc)) return 0;
+  }
+  return 0; /* not settled, but closer: Newton decides */
+}
+
 int shoot_frc_trace(shooter *s, const shoot_frc_opts *o, shoot_frc *out, char *err, size_t errsz) {
   memset(out, 0, sizeof(*out));
   double t0 = cp_now();
@@ -467,6 +485,18 @@ int shoot_frc_trace(shooter *s, const shoot_frc_opts *o, shoot_frc *out, char *e
   char e_hi[512] = "", e_lo[512] = "";
   int ok_hi = cont_newton(&pb, &cn, yhi, o->sigma1_max, &it, e_hi, sizeof e_hi) == 0;
   int ok_lo = cont_newton(&pb, &cn, ylo, o->sigma1_min, &it, e_lo, sizeof e_lo) == 0;
+  /* strongly forced: the linear guess is too far off; let the transient
+   * decay in time (Poincare map), then Newton again */
+  if (!ok_hi) {
+    shoot_linear_guess(&s->P, 1.0 + o->sigma1_max, yhi);
+    ok_hi = settle(s, 1.0 + o->sigma1_max, yhi) == 0 &&
+            cont_newton(&pb, &cn, yhi, o->sigma1_max, &it, e_hi, sizeof e_hi) == 0;
+  }
+  if (!ok_lo) {
+    shoot_linear_guess(&s->P, 1.0 + o->sigma1_min, ylo);
+    ok_lo = settle(s, 1.0 + o->sigma1_min, ylo) == 0 &&
+            cont_newton(&pb, &cn, ylo, o->sigma1_min, &it, e_lo, sizeof e_lo) == 0;
+  }
   if (!ok_hi && !ok_lo) {
     cp_errf(err, errsz, "shoot_frc_trace: no periodic orbit at either end of the range: %s%s%s",
             s->err[0] ? s->err : e_lo, s->err[0] ? "" : "; ", s->err[0] ? "" : e_hi);
