@@ -7,6 +7,7 @@
 
 #include <pango/pangofc-fontmap.h>
 #include <pthread.h>
+#include <stdatomic.h>
 #include <stdio.h>
 
 #include <fontconfig/fontconfig.h>
@@ -20,6 +21,7 @@ static pthread_once_t font_once = PTHREAD_ONCE_INIT;
 static FcConfig *font_cfg = NULL;
 static int font_private = 0;
 static pthread_key_t map_key;
+static atomic_int font_ready; /* font_init ran (pl_shutdown must not start it) */
 
 static const char *const font_dirs[] = {
     "/usr/share/fonts/truetype/dejavu",
@@ -37,6 +39,7 @@ static void map_free(void *m) {
 
 static void font_init(void) {
   pthread_key_create(&map_key, map_free);
+  font_ready = 1;
   FcConfig *cfg = FcConfigCreate();
   int added = 0;
   for (size_t d = 0; cfg && d < sizeof font_dirs / sizeof font_dirs[0] && !added; d++) {
@@ -77,7 +80,7 @@ int pl_font_private(void) {
 }
 
 void pl_shutdown(void) {
-  pthread_once(&font_once, font_init);
+  if (!font_ready) return; /* nothing was drawn: nothing to free */
   PangoFontMap *m = pthread_getspecific(map_key);
   if (m) {
     pthread_setspecific(map_key, NULL);
