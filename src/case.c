@@ -51,32 +51,12 @@ void case_defaults(cp_case *c) {
   a->exact = 1; /* the exact periodic responses (shooting + continuation), ~1-2 s a case */
   a->sweeps = 0; /* slow (integration to steady state per sigma1): opt in */
 
-  /* the renderer's suggested look (render_opts_defaults), animation on:
-   * eye == target selects its automatic camera framing wall, cart and link */
-  cp_anim_opts *n = &c->anim;
-  n->enabled = 1;
-  n->width = 1280;
-  n->height = 720;
-  n->fps = 25.0;
-  n->time_in_tau = 1;
-  n->t_start = 0.0;
-  n->t_end = 20.0;
-  n->still_at = -1.0;
-  n->msaa = 1; /* 1: FXAA after read-back (fast); >= 2: multisampled FBO */
-  n->overlay = 1;
-  n->x_scale = 1.0;
-  n->fov_deg = 30.0;
-  n->ortho_height = 0.0;
-  double bg[3] = {0.97, 0.97, 0.96}, cart[3] = {0.20, 0.42, 0.72}, link[3] = {0.85, 0.50, 0.15},
-         spring[3] = {0.55, 0.57, 0.60}, arrow[3] = {0.80, 0.12, 0.12};
-  memcpy(n->bg, bg, sizeof bg);
-  memcpy(n->cart_rgb, cart, sizeof cart);
-  memcpy(n->link_rgb, link, sizeof link);
-  memcpy(n->spring_rgb, spring, sizeof spring);
-  memcpy(n->arrow_rgb, arrow, sizeof arrow);
-  n->png_level = 1;
-  n->png_filter = 0;
-  n->max_frames = 20000;
+  /* the renderer's suggested look, animated in tau by default */
+  case_anim_defaults(&c->anim);
+  c->anim.enabled = 1;
+  c->anim.fps = 25.0;
+  c->anim.time_in_tau = 1;
+  c->anim.t_end = 20.0;
 
   cp_plot_opts *p = &c->plot;
   p->enabled = 1;

@@ -131,6 +131,11 @@ typedef struct {
   cp_case *cases;               /* owned */
 } cp_group;
 
+/* The animation options' defaults alone (1280x720, FXAA, automatic camera,
+ * print-friendly colours, PNG level 1 unfiltered; not enabled, 30 fps over
+ * [0, 10] s).  Also the renderer's suggested options (render_opts_defaults). */
+void case_anim_defaults(cp_anim_opts *a);
+
 /* Fill every option with its default (the file then overrides). */
 void case_defaults(cp_case *c);
 

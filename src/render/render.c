@@ -86,35 +86,7 @@ void render_scene_defaults(cp_scene *s, double l_m) {
   s->coils = 10;
 }
 
-void render_opts_defaults(cp_anim_opts *o) {
-  static const double bg[3] = {0.97, 0.97, 0.96}, cart[3] = {0.20, 0.42, 0.72},
-                      link[3] = {0.85, 0.50, 0.15}, spring[3] = {0.55, 0.57, 0.60},
-                      arrow[3] = {0.80, 0.12, 0.12};
-  memset(o, 0, sizeof *o);
-  o->enabled = 0;
-  o->width = 1280;
-  o->height = 720;
-  o->fps = 30;
-  o->time_in_tau = 0;
-  o->t_start = 0;
-  o->t_end = 10;
-  o->still_at = -1;
-  o->msaa = 1;
-  o->overlay = 1;
-  o->x_scale = 1;
-  o->fov_deg = 30;
-  o->ortho_height = 0;
-  memcpy(o->bg, bg, sizeof bg);
-  memcpy(o->cart_rgb, cart, sizeof cart);
-  memcpy(o->link_rgb, link, sizeof link);
-  memcpy(o->spring_rgb, spring, sizeof spring);
-  memcpy(o->arrow_rgb, arrow, sizeof arrow);
-  o->png_level = 1;
-  o->png_filter = 0;
-  o->max_frames = 20000;
-  o->force = 0;
-  o->backend[0] = '\0';
-}
+void render_opts_defaults(cp_anim_opts *o) { case_anim_defaults(o); }
 
 int render_shader_dir(char *out, size_t outsz) {
   const char *env = getenv("CARTPEND_SHADER_DIR");
