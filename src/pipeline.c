@@ -333,172 +333,186 @@ static fig_made *new_fig(group_run *gr, const char *file, const char *title, con
   return f;
 }
 
-/* The figures that overlay the group's cases. */
-static int group_figures(const pipe_opts *o, group_run *gr, char *err, size_t errsz) {
-  double t0 = cp_now();
-  const cp_group *g = gr->g;
-  const cp_case *c0 = &g->cases[0];
-  int n = g->ncase, nok = 0;
-  for (int i = 0; i < n; i++) nok += !gr->runs[i].failed;
-  if (nok == 0 || !c0->plot.enabled) return 0;
-  if (fs_mkdirs(gr->dir, err, errsz) != 0) return -1;
-  fig_opts fo;
-  if (fig_options(o, c0, &fo, err, errsz) != 0) return -1;
-  char (*labels)[200] = calloc((size_t)n, sizeof *labels);
-  fig_th_case *th = calloc((size_t)n, sizeof *th);
-  fig_mod_case *mc = calloc((size_t)n, sizeof *mc);
-  fig_frc_case *fc = calloc((size_t)n, sizeof *fc);
-  double *xiv = NULL, *thv = NULL;
-  int rc = -1;
-  if (!labels || !th || !mc || !fc) goto nomem;
-  size_t total = 0;
-  for (int i = 0; i < n; i++) total += gr->runs[i].traj.n;
-  xiv = malloc(sizeof(double) * (total + 1));
-  thv = malloc(sizeof(double) * (total + 1));
-  if (!xiv || !thv) goto nomem;
+/* Temporary arrays of one figure, freed together. */
+typedef struct {
+  void *p[512];
+  int n;
+} scratch;
 
-  /* time histories (the paper's Figs 2-5) */
-  int k = 0;
-  size_t off = 0;
-  for (int i = 0; i < n; i++) {
-    case_run *r = &gr->runs[i];
+static void *scratch_alloc(scratch *s, size_t bytes) {
+  if (s->n == (int)(sizeof s->p / sizeof s->p[0])) return NULL;
+  void *q = calloc(1, bytes ? bytes : 1);
+  if (q) s->p[s->n++] = q;
+  return q;
+}
+
+static void scratch_free(scratch *s) {
+  for (int i = 0; i < s->n; i++) free(s->p[i]);
+  s->n = 0;
+}
+
+/* Legend labels of the group's cases, as Pango markup (case i at i). */
+typedef char label_t[200];
+
+/* time histories of every case (the paper's Figs 2-5) */
+static int figs_time_history(const fig_opts *fo, group_run *gr, label_t *labels, char *err, size_t errsz) {
+  const cp_case *c0 = &gr->g->cases[0];
+  scratch sc = {.n = 0};
+  fig_th_case *th = scratch_alloc(&sc, sizeof *th * (size_t)gr->g->ncase);
+  int k = 0, rc = -1;
+  if (!th) goto nomem;
+  for (int i = 0; i < gr->g->ncase; i++) {
+    const case_run *r = &gr->runs[i];
     if (r->failed) continue;
-    markup_escape(labels[k], sizeof labels[k], r->c->label);
-    for (size_t j = 0; j < r->traj.n; j++) xiv[off + j] = r->traj.y[4 * j], thv[off + j] = r->traj.y[4 * j + 2];
-    th[k] = (fig_th_case){labels[k], r->traj.n, r->traj.tau, xiv + off, thv + off};
-    off += r->traj.n;
-    k++;
+    double *xi = scratch_alloc(&sc, sizeof(double) * r->traj.n), *t = scratch_alloc(&sc, sizeof(double) * r->traj.n);
+    if (!xi || !t) goto nomem;
+    for (size_t j = 0; j < r->traj.n; j++) xi[j] = r->traj.y[4 * j], t[j] = r->traj.y[4 * j + 2];
+    th[k++] = (fig_th_case){labels[i], r->traj.n, r->traj.tau, xi, t};
   }
   fig_made *f = new_fig(gr, "fig_time_history", "Time histories ξ(τ), θ(τ)", c0->pfig_time_history);
-  if (f) {
-    if (fig_time_history(th, k, c0->plot.windows[0], c0->plot.windows[1], &fo, f->base, err, errsz) != 0) goto done;
+  if (f && k > 0) {
+    if (fig_time_history(th, k, c0->plot.windows[0], c0->plot.windows[1], fo, f->base, err, errsz) != 0) goto done;
     snprintf(f->caption, sizeof f->caption,
              "ξ(τ) and θ(τ) from CVODE's integration of the %s equations, on τ ∈ [0, %g] (a, c) and [0, %g] (b, d). %s",
              c0->model == CP_MODEL_FULL ? "full (6)–(7)" : "small-angle (8)–(9)", c0->plot.windows[0],
              c0->plot.windows[1], c0->figure_note);
     gr->nfig++;
   }
+  rc = 0;
+  goto done;
+nomem:
+  cp_errf(err, errsz, "figures: out of memory");
+done:
+  scratch_free(&sc);
+  return rc;
+}
 
-  /* slow-flow amplitudes and phases (Figs 6-9), one figure per flow */
-  static const char *flowfile[2] = {"fig_modulation_paper34", "fig_modulation_corrected"};
-  for (int fl = 0; fl < 2; fl++) {
-    k = 0;
-    double *bufs[8 * 64] = {0};
-    int nb = 0;
-    for (int i = 0; i < n; i++) {
-      case_run *r = &gr->runs[i];
-      if (r->failed || !r->have_an || r->an.hist[fl].n == 0 || nb + 2 > 8 * 64) continue;
-      const an_history *h = &r->an.hist[fl];
-      double *a = malloc(sizeof(double) * h->n), *b = malloc(sizeof(double) * h->n);
-      if (!a || !b) {
-        free(a);
-        free(b);
-        for (int q = 0; q < nb; q++) free(bufs[q]);
-        goto nomem;
-      }
-      bufs[nb++] = a;
-      bufs[nb++] = b;
-      for (size_t j = 0; j < h->n; j++) a[j] = h->u[4 * j], b[j] = h->u[4 * j + 1];
-      mc[k] = (fig_mod_case){labels[i < n ? k : 0], h->n, h->tau, a, b, h->delta, h->gamma};
-      markup_escape(labels[k], sizeof labels[k], r->c->label);
-      mc[k].label = labels[k];
-      k++;
-    }
-    if (k > 0 && (f = new_fig(gr, flowfile[fl],
-                                fl == 0 ? "Amplitudes and phases: paper's eq. (34)" : "Amplitudes and phases: corrected slow flow",
-                                fl == 0 ? c0->pfig_modulation : ""))) {
-      int frc = fig_modulation(mc, k, FIG_MOD_BOTH, fl == 0 ? "paper eq. (34)" : "corrected slow flow", &fo, f->base,
-                               err, errsz);
-      for (int q = 0; q < nb; q++) free(bufs[q]);
-      if (frc != 0) goto done;
-      snprintf(f->caption, sizeof f->caption,
-               fl == 0 ? "Amplitudes a (of ξ), b (of θ) and phases δ, γ from the paper's modulation equations (34) as "
-                         "printed, integrated with CVODE from the case's initial amplitudes (the paper's Figs 6–9). "
-                         "(34) has no amplitude damping: compare with the corrected flow."
-                       : "The same from the corrected first-order slow flow (damping, coupling and pendulum forcing "
-                         "restored; NOTES §7), integrated with CVODE.");
-      gr->nfig++;
-    } else {
-      for (int q = 0; q < nb; q++) free(bufs[q]);
-    }
+/* slow-flow amplitudes and phases (the paper's Figs 6-9) of flow fl */
+static int figs_modulation(const fig_opts *fo, group_run *gr, label_t *labels, int fl, char *err,
+                           size_t errsz) {
+  static const char *file[2] = {"fig_modulation_paper34", "fig_modulation_corrected"};
+  const cp_case *c0 = &gr->g->cases[0];
+  scratch sc = {.n = 0};
+  fig_mod_case *mc = scratch_alloc(&sc, sizeof *mc * (size_t)gr->g->ncase);
+  int k = 0, rc = -1;
+  if (!mc) goto nomem;
+  for (int i = 0; i < gr->g->ncase; i++) {
+    const case_run *r = &gr->runs[i];
+    if (r->failed || !r->have_an || r->an.hist[fl].n == 0) continue;
+    const an_history *h = &r->an.hist[fl];
+    double *a = scratch_alloc(&sc, sizeof(double) * h->n), *b = scratch_alloc(&sc, sizeof(double) * h->n);
+    if (!a || !b) goto nomem;
+    for (size_t j = 0; j < h->n; j++) a[j] = h->u[4 * j], b[j] = h->u[4 * j + 1];
+    mc[k++] = (fig_mod_case){labels[i], h->n, h->tau, a, b, h->delta, h->gamma};
   }
-
-  /* frequency responses (Figs 10-13): (34) and the corrected flow, each with the exact response */
-  static const char *frcfile[2] = {"fig_frc_paper34", "fig_frc_corrected"};
-  for (int fl = 0; fl < 2; fl++) {
-    k = 0;
-    fig_branch *brs[64] = {0};
-    unsigned char *stab[256] = {0};
-    double vl[64][2];
-    int nbrs = 0, nstab = 0, any = 0;
-    static const char *vlab[2] = {"linear ω<sub>a</sub>", "linear ω<sub>b</sub>"};
-    for (int i = 0; i < n && nbrs + 2 < 64; i++) {
-      case_run *r = &gr->runs[i];
-      if (r->failed || !r->have_an) continue;
-      const an_method *m = &r->an.method[fl == 0 ? AN_PAPER34 : AN_CORRECTED];
-      const an_method *ex = r->an.have_exact ? &r->an.method[AN_EXACT] : NULL;
-      int nb = m->nbranch, ne = ex ? ex->nbranch : 0;
-      fig_branch *b = calloc((size_t)(nb + ne + 1), sizeof *b);
-      if (!b) goto frc_nomem;
-      brs[nbrs++] = b;
-      for (int j = 0; j < nb + ne && nstab < 256; j++) {
-        const an_branch *ab = j < nb ? &m->br[j] : &ex->br[j - nb];
-        unsigned char *s = malloc((size_t)ab->n + 1);
-        if (!s) goto frc_nomem;
-        stab[nstab++] = s;
-        for (int q = 0; q < ab->n; q++) s[q] = ab->stable[q] >= 0;
-        b[j] = (fig_branch){(size_t)ab->n, ab->sigma1, ab->a, ab->b, s};
-      }
-      cp_scalings sc;
-      case_scalings(r->c, &sc);
-      int nv = 0;
-      for (int q = 0; q < 2; q++) {
-        double s1 = sc.w_lin[q] - 1.0;
-        if (isfinite(s1) && s1 >= r->c->analysis.sigma1_min && s1 <= r->c->analysis.sigma1_max) vl[k][nv++] = s1;
-      }
-      markup_escape(labels[k], sizeof labels[k], r->c->label);
-      fc[k] = (fig_frc_case){labels[k], nb, b, ne, b + nb, nv, vl[k], nv ? vlab : NULL};
-      any += nb + ne;
-      k++;
-    }
-    int frc_rc = 0;
-    if (k > 0 && any > 0 &&
-        (f = new_fig(gr, frcfile[fl],
-                     fl == 0 ? "Frequency response: paper's eq. (34)" : "Frequency response: corrected slow flow",
-                     fl == 0 ? c0->pfig_frc : ""))) {
-      frc_rc = fig_frc(fc, k, fl == 0 ? "paper eq. (34)" : "corrected slow flow", &fo, f->base, err, errsz);
-      if (frc_rc == 0) {
-        snprintf(f->caption, sizeof f->caption,
-                 "%s Steady amplitudes a (of ξ) and b (of θ) against σ₁ (p = 1 + σ₁, σ₂ = %g): solid = not unstable, "
-                 "dashed = unstable (eigenvalues of the 4×4 Jacobian). Open markers: the exact periodic responses of the "
-                 "full equations (shooting + continuation; first-harmonic amplitudes), where computed. Vertical lines: "
-                 "the linear natural frequencies of (6)–(7).",
-                 fl == 0 ? "The paper's modulation equations (34): all steady states from the quintic in b (Figs 10–13)."
-                         : "The corrected slow flow (NOTES §7): branches by continuation.",
-                 c0->analysis.sigma2);
-        gr->nfig++;
-      }
-    }
-    for (int q = 0; q < nbrs; q++) free(brs[q]);
-    for (int q = 0; q < nstab; q++) free(stab[q]);
-    if (frc_rc != 0) goto done;
-    continue;
-  frc_nomem:
-    for (int q = 0; q < nbrs; q++) free(brs[q]);
-    for (int q = 0; q < nstab; q++) free(stab[q]);
-    goto nomem;
+  fig_made *f;
+  if (k > 0 && (f = new_fig(gr, file[fl],
+                            fl == 0 ? "Amplitudes and phases: paper's eq. (34)" : "Amplitudes and phases: corrected slow flow",
+                            fl == 0 ? c0->pfig_modulation : ""))) {
+    if (fig_modulation(mc, k, FIG_MOD_BOTH, fl == 0 ? "paper eq. (34)" : "corrected slow flow", fo, f->base, err,
+                       errsz) != 0)
+      goto done;
+    snprintf(f->caption, sizeof f->caption, "%s",
+             fl == 0 ? "Amplitudes a (of ξ), b (of θ) and phases δ, γ from the paper's modulation equations (34) as "
+                       "printed, integrated with CVODE from the case's initial amplitudes (the paper's Figs 6–9). "
+                       "(34) has no amplitude damping: compare with the corrected flow."
+                     : "The same from the corrected first-order slow flow (damping, coupling and pendulum forcing "
+                       "restored; NOTES §7), integrated with CVODE.");
+    gr->nfig++;
   }
   rc = 0;
   goto done;
 nomem:
-  snprintf(err, errsz, "figures: out of memory");
+  cp_errf(err, errsz, "figures: out of memory");
 done:
+  scratch_free(&sc);
+  return rc;
+}
+
+/* one plotted branch from an analysis branch (stable: 1 unless unstable) */
+static int plot_branch(scratch *sc, const an_branch *ab, fig_branch *out) {
+  unsigned char *s = scratch_alloc(sc, (size_t)ab->n);
+  if (!s) return -1;
+  for (int q = 0; q < ab->n; q++) s[q] = ab->stable[q] >= 0;
+  *out = (fig_branch){(size_t)ab->n, ab->sigma1, ab->a, ab->b, s};
+  return 0;
+}
+
+/* frequency responses (the paper's Figs 10-13) of flow fl, each case with its exact response */
+static int figs_frc(const fig_opts *fo, group_run *gr, label_t *labels, int fl, char *err, size_t errsz) {
+  static const char *file[2] = {"fig_frc_paper34", "fig_frc_corrected"};
+  static const char *vlab[2] = {"linear ω<sub>a</sub>", "linear ω<sub>b</sub>"};
+  const cp_case *c0 = &gr->g->cases[0];
+  scratch sc = {.n = 0};
+  fig_frc_case *fc = scratch_alloc(&sc, sizeof *fc * (size_t)gr->g->ncase);
+  int k = 0, any = 0, rc = -1;
+  if (!fc) goto nomem;
+  for (int i = 0; i < gr->g->ncase; i++) {
+    const case_run *r = &gr->runs[i];
+    if (r->failed || !r->have_an) continue;
+    const an_method *m = &r->an.method[fl == 0 ? AN_PAPER34 : AN_CORRECTED];
+    const an_method *ex = r->an.have_exact ? &r->an.method[AN_EXACT] : NULL;
+    int nb = m->nbranch, ne = ex ? ex->nbranch : 0;
+    fig_branch *b = scratch_alloc(&sc, sizeof *b * (size_t)(nb + ne));
+    double *vl = scratch_alloc(&sc, sizeof(double) * 2);
+    if (!b || !vl) goto nomem;
+    for (int j = 0; j < nb + ne; j++)
+      if (plot_branch(&sc, j < nb ? &m->br[j] : &ex->br[j - nb], &b[j]) != 0) goto nomem;
+    /* the linear natural frequencies that fall in the range */
+    cp_scalings s;
+    case_scalings(r->c, &s);
+    int nv = 0;
+    for (int q = 0; q < 2; q++) {
+      double s1 = s.w_lin[q] - 1.0;
+      if (isfinite(s1) && s1 >= r->c->analysis.sigma1_min && s1 <= r->c->analysis.sigma1_max) vl[nv++] = s1;
+    }
+    fc[k++] = (fig_frc_case){labels[i], nb, b, ne, b + nb, nv, vl, nv ? vlab : NULL};
+    any += nb + ne;
+  }
+  fig_made *f;
+  if (k > 0 && any > 0 &&
+      (f = new_fig(gr, file[fl], fl == 0 ? "Frequency response: paper's eq. (34)" : "Frequency response: corrected slow flow",
+                   fl == 0 ? c0->pfig_frc : ""))) {
+    if (fig_frc(fc, k, fl == 0 ? "paper eq. (34)" : "corrected slow flow", fo, f->base, err, errsz) != 0) goto done;
+    snprintf(f->caption, sizeof f->caption,
+             "%s Steady amplitudes a (of ξ) and b (of θ) against σ₁ (p = 1 + σ₁, σ₂ = %g): solid = not unstable, "
+             "dashed = unstable (eigenvalues of the 4×4 Jacobian). Open markers: the exact periodic responses of the "
+             "full equations (shooting + continuation; first-harmonic amplitudes), where computed. Vertical lines: "
+             "the linear natural frequencies of (6)–(7).",
+             fl == 0 ? "The paper's modulation equations (34): all steady states from the quintic in b (Figs 10–13)."
+                     : "The corrected slow flow (NOTES §7): branches by continuation.",
+             c0->analysis.sigma2);
+    gr->nfig++;
+  }
+  rc = 0;
+  goto done;
+nomem:
+  cp_errf(err, errsz, "figures: out of memory");
+done:
+  scratch_free(&sc);
+  return rc;
+}
+
+/* The figures that overlay the group's cases. */
+static int group_figures(const pipe_opts *o, group_run *gr, char *err, size_t errsz) {
+  double t0 = cp_now();
+  const cp_group *g = gr->g;
+  int nok = 0, rc = -1;
+  for (int i = 0; i < g->ncase; i++) nok += !gr->runs[i].failed;
+  if (nok == 0 || !g->cases[0].plot.enabled) return 0;
+  fig_opts fo;
+  if (fs_mkdirs(gr->dir, err, errsz) != 0 || fig_options(o, &g->cases[0], &fo, err, errsz) != 0) return -1;
+  label_t *labels = calloc((size_t)g->ncase, sizeof *labels);
+  if (!labels) {
+    cp_errf(err, errsz, "figures: out of memory");
+    return -1;
+  }
+  for (int i = 0; i < g->ncase; i++) markup_escape(labels[i], sizeof labels[i], g->cases[i].label);
+  if (figs_time_history(&fo, gr, labels, err, errsz) == 0 && figs_modulation(&fo, gr, labels, 0, err, errsz) == 0 &&
+      figs_modulation(&fo, gr, labels, 1, err, errsz) == 0 && figs_frc(&fo, gr, labels, 0, err, errsz) == 0 &&
+      figs_frc(&fo, gr, labels, 1, err, errsz) == 0)
+    rc = 0;
   free(labels);
-  free(th);
-  free(mc);
-  free(fc);
-  free(xiv);
-  free(thv);
   gr->t_figs = cp_now() - t0;
   return rc;
 }
