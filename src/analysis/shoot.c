@@ -522,10 +522,15 @@ int shoot_frc_trace(shooter *s, const shoot_frc_opts *o, shoot_frc *out, char *e
     const double *xe = b->x + (size_t)(b->np - 1) * 4;
     double d = 0.0, sc = 0.0;
     for (int i = 0; i < 4; i++) {
-      d = fmax(d, fabs(xe[i] - yhi[i]));
+      /* theta = theta + 2 pi is the same state (an orbit that went over the top) */
+      double di = i == 2 ? remainder(xe[i] - yhi[i], 2.0 * M_PI) : xe[i] - yhi[i];
+      d = fmax(d, fabs(di));
       sc = fmax(sc, fabs(yhi[i]));
     }
-    reached = fabs(b->lam[b->np - 1] - o->sigma1_max) < 1e-12 && (!ok_hi || d <= 1e-6 * (1.0 + sc));
+    /* the same orbit up to Newton and continuation tolerances */
+    reached = fabs(b->lam[b->np - 1] - o->sigma1_max) < 1e-9 && (!ok_hi || d <= 1e-5 * (1.0 + sc));
+    log_debug("analysis", "exact FRC: branch end sigma1 = %.15g (range end %.15g), |x - x_end| = %.3g",
+              b->lam[b->np - 1], o->sigma1_max, d);
     if (!reached && b->stop[0] == CONT_STOP_FAIL)
       log_warn("analysis", "exact FRC: branch from sigma1=%g stopped at %g (%s)", o->sigma1_min, b->lam[b->np - 1],
                s->err);
