@@ -159,6 +159,7 @@ static int method_from_diagram(an_method *m, const st_diagram *d) {
       b->a[j] = p->u[0];
       b->b[j] = p->u[1];
       b->stable[j] = stable_of(p->cls);
+      for (int k = 0; k < 4; k++) m->gamma_absmax[k] = fmax(m->gamma_absmax[k], fabs(p->gamma[k]));
     }
   }
   m->nfold = m->nhopf = 0;

@@ -51,6 +51,7 @@ typedef struct {
   an_branch *br;        /* nbranch, owned */
   int nfold, nhopf;     /* located folds and Hopf-type points (for (34): collisions) */
   double peak_a, peak_sigma1; /* largest a on any branch and where */
+  double gamma_absmax[4];     /* max |Gamma_k| of (39) over all steady states (slow flows only) */
   char intervals[4096]; /* stability intervals and events, text */
 } an_method;
 

@@ -734,7 +734,15 @@ static int write_group_page(const pipe_opts *o, cp_report *rep, group_run *gr, c
         const an_method *am = &r->an.method[m];
         cells[nrow * ncol + 0] = r->c->label;
         cells[nrow * ncol + 1] = am->label ? am->label : "";
-        cells[nrow * ncol + 2] = report_fmt(rep, "%s", am->intervals[0] ? am->intervals : "no steady state in range");
+        if (m == AN_PAPER34 && am->nbranch > 0)
+          /* the zero-trace structure of (34), shown rather than hidden */
+          cells[nrow * ncol + 2] =
+              report_fmt(rep, "%s\nΓ₁ = Γ₃ = 0 at every state (max |Γ₁| = %.2g, max |Γ₃| = %.2g, against max |Γ₂| = %.2g, "
+                              "max |Γ₄| = %.2g): eigenvalues in ± pairs, never asymptotically stable.",
+                         am->intervals, am->gamma_absmax[0], am->gamma_absmax[2], am->gamma_absmax[1],
+                         am->gamma_absmax[3]);
+        else
+          cells[nrow * ncol + 2] = report_fmt(rep, "%s", am->intervals[0] ? am->intervals : "no steady state in range");
         nrow++;
       }
     }
@@ -811,11 +819,26 @@ nomem:
 
 /* ------------------------------------------------------------ result cache */
 
+/* This program's identity for the cache: the SHA-256 of the running
+ * executable, so a rebuild with changed code never reuses old results
+ * (version and commit alone miss uncommitted edits). */
+static char exe_sha[65];
+
+static void program_hash(void) {
+  char *bin = NULL, err[256];
+  size_t n = 0;
+  if (fs_read_all("/proc/self/exe", &bin, &n, err, sizeof err) == 0)
+    fs_sha256_hex(bin, n, exe_sha);
+  else
+    snprintf(exe_sha, sizeof exe_sha, "%s-%s", CP_VERSION, CP_GIT_COMMIT);
+  free(bin);
+}
+
 /* Key of a group's results: its file's bytes, this program, the options that
  * change outputs. */
 static void group_key(const pipe_opts *o, const cp_group *g, char out[65]) {
   char buf[512];
-  int n = snprintf(buf, sizeof buf, "%s|%s|%s|%s|%g|%g|%s|%d|%d", g->sha256, CP_VERSION, CP_GIT_COMMIT, o->formats,
+  int n = snprintf(buf, sizeof buf, "%s|%s|%s|%s|%g|%g|%s|%d|%d", g->sha256, CP_VERSION, exe_sha, o->formats,
                    o->dpi, o->width_mm, o->backend, o->no_frames, (int)o->upto);
   fs_sha256_hex(buf, (size_t)(n > 0 ? n : 0), out);
 }
@@ -954,6 +977,7 @@ int pipeline_main(pipe_opts *o, const char *const *paths, int npaths) {
   char err[1024];
   char base[1200];
   if (o->upto == STAGE_RUN) {
+    program_hash();
     rep = report_begin(o->outdir, NULL, err, sizeof err);
     if (!rep) {
       fprintf(stderr, "cartpend: %s\n", err);
