@@ -3,6 +3,8 @@ add_library(cp_pipeline STATIC src/pipeline.c)
 target_link_libraries(cp_pipeline PUBLIC cp_core cp_analysis cp_figures cp_report_params cp_anim)
 add_executable(cartpend src/main.c)
 target_link_libraries(cartpend PRIVATE cp_pipeline cp_figures cp_warnings)
+install(TARGETS cartpend RUNTIME DESTINATION bin)
+install(DIRECTORY cases/ DESTINATION share/cartpend/cases)
 
 # benchmarks: `cmake --build build --target bench` builds and runs every bench_*
 add_executable(bench_sim bench/bench_sim.c)

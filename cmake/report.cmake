@@ -3,6 +3,8 @@
 add_library(cp_report STATIC src/report/tmpl.c src/report/report.c)
 target_include_directories(cp_report PUBLIC src/report)
 target_link_libraries(cp_report PUBLIC cp_util)
+target_compile_definitions(cp_report PRIVATE CP_TEMPLATE_INSTALL_DIR="${CMAKE_INSTALL_PREFIX}/share/cartpend/templates")
+install(DIRECTORY templates/ DESTINATION share/cartpend/templates)
 
 cp_add_test(test_tmpl cp_report)
 

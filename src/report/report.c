@@ -241,7 +241,9 @@ cp_report *report_begin(const char *out_dir, const char *templates_dir, char *er
   /* templates: argument, environment, then the source tree */
   const char *td = templates_dir;
   if (!td || !*td) td = getenv("CARTPEND_TEMPLATES");
-  if (!td || !*td) td = CP_SOURCE_DIR "/templates";
+  /* the source tree for build-tree runs, else the install prefix */
+  if ((!td || !*td) && fs_exists(CP_SOURCE_DIR "/templates/case.html")) td = CP_SOURCE_DIR "/templates";
+  if (!td || !*td) td = CP_TEMPLATE_INSTALL_DIR;
   snprintf(r->tdir, sizeof r->tdir, "%s", td);
   char probe[1200];
   if (fs_join(probe, sizeof probe, r->tdir, "case.html") != 0 || !fs_exists(probe)) {
