@@ -2,7 +2,7 @@
 # Values the paper gives: none (a schematic)
 # Values the paper does not give, chosen here (same in every paper case):
 #   M = 1 kg, m = 0.1 kg (so mu = m/2J = 0.0455, alpha = 3J/m = 33, mu*alpha = 3/2),
-#   f = 0.005, p = 1 (forcing at omega1), g = 9.81 m/s^2 (so l = 3g/(2 omega2^2)),
+#   f = 0.002, p = 1 (forcing at omega1), g = 9.81 m/s^2 (so l = 3g/(2 omega2^2)),
 #   initial state xi = 0.05, theta = 0.1 rad, at rest; tau in [0, 200].
 name: fig01
 title: "Fig. 1 — the cart-pendulum model"
@@ -12,7 +12,7 @@ description: >
   Parameters as Fig. 2 with ω₁ = 2.5 s⁻¹; a larger initial swing makes the motion visible.
 paper_figures: {model: "Fig. 1"}
 model: full
-parameters: {omega1: 2.5, omega2: 2.1, c1: 0.02, c2: 0.03, M: 1.0, m: 0.1, f: 0.005, p: 1.0}
+parameters: {omega1: 2.5, omega2: 2.1, c1: 0.02, c2: 0.03, M: 1.0, m: 0.1, f: 0.002, p: 1.0}
 initial: {xi: 0.05, xi_dot: 0, theta: 0.35, theta_dot: 0}
 time: {tau_end: 200, dtau: 0.05}
 solver: {method: adams, rtol: 1.0e-10, atol: 1.0e-12}

@@ -2,7 +2,7 @@
 # Values the paper gives: omega1 = 2.5 1/s, sigma2 = 0.003, c1 = 0.03, 0.04, 0.05 (omega2 = 2.1 1/s and c2 = 0.03 assumed)
 # Values the paper does not give, chosen here (same in every paper case):
 #   M = 1 kg, m = 0.1 kg (so mu = m/2J = 0.0455, alpha = 3J/m = 33, mu*alpha = 3/2),
-#   f = 0.005, p = 1 (forcing at omega1), g = 9.81 m/s^2 (so l = 3g/(2 omega2^2)),
+#   f = 0.002, p = 1 (forcing at omega1), g = 9.81 m/s^2 (so l = 3g/(2 omega2^2)),
 #   initial state xi = 0.05, theta = 0.1 rad, at rest; tau in [0, 200].
 name: fig12
 title: "Figs 12–13 — frequency response of a and b for c₁ = 0.03, 0.04, 0.05"
@@ -14,7 +14,7 @@ paper_claim: >
   c1 = 0.03, −0.1 ≤ σ1 ≤ −0.08 at c1 = 0.04 and −0.1 ≤ σ1 ≤ −0.098 at c1 = 0.05, and unstable above.
 paper_figures: {frequency_response: "Figs 12 and 13"}
 model: full
-parameters: {omega1: 2.5, omega2: 2.1, c1: [0.03, 0.04, 0.05], c2: 0.03, M: 1.0, m: 0.1, f: 0.005, p: 1.0}
+parameters: {omega1: 2.5, omega2: 2.1, c1: [0.03, 0.04, 0.05], c2: 0.03, M: 1.0, m: 0.1, f: 0.002, p: 1.0}
 analysis: {sigma1_min: -0.1, sigma1_max: 0.1, sigma1_points: 201, sigma2: 0.003, exact: true, sweeps: true}
 initial: {xi: 0.05, xi_dot: 0, theta: 0.1, theta_dot: 0}
 time: {tau_end: 200, dtau: 0.05}
