@@ -38,13 +38,31 @@ figures: {formats: png}
 EOF
 out="$t/out"
 
+# a build without an OpenGL back end (CARTPEND_WITH_OSMESA/EGL off, or none
+# usable here) tests everything but the frames: say so, and turn them off
+printf 'name: probe\nparameters: {mu: 0.05, alpha: 1, K: 1.4}\ntime: {tau_end: 2}\nanalysis: {enabled: false}\nanimation: {width: 32, height: 32, time_unit: tau, start: 0, end: 0, fps: 1}\n' > "$t/probe.yaml"
+gl=1
+if ! "$bin" -q render "$t/probe.yaml" -o "$t/probe" 2> "$t/probe.log"; then
+  if grep -qiE 'back ?end|osmesa|egl' "$t/probe.log"; then
+    gl=0
+    echo "NOTE: no OpenGL back end ($(head -1 "$t/probe.log")): frames not tested here" >&2
+    sed -i 's/^animation: {/animation: {enabled: false, /' "$t/cases/small.yaml" "$t/cases/sweep.yaml"
+  else
+    bad "probe render failed: $(cat "$t/probe.log")"
+  fi
+fi
+
 # 1. a first run
 if "$bin" -q run "$t/cases/small.yaml" "$t/cases/sweep.yaml" -o "$out" 2> "$t/run1.log"; then ok; else bad "first run failed: $(tail -3 "$t/run1.log")"; fi
-for f in index.html small.html sweep.html style.css small/still.png; do
+stills=small/still.png
+[ $gl = 1 ] || stills=""
+for f in index.html small.html sweep.html style.css $stills; do
   [ -f "$out/$f" ] && ok || bad "missing $out/$f"
 done
-nframes=$(ls "$out/small/frames" 2>/dev/null | grep -c '^frame_.*\.png$')
-[ "$nframes" = 9 ] && ok || bad "expected 9 frames of 'small', found $nframes"
+if [ $gl = 1 ]; then
+  nframes=$(ls "$out/small/frames" 2>/dev/null | grep -c '^frame_.*\.png$')
+  [ "$nframes" = 9 ] && ok || bad "expected 9 frames of 'small', found $nframes"
+fi
 grep -q '&lt;b&gt;not bold&lt;/b&gt;' "$out/small.html" && ok || bad "title markup was not escaped"
 
 # 2. valid HTML; every relative link and image resolves
@@ -71,7 +89,7 @@ fi
 "$bin" run "$t/cases/small.yaml" "$t/cases/sweep.yaml" -o "$out" 2> "$t/run2.log"
 grep -q '3 case(s): 0 computed, 3 reused, 0 failed' "$t/run2.log" && ok || bad "second run recomputed: $(grep 'case(s)' "$t/run2.log")"
 grep -q 'frame_' /dev/null
-[ -f "$out/small/frames/frame_000009.png" ] && ok || bad "reused report lost its frames"
+[ $gl = 0 ] || [ -f "$out/small/frames/frame_000009.png" ] && ok || bad "reused report lost its frames"
 echo "# edited" >> "$t/cases/sweep.yaml"
 "$bin" run "$t/cases/small.yaml" "$t/cases/sweep.yaml" -o "$out" 2> "$t/run3.log"
 grep -q '3 case(s): 2 computed, 1 reused, 0 failed' "$t/run3.log" && ok || bad "edited case: $(grep 'case(s)' "$t/run3.log")"
