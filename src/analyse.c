@@ -451,8 +451,9 @@ sweeps:
     sweep_opts_default(&wo);
     wo.sigma1_min = c->analysis.sigma1_min;
     wo.sigma1_max = c->analysis.sigma1_max;
-    /* a sweep settles each sigma1 in time (slow when damping is light): no
-     * finer than the case's sigma1 grid, at most the sweep default */
+    /* a sweep settles each sigma1 in time (slow when damping is light): its
+     * own point count, no finer than the case's sigma1 grid */
+    wo.npoints = c->analysis.sweep_points;
     if (c->analysis.sigma1_points >= 2 && c->analysis.sigma1_points < wo.npoints) wo.npoints = c->analysis.sigma1_points;
     for (int d = 0; d < 2; d++) {
       sweep_result *sw = NULL;

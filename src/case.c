@@ -50,6 +50,7 @@ void case_defaults(cp_case *c) {
   a->b0 = -1.0;
   a->exact = 1; /* the exact periodic responses (shooting + continuation), ~1-2 s a case */
   a->sweeps = 0; /* slow (integration to steady state per sigma1): opt in */
+  a->sweep_points = 41;
 
   /* the renderer's suggested look, animated in tau by default */
   case_anim_defaults(&c->anim);
@@ -170,6 +171,7 @@ static const keydef KEYS[] = {
     {"analysis", "theta2_0", T_NUM, OFF(analysis.phase2_0), 0, 0, 0, ""},
     {"analysis", "exact", T_BOOL, OFF(analysis.exact), 0, 0, 0, ""},
     {"analysis", "sweeps", T_BOOL, OFF(analysis.sweeps), 0, 0, 0, ""},
+    {"analysis", "sweep_points", T_INT, OFF(analysis.sweep_points), 0, C_POS, 0, "sigma1 values per sweep"},
 
     {"animation", "enabled", T_BOOL, OFF(anim.enabled), 0, 0, 0, ""},
     {"animation", "width", T_INT, OFF(anim.width), 0, C_POS, 0, ""},
@@ -671,6 +673,8 @@ static int build_case(walk *w, cp_case *c, const char *path, const char *base) {
   if (c->dtau > c->tau1 - c->tau0) return fail(w, root->start_mark, "'time': dtau (%g) exceeds the window", c->dtau);
   if ((c->tau1 - c->tau0) / c->dtau > 5e7) return fail(w, root->start_mark, "'time': more than 5e7 output samples");
   if (c->rtol < 1e-14) case_warn(c, "rtol = %g is below what double precision supports; results limited by round-off", c->rtol);
+  if (c->analysis.sweep_points < 2)
+    return fail(w, root->start_mark, "'analysis': sweep_points must be at least 2");
   if (c->analysis.sigma1_max <= c->analysis.sigma1_min)
     return fail(w, root->start_mark, "'analysis': sigma1_max must exceed sigma1_min");
   if (c->anim.png_level > 9) return fail(w, root->start_mark, "'animation': png_level must be 0..9");

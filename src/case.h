@@ -50,6 +50,7 @@ typedef struct {
   double phase1_0, phase2_0; /* slow-flow initial modified phases theta1, theta2 (rad) */
   int exact;              /* shoot periodic orbits of the full equations */
   int sweeps;             /* up/down sweeps in time as a cross-check */
+  int sweep_points;       /* sigma1 values per sweep (default 41) */
 } cp_analysis_opts;
 
 /* Animation and still-frame options. */
