@@ -190,11 +190,11 @@ static int stage_frames(const pipe_opts *o, case_run *r) {
   cp_scene scene;
   render_scene_defaults(&scene, c->physical ? c->phys.l : 1.0);
   scene.x_scale = a.x_scale;
-  double t0 = cp_now();
   int rc = -1;
   cp_frame *fr = NULL;
   double *tau = NULL;
   pthread_mutex_lock(&render_lock);
+  double t0 = cp_now(); /* not counting the wait for another case's frames */
   if (r->first_in_group && !o->no_frames) {
     long n = anim_frame_count(&a, c->tau0 / unit, c->tau1 / unit, r->err, sizeof r->err);
     if (n < 0) goto done;
