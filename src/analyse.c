@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "frc.h"
+#include "meta.h"
 #include "fs.h"
 #include "log.h"
 #include "mms.h"
@@ -90,30 +91,6 @@ static int out_open(outf *f, const char *dir, const char *name, char *err, size_
 static int out_commit(outf *f, char *err, size_t errsz) {
   f->open = 0;
   return ofile_commit(&f->o, err, errsz);
-}
-
-static void json_str(FILE *fp, const char *s) {
-  fputc('"', fp);
-  for (; *s; s++) {
-    unsigned char ch = (unsigned char)*s;
-    if (ch == '"' || ch == '\\')
-      fprintf(fp, "\\%c", ch);
-    else if (ch == '\n')
-      fputs("\\n", fp);
-    else if (ch < 0x20)
-      fprintf(fp, "\\u%04x", ch);
-    else
-      fputc(ch, fp);
-  }
-  fputc('"', fp);
-}
-
-/* a JSON number; NaN and infinities become null */
-static void json_num(FILE *fp, double v) {
-  if (isfinite(v))
-    fprintf(fp, "%.10g", v);
-  else
-    fputs("null", fp);
 }
 
 /* ---- parts ---- */
@@ -510,13 +487,13 @@ done:
 
 static void json_method(FILE *fp, const an_method *m, const st_diagram *d) {
   fprintf(fp, "{\"label\": ");
-  json_str(fp, m->label ? m->label : "");
+  json_string(fp, m->label ? m->label : "");
   fprintf(fp, ", \"branches\": %d, \"folds\": %d, \"hopf\": %d, \"peak_a\": ", m->nbranch, m->nfold, m->nhopf);
-  json_num(fp, m->peak_a);
+  json_number(fp, m->peak_a);
   fprintf(fp, ", \"peak_sigma1\": ");
-  json_num(fp, m->peak_sigma1);
+  json_number(fp, m->peak_sigma1);
   fprintf(fp, ", \"intervals_text\": ");
-  json_str(fp, m->intervals);
+  json_string(fp, m->intervals);
   if (d) {
     /* class runs per branch and the events */
     fprintf(fp, ", \"intervals\": [");
@@ -537,9 +514,9 @@ static void json_method(FILE *fp, const an_method *m, const st_diagram *d) {
         }
         fprintf(fp, "%s{\"branch\": %d, \"class\": \"%s\", \"sigma1_from\": ", first ? "" : ", ", ib + 1,
                 st_class_name(cur));
-        json_num(fp, start);
+        json_number(fp, start);
         fprintf(fp, ", \"sigma1_to\": ");
-        json_num(fp, at);
+        json_number(fp, at);
         fputc('}', fp);
         first = 0;
         if (!last) {
@@ -552,11 +529,11 @@ static void json_method(FILE *fp, const an_method *m, const st_diagram *d) {
     for (int e = 0; e < d->nevent; e++) {
       fprintf(fp, "%s{\"kind\": \"%s\", \"branch\": %d, \"sigma1\": ", e ? ", " : "", st_event_name(d->ev[e].kind),
               d->ev[e].branch + 1);
-      json_num(fp, d->ev[e].sigma1);
+      json_number(fp, d->ev[e].sigma1);
       fprintf(fp, ", \"a\": ");
-      json_num(fp, d->ev[e].u[0]);
+      json_number(fp, d->ev[e].u[0]);
       fprintf(fp, ", \"b\": ");
-      json_num(fp, d->ev[e].u[1]);
+      json_number(fp, d->ev[e].u[1]);
       fprintf(fp, ", \"before\": \"%s\", \"after\": \"%s\"}", st_class_name(d->ev[e].before),
               st_class_name(d->ev[e].after));
     }
@@ -571,23 +548,23 @@ static int write_summary(const cp_case *c, const char *outdir, const cp_analysis
   if (out_open(&f, outdir, "summary.json", err, errsz) != 0) return -1;
   FILE *fp = f.o.fp;
   fprintf(fp, "{\n  \"case\": ");
-  json_str(fp, c->name);
+  json_string(fp, c->name);
   fprintf(fp, ",\n  \"params\": {\"mu\": %.10g, \"alpha\": %.10g, \"K\": %.10g, \"c1\": %.10g, \"c2\": %.10g, \"f\": %.10g, "
               "\"p\": %.10g, \"sigma1\": %.10g, \"sigma2\": %.10g, \"sigma2_mismatch\": %.10g, \"eps\": %.10g},\n",
           c->par.mu, c->par.alpha, c->par.K, c->par.c1, c->par.c2, c->par.f, c->par.p, r->sf.sigma1, r->sf.sigma2,
           fabs(1.0 - c->par.K - r->sf.sigma2), r->eps);
   fprintf(fp, "  \"sigma1_range\": [%.10g, %.10g],\n", c->analysis.sigma1_min, c->analysis.sigma1_max);
   fprintf(fp, "  \"mms\": {\"order\": 2, \"samples\": %zu, \"max_abs_err_xi\": ", r->n_mms);
-  json_num(fp, r->mms_err_xi);
+  json_number(fp, r->mms_err_xi);
   fprintf(fp, ", \"max_abs_err_theta\": ");
-  json_num(fp, r->mms_err_th);
+  json_number(fp, r->mms_err_th);
   fprintf(fp, "},\n  \"slowflow\": {");
   for (int k = 0; k < 2; k++) {
     const an_history *h = &r->hist[k];
     fprintf(fp, "%s\"%s\": {\"label\": ", k ? ", " : "", k == SF_PAPER34 ? "paper34" : "corrected");
-    json_str(fp, sf_name((sf_kind)k));
+    json_string(fp, sf_name((sf_kind)k));
     fprintf(fp, ", \"samples\": %zu, \"complete\": %s, \"error\": ", h->n, h->ok ? "true" : "false");
-    json_str(fp, h->ok ? "" : h->err);
+    json_string(fp, h->ok ? "" : h->err);
     fprintf(fp, "}");
   }
   fprintf(fp, "},\n  \"steady\": {\"paper34\": ");
@@ -605,7 +582,7 @@ static int write_summary(const cp_case *c, const char *outdir, const cp_analysis
   fprintf(fp, ",\n  \"sweeps\": {\"up\": %d, \"down\": %d},\n  \"warnings\": [", r->sweep[0].n, r->sweep[1].n);
   for (int i = 0; i < r->nwarn; i++) {
     if (i) fputs(", ", fp);
-    json_str(fp, r->warn[i]);
+    json_string(fp, r->warn[i]);
   }
   fprintf(fp, "],\n  \"seconds\": %.4g\n}\n", r->seconds);
   return out_commit(&f, err, errsz);

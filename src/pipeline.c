@@ -519,20 +519,20 @@ static int group_figures(const pipe_opts *o, group_run *gr, char *err, size_t er
 
 /* ------------------------------------------------------------ report page */
 
-static const char *with_ext(cp_report *rep, const char *base, const char *ext, int must_exist) {
+/* base.ext if that file was made, else NULL (formats not asked for) */
+static const char *with_ext(cp_report *rep, const char *base, const char *ext) {
   const char *p = report_fmt(rep, "%s.%s", base, ext);
-  if (p && must_exist && !fs_exists(p)) return NULL;
-  return p;
+  return p && fs_exists(p) ? p : NULL;
 }
 
 static void add_figure(cp_report *rep, report_figure *figs, int *nfig, const fig_made *f) {
   report_figure *rf = &figs[(*nfig)];
   rf->title = report_fmt(rep, "%s", f->title);
   rf->caption = report_fmt(rep, "%s", f->caption);
-  rf->png = with_ext(rep, f->base, "png", 1);
-  rf->svg = with_ext(rep, f->base, "svg", 1);
-  rf->pdf = with_ext(rep, f->base, "pdf", 1);
-  rf->csv = with_ext(rep, f->base, "csv", 1);
+  rf->png = with_ext(rep, f->base, "png");
+  rf->svg = with_ext(rep, f->base, "svg");
+  rf->pdf = with_ext(rep, f->base, "pdf");
+  rf->csv = with_ext(rep, f->base, "csv");
   if (rf->png) (*nfig)++; /* a page shows a figure inline only as PNG */
 }
 
