@@ -10,7 +10,7 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 option(CARTPEND_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
-option(CARTPEND_WERROR "Treat warnings as errors" ON)
+option(CARTPEND_WERROR "Treat warnings as errors (CI and developers; off for users)" OFF)
 option(CARTPEND_WITH_OSMESA "Build the OSMesa render back end" ON)
 option(CARTPEND_WITH_EGL "Build the EGL (surfaceless) render back end" ON)
 

@@ -1,7 +1,7 @@
 # core: file utilities, linear algebra, model equations (cp_util), then case
 # files and simulation (cp_core).
 pkg_check_modules(NETTLE REQUIRED IMPORTED_TARGET nettle)
-add_library(cp_util STATIC src/util/fs.c src/util/log.c src/model.c src/linalg.c src/anim_opts.c)
+add_library(cp_util STATIC src/util/fs.c src/util/log.c src/util/buf.c src/model.c src/linalg.c src/anim_opts.c)
 target_include_directories(cp_util PUBLIC src src/util ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(cp_util PUBLIC cp_warnings PkgConfig::NETTLE ${LAPACK_LIBRARIES} Threads::Threads m)
 
@@ -26,5 +26,6 @@ function(cp_add_test name)
 endfunction()
 
 cp_add_test(test_model cp_util)
+cp_add_test(test_buf cp_util)
 cp_add_test(test_case cp_core)
 cp_add_test(test_sim cp_core)

@@ -5,6 +5,7 @@ set -euo pipefail
 
 PKGS=(
   build-essential cmake pkg-config git bc
+  clang                    # CI builds with clang too: the code must stay warning-free under both compilers
   libsundials-dev          # CVODE/CVODES/KINSOL: ODE integration, sensitivities, Newton
   liblapack-dev libblas-dev # dense eigenvalues (dgeev/dhseqr) for Jacobians and companion matrices
   nettle-dev               # SHA-256 of case files (provenance, result cache)

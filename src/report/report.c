@@ -2,6 +2,7 @@
 #define _GNU_SOURCE /* renameat2(RENAME_EXCHANGE): the atomic swap of two folders */
 #include "report.h"
 
+
 #include <dirent.h>
 #include <errno.h>
 #include <fcntl.h>
@@ -14,6 +15,8 @@
 #include <sys/types.h>
 #include <time.h>
 #include <unistd.h>
+
+#include "buf.h"
 
 #include "fs.h"
 #include "log.h"
@@ -172,12 +175,12 @@ static int place_file(const char *src, const char *dir, int may_link, const char
 
 /* href of a placed file: "<page>/<base>" percent-encoded. */
 static void page_href(char *out, size_t n, const char *page, const char *sub, const char *path) {
-  char rel[1400];
-  if (sub)
-    snprintf(rel, sizeof rel, "%s/%s/%s", page, sub, base_name(path));
-  else
-    snprintf(rel, sizeof rel, "%s/%s", page, base_name(path));
-  if (report_url(out, n, rel) != 0) out[0] = '\0';
+  /* no fixed size: a long page name and file name must not be cut */
+  cp_str rel = {0};
+  int rc = sub ? str_addf(&rel, "%s/%s/%s", page, sub, base_name(path))
+               : str_addf(&rel, "%s/%s", page, base_name(path));
+  if (rc != 0 || report_url(out, n, rel.s) != 0) out[0] = '\0';
+  str_free(&rel);
 }
 
 static const char *status_class(report_status s) {

@@ -8,6 +8,7 @@
 
 int cp_log_level = 1;
 
+__attribute__((format(printf, 3, 0)))
 static void emit(const char *stage, const char *kind, const char *fmt, va_list ap) {
   char msg[2048];
   vsnprintf(msg, sizeof msg, fmt, ap);
