@@ -75,7 +75,7 @@ int main(int argc, char **argv) {
     if ((ch = getopt_long(argc, argv, "+o:j:qvh", longopts, NULL)) != -1) {
       char *end = NULL;
       switch (ch) {
-        case 'o': snprintf(o.outdir, sizeof o.outdir, "%s", optarg); o.outdir_given = 1; break;
+        case 'o': o.outdir = optarg; o.outdir_given = 1; break;
         case 'j':
           o.jobs = (int)strtol(optarg, &end, 10);
           if (!end || *end || o.jobs < 1 || o.jobs > 256) {
@@ -87,7 +87,7 @@ int main(int argc, char **argv) {
         case 'v': cp_log_level = 2; break;
         case 'h': usage(stdout); return 0;
         case 'V': printf("cartpend %s (git %s)\n", CP_VERSION, CP_GIT_COMMIT); return 0;
-        case 'F': snprintf(o.formats, sizeof o.formats, "%s", optarg); break;
+        case 'F': o.formats = optarg; break;
         case 'D':
           o.dpi = strtod(optarg, &end);
           if (!end || *end || !(o.dpi >= 10 && o.dpi <= 2400)) {
@@ -103,7 +103,7 @@ int main(int argc, char **argv) {
           }
           break;
         }
-        case 'B': snprintf(o.backend, sizeof o.backend, "%s", optarg); break;
+        case 'B': o.backend = optarg; break;
         case 'N': o.no_frames = 1; break;
         case 'f': o.force = 1; break;
         default: usage(stderr); return 2;

@@ -7,16 +7,17 @@
 
 typedef enum { STAGE_CHECK = 0, STAGE_SIMULATE, STAGE_ANALYSE, STAGE_PLOT, STAGE_RENDER, STAGE_RUN } cp_stage;
 
-/* Run-wide options from the command line (override the case files). */
+/* Run-wide options from the command line (override the case files); the
+ * strings are the caller's (argv) and outlive the run. */
 typedef struct {
   cp_stage upto;          /* last stage to run */
-  char outdir[1024];
+  const char *outdir;
   int outdir_given;
   int jobs;               /* worker threads */
-  char formats[32];       /* "" = from the case */
+  const char *formats;    /* "" = from the case */
   double dpi;             /* 0 = from the case */
   double width_mm;        /* figure width; 0 = from the case */
-  char backend[16];
+  const char *backend;    /* "" = from the case */
   int no_frames;
   int force;              /* ignore the result cache */
 } pipe_opts;

@@ -257,7 +257,7 @@ int main(void) {
     c.name = "index";
     CHECK(report_write_case(r, &c, err, sizeof err) != 0);
     CHECK_STR_CONTAINS(err, "reserved");
-    report_figure f = {"missing", "", "/nonexistent/fig.png", NULL, NULL, NULL};
+    report_figure f = {"missing", "", "/nonexistent/fig.png", NULL, NULL, NULL, NULL};
     c.name = "missing-figure";
     c.figures = &f;
     c.nfig = 1;

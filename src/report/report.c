@@ -502,6 +502,11 @@ static int place_assets(cp_report *r, const report_case *c, tmpl_value *page, ch
     tv_strf(o, "id", "fig-%d", i + 1);
     tv_str(o, "title", f->title);
     tv_str(o, "caption", f->caption);
+    /* a heading where the section changes */
+    const char *prev = i > 0 ? c->figures[i - 1].section : NULL;
+    int head = f->section && f->section[0] && (!prev || strcmp(prev, f->section) != 0);
+    tv_bool(o, "has_section", head);
+    tv_str(o, "section", head ? f->section : "");
     const char *files[4] = {f->png, f->svg, f->pdf, f->csv};
     const char *keys[4] = {"png", "svg", "pdf", "csv"};
     for (int k = 0; k < 4; k++) {

@@ -49,6 +49,7 @@ typedef struct {
   const char *caption;           /* what is shown and what was assumed */
   const char *png;               /* shown inline (required) */
   const char *svg, *pdf, *csv;   /* linked (optional) */
+  const char *section;           /* heading it is shown under (a run of equal ones: one heading); NULL none */
 } report_figure;
 
 /* The animation: PNG frames played in the page. */

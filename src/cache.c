@@ -1,0 +1,212 @@
+/* cache.c: entry manifests (key, files with sizes and SHA-256), lookup, reuse by hard links. */
+#include "cache.h"
+
+#include <dirent.h>
+#include <errno.h>
+#include <inttypes.h>
+#include <nettle/sha2.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "buf.h"
+#include "fs.h"
+#include "log.h"
+#include "version.h"
+
+const char *cache_program_id(void) {
+  static char id[CACHE_HEX];
+  static int done;
+  if (!done) {
+    char *bin = NULL, err[256];
+    size_t n = 0;
+    if (fs_read_all("/proc/self/exe", &bin, &n, err, sizeof err) == 0)
+      fs_sha256_hex(bin, n, id);
+    else
+      snprintf(id, sizeof id, "%s-%s", CP_VERSION, CP_GIT_COMMIT);
+    free(bin);
+    done = 1;
+  }
+  return id;
+}
+
+void cache_key(const char *inputs, char out[CACHE_HEX]) {
+  cp_str s = {0};
+  if (str_addf(&s, "%s|%s|%s", CP_VERSION, cache_program_id(), inputs) != 0) {
+    out[0] = '\0'; /* out of memory: a key that matches nothing */
+    return;
+  }
+  fs_sha256_hex(s.s, s.len, out);
+  str_free(&s);
+}
+
+void cache_entry_init(cache_entry *e, const char *key) {
+  memset(e, 0, sizeof *e);
+  snprintf(e->key, sizeof e->key, "%s", key);
+}
+
+void cache_entry_free(cache_entry *e) {
+  for (size_t i = 0; i < e->nfile; i++) free(e->files[i].path);
+  free(e->files);
+  memset(e, 0, sizeof *e);
+}
+
+static int sha256_file(const char *path, uint64_t *size, char out[CACHE_HEX], char *err, size_t errsz) {
+  FILE *fp = fopen(path, "rb");
+  if (!fp) {
+    cp_errf(err, errsz, "cache: %s: %s", path, strerror(errno));
+    return -1;
+  }
+  struct sha256_ctx ctx;
+  sha256_init(&ctx);
+  unsigned char buf[65536], dig[SHA256_DIGEST_SIZE];
+  size_t got;
+  *size = 0;
+  while ((got = fread(buf, 1, sizeof buf, fp)) > 0) {
+    sha256_update(&ctx, got, buf);
+    *size += got;
+  }
+  int bad = ferror(fp);
+  fclose(fp);
+  if (bad) {
+    cp_errf(err, errsz, "cache: %s: read failed", path);
+    return -1;
+  }
+  sha256_digest(&ctx, sizeof dig, dig);
+  for (int i = 0; i < SHA256_DIGEST_SIZE; i++) snprintf(out + 2 * i, 3, "%02x", dig[i]);
+  return 0;
+}
+
+int cache_add_file(cache_entry *e, const char *root, const char *rel, char *err, size_t errsz) {
+  cp_str p = {0};
+  int rc = -1;
+  if (buf_grow((void **)&e->files, &e->cap, e->nfile + 1, sizeof *e->files) != 0 || str_path(&p, root, rel) != 0) {
+    cp_errf(err, errsz, "cache: out of memory");
+    goto done;
+  }
+  cache_file *f = &e->files[e->nfile];
+  memset(f, 0, sizeof *f);
+  struct stat st;
+  if (stat(p.s, &st) != 0) {
+    cp_errf(err, errsz, "cache: %s: %s", p.s, strerror(errno));
+    goto done;
+  }
+  f->dev = (uint64_t)st.st_dev;
+  f->ino = (uint64_t)st.st_ino;
+  /* the report hard-links data files into its page folders: hash each inode once */
+  size_t k = 0;
+  while (k < e->nfile && !(e->files[k].dev == f->dev && e->files[k].ino == f->ino)) k++;
+  if (k < e->nfile) {
+    f->size = e->files[k].size;
+    memcpy(f->sha256, e->files[k].sha256, sizeof f->sha256);
+  } else if (sha256_file(p.s, &f->size, f->sha256, err, errsz) != 0) {
+    goto done;
+  }
+  if (!(f->path = strdup(rel))) {
+    cp_errf(err, errsz, "cache: out of memory");
+    goto done;
+  }
+  e->nfile++;
+  rc = 0;
+done:
+  str_free(&p);
+  return rc;
+}
+
+int cache_add_tree(cache_entry *e, const char *root, const char *rel, char *err, size_t errsz) {
+  cp_str p = {0};
+  if (str_path(&p, root, rel) != 0) {
+    cp_errf(err, errsz, "cache: out of memory");
+    return -1;
+  }
+  DIR *d = opendir(p.s);
+  str_free(&p);
+  if (!d) return cache_add_file(e, root, rel, err, errsz);
+  int rc = 0;
+  struct dirent *de;
+  while (rc == 0 && (de = readdir(d)) != NULL) {
+    if (!strcmp(de->d_name, ".") || !strcmp(de->d_name, "..")) continue;
+    cp_str sub = {0};
+    if (str_path(&sub, rel, de->d_name) != 0) {
+      cp_errf(err, errsz, "cache: out of memory");
+      rc = -1;
+    } else {
+      rc = cache_add_tree(e, root, sub.s, err, errsz);
+    }
+    str_free(&sub);
+  }
+  closedir(d);
+  return rc;
+}
+
+/* Manifest: "key <hex>" then one "file <size> <sha256> <path>" per line (the
+ * path last: it may hold spaces, never a newline). */
+int cache_store(const cache_entry *e, const char *root, const char *manifest, char *err, size_t errsz) {
+  cp_str t = {0}, p = {0};
+  int rc = str_addf(&t, "key %s\n", e->key);
+  for (size_t i = 0; i < e->nfile && rc == 0; i++) {
+    if (!strcmp(e->files[i].path, manifest)) continue;
+    rc = str_addf(&t, "file %" PRIu64 " %s %s\n", e->files[i].size, e->files[i].sha256, e->files[i].path);
+  }
+  if (rc == 0) rc = str_path(&p, root, manifest);
+  if (rc != 0)
+    cp_errf(err, errsz, "cache: out of memory");
+  else
+    rc = fs_write_atomic(p.s, t.s, t.len, err, errsz);
+  str_free(&t);
+  str_free(&p);
+  return rc;
+}
+
+int cache_lookup(const char *root, const char *manifest, const char *key, cache_entry *e) {
+  cp_str p = {0};
+  char *text = NULL, err[256];
+  size_t len = 0;
+  memset(e, 0, sizeof *e);
+  int ok = str_path(&p, root, manifest) == 0 && fs_read_all(p.s, &text, &len, err, sizeof err) == 0;
+  str_free(&p);
+  if (!ok) return 0;
+  char *save = NULL;
+  char *line = strtok_r(text, "\n", &save);
+  ok = line && !strncmp(line, "key ", 4) && !strcmp(line + 4, key) && key[0];
+  if (ok) cache_entry_init(e, key);
+  while (ok && (line = strtok_r(NULL, "\n", &save)) != NULL) {
+    cache_file f = {0};
+    int at = 0;
+    ok = sscanf(line, "file %" SCNu64 " %64s %n", &f.size, f.sha256, &at) == 2 && at > 0 && line[at] &&
+         strstr(line + at, "..") == NULL && line[at] != '/';
+    if (ok && buf_grow((void **)&e->files, &e->cap, e->nfile + 1, sizeof *e->files) == 0 &&
+        (f.path = strdup(line + at)) != NULL)
+      e->files[e->nfile++] = f;
+    else
+      ok = 0;
+  }
+  free(text);
+  if (!ok) cache_entry_free(e);
+  return ok;
+}
+
+int cache_link(const cache_entry *e, const char *old_root, const char *new_root, char *err, size_t errsz) {
+  int rc = 0;
+  for (size_t i = 0; i < e->nfile && rc == 0; i++) {
+    cp_str src = {0}, dst = {0};
+    struct stat st;
+    if (str_path(&src, old_root, e->files[i].path) != 0 || str_path(&dst, new_root, e->files[i].path) != 0) {
+      cp_errf(err, errsz, "cache: out of memory");
+      rc = -1;
+    } else if (stat(src.s, &st) != 0 || (uint64_t)st.st_size != e->files[i].size) {
+      cp_errf(err, errsz, "cache: %s is missing or changed since it was stored", src.s);
+      rc = -1;
+    } else {
+      char *slash = strrchr(dst.s, '/');
+      *slash = '\0';
+      rc = fs_mkdirs(dst.s, err, errsz);
+      *slash = '/';
+      if (rc == 0) rc = fs_link_file(src.s, dst.s, err, errsz);
+    }
+    str_free(&src);
+    str_free(&dst);
+  }
+  return rc;
+}

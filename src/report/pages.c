@@ -1,0 +1,359 @@
+/* pages.c: a case group's run state -> report_case -> report_write_case. */
+#include "pages.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "figtypes.h"
+#include "fs.h"
+#include "log.h"
+#include "report_params.h"
+
+int pages_frame_name(cp_str *out, long i) {
+  str_clear(out);
+  return str_addf(out, "frame_%06ld.png", i + 1);
+}
+
+/* ------------------------------------------------------------ warnings */
+
+/* Load-time, analysis and failure messages of every case; one that several
+ * cases share is shown once, naming them (or "all cases"). */
+static int page_warnings(cp_report *rep, const group_run *gr, report_case *page) {
+  const cp_group *g = gr->g;
+  const char **msg = NULL;   /* distinct messages */
+  unsigned char *who = NULL; /* nm x ncase: case i has message j */
+  size_t nm = 0, capm = 0, capw = 0;
+  int nfail = 0, rc = -1;
+  for (int i = 0; i < g->ncase; i++) {
+    const case_run *r = &gr->runs[i];
+    int nmine = r->c->nwarn + (r->have_an ? r->an.nwarn : 0) + (r->failed ? 1 : 0);
+    for (int k = 0; k < nmine; k++) {
+      /* the failure first, then the case file's warnings, then the analysis' */
+      int w = k - r->failed;
+      const char *m = w < 0                ? report_fmt(rep, "failed: %s", r->err)
+                      : w < r->c->nwarn    ? r->c->warn[w]
+                                           : r->an.warn[w - r->c->nwarn];
+      if (!m) goto done;
+      size_t j = 0;
+      while (j < nm && strcmp(msg[j], m) != 0) j++;
+      if (j == nm) {
+        if (buf_grow((void **)&msg, &capm, nm + 1, sizeof *msg) != 0 ||
+            buf_grow((void **)&who, &capw, (nm + 1) * (size_t)g->ncase, 1) != 0)
+          goto done;
+        memset(who + nm * (size_t)g->ncase, 0, (size_t)g->ncase);
+        msg[nm++] = m;
+      }
+      who[j * (size_t)g->ncase + (size_t)i] = 1;
+    }
+    nfail += r->failed;
+  }
+  const char **warns = report_alloc(rep, sizeof(char *) * (nm + 1));
+  if (!warns) goto done;
+  for (size_t j = 0; j < nm; j++) {
+    int nwho = 0;
+    for (int i = 0; i < g->ncase; i++) nwho += who[j * (size_t)g->ncase + (size_t)i];
+    cp_str names = {0};
+    if (g->ncase > 1 && nwho == g->ncase)
+      str_add(&names, "all cases: ");
+    else if (g->ncase > 1) {
+      for (int i = 0; i < g->ncase; i++)
+        if (who[j * (size_t)g->ncase + (size_t)i]) str_addf(&names, "%s%s", names.len ? ", " : "", gr->runs[i].c->label);
+      str_add(&names, ": ");
+    }
+    warns[j] = report_fmt(rep, "%s%s", str_cstr(&names), msg[j]);
+    str_free(&names);
+    if (!warns[j]) goto done;
+  }
+  page->warnings = warns;
+  page->nwarn = (int)nm;
+  page->status = nfail == g->ncase ? REPORT_FAILED : nm ? REPORT_WARNINGS : REPORT_OK;
+  if (page->status == REPORT_FAILED) page->failure = gr->runs[0].err;
+  rc = 0;
+done:
+  free(msg);
+  free(who);
+  return rc;
+}
+
+/* ------------------------------------------------------------ figures */
+
+/* base.ext if that file was made, else NULL (formats not asked for) */
+static const char *with_ext(cp_report *rep, const char *base, const char *ext) {
+  const char *p = report_fmt(rep, "%s.%s", base, ext);
+  return p && fs_exists(p) ? p : NULL;
+}
+
+/* The page's title of a made figure: the row's, and what it reproduces. */
+static const char *fig_title(cp_report *rep, const fig_made *f, const cp_case *c) {
+  const fig_type *t = f->type;
+  const char *paper = t->paper ? t->paper(c) : "";
+  if (paper[0]) return report_fmt(rep, "%s — reproduces the paper's %s", t->title, paper);
+  if (t->scope == FIG_CASE) return report_fmt(rep, "%s — %s", t->title, c->label);
+  return report_fmt(rep, "%s", t->title);
+}
+
+static void add_figure(cp_report *rep, report_figure *figs, int *nfig, const fig_made *f, const cp_case *c) {
+  report_figure *rf = &figs[*nfig];
+  rf->title = fig_title(rep, f, c);
+  rf->caption = report_fmt(rep, "%s", str_cstr(&f->caption));
+  rf->png = with_ext(rep, f->base.s, "png");
+  rf->svg = with_ext(rep, f->base.s, "svg");
+  rf->pdf = with_ext(rep, f->base.s, "pdf");
+  rf->csv = with_ext(rep, f->base.s, "csv");
+  rf->section = f->type->section;
+  if (rf->png) (*nfig)++; /* a page shows a figure inline only as PNG */
+}
+
+/* The registry's figures in its order (case rows: case by case); the index
+ * thumbnail is the first FIG_THUMB row the case file says it reproduces. */
+static int page_figures(cp_report *rep, const group_run *gr, report_case *page) {
+  const cp_group *g = gr->g;
+  size_t nmade = gr->figs.n;
+  for (int i = 0; i < g->ncase; i++) nmade += gr->runs[i].figs.n;
+  report_figure *figs = report_alloc(rep, sizeof *figs * (nmade + 1));
+  if (!figs) return -1;
+  int nfig = 0;
+  for (size_t t = 0; t < n_fig_types; t++) {
+    const fig_type *ft = &fig_types[t];
+    int before = nfig;
+    for (int i = 0; i < (ft->scope == FIG_CASE ? g->ncase : 1); i++) {
+      const fig_list *l = ft->scope == FIG_CASE ? &gr->runs[i].figs : &gr->figs;
+      const cp_case *c = ft->scope == FIG_CASE ? gr->runs[i].c : &g->cases[0];
+      for (size_t k = 0; k < l->n; k++)
+        if (l->f[k].type == ft) add_figure(rep, figs, &nfig, &l->f[k], c);
+    }
+    if ((ft->flags & FIG_THUMB) && !page->thumbnail && nfig > before && ft->paper && ft->paper(&g->cases[0])[0])
+      page->thumbnail = figs[before].png;
+  }
+  page->figures = figs;
+  page->nfig = nfig;
+  return 0;
+}
+
+/* ------------------------------------------------------------ animation */
+
+static int page_frames(cp_report *rep, const group_run *gr, report_case *page) {
+  const case_run *ra = &gr->runs[0];
+  if (ra->nframes <= 0) return 0;
+  const char **files = report_alloc(rep, sizeof(char *) * (size_t)ra->nframes);
+  cp_str name = {0};
+  if (!files) return -1;
+  for (long i = 0; i < ra->nframes; i++) {
+    if (pages_frame_name(&name, i) != 0 || !(files[i] = report_fmt(rep, "%s", name.s))) {
+      str_free(&name);
+      return -1;
+    }
+  }
+  str_free(&name);
+  report_frames *fr = &page->frames;
+  fr->dir = report_fmt(rep, "%s/frames", ra->dir.s);
+  fr->files = files;
+  fr->nfiles = (int)ra->nframes;
+  fr->fps = ra->c->anim.fps;
+  fr->t0 = ra->c->anim.t_start;
+  fr->dt = 1.0 / ra->c->anim.fps;
+  fr->time_unit = ra->c->anim.time_in_tau ? "τ" : "s";
+  fr->width = ra->c->anim.width;
+  fr->height = ra->c->anim.height;
+  if (ra->have_mp4) fr->mp4 = report_fmt(rep, "%s/animation.mp4", ra->dir.s);
+  return fr->dir ? 0 : -1;
+}
+
+/* ------------------------------------------------------------ tables */
+
+/* stability intervals per case and method */
+static int page_stability(cp_report *rep, const group_run *gr, report_case *page) {
+  const cp_group *g = gr->g;
+  int ncol = 3, nrow = 0;
+  const char **cells = report_alloc(rep, sizeof(char *) * (size_t)(g->ncase * AN_NMETHOD * ncol + 1));
+  static const char *head[3] = {"case", "method", "stability in σ₁ (intervals, folds, Hopf points)"};
+  if (!cells) return -1;
+  for (int i = 0; i < g->ncase; i++) {
+    const case_run *r = &gr->runs[i];
+    if (!r->have_an) continue;
+    for (int m = 0; m < AN_NMETHOD; m++) {
+      if (m == AN_EXACT && !r->an.have_exact) continue;
+      const an_method *am = &r->an.method[m];
+      cells[nrow * ncol + 0] = r->c->label;
+      cells[nrow * ncol + 1] = am->label ? am->label : "";
+      if (m == AN_PAPER34 && am->nbranch > 0)
+        /* the zero-trace structure of (34), shown rather than hidden */
+        cells[nrow * ncol + 2] =
+            report_fmt(rep, "%s\nΓ₁ = Γ₃ = 0 at every state (max |Γ₁| = %.2g, max |Γ₃| = %.2g, against max |Γ₂| = %.2g, "
+                            "max |Γ₄| = %.2g): eigenvalues in ± pairs, never asymptotically stable.",
+                       am->intervals, am->gamma_absmax[0], am->gamma_absmax[2], am->gamma_absmax[1],
+                       am->gamma_absmax[3]);
+      else
+        cells[nrow * ncol + 2] = report_fmt(rep, "%s", am->intervals[0] ? am->intervals : "no steady state in range");
+      nrow++;
+    }
+  }
+  if (nrow)
+    page->stability = (report_table){"Steady states and their stability",
+                                     "σ₁ range of the case; classification from the eigenvalues of each steady state "
+                                     "(tolerance |Re λ| ≤ 1e-8·‖J‖), exact orbits from their Floquet multipliers.",
+                                     ncol, nrow, head, cells};
+  return 0;
+}
+
+/* MMS and resonance peaks per method */
+static int page_accuracy(cp_report *rep, const group_run *gr, report_case *page) {
+  const cp_group *g = gr->g;
+  int ncol = 6, nrow = 0;
+  static const char *head[6] = {"case", "max |ξ_MMS − ξ|", "max |θ_MMS − θ| (rad)", "peak a, (34) (σ₁)",
+                                "peak a, corrected (σ₁)", "peak a, exact (σ₁)"};
+  const char **cells = report_alloc(rep, sizeof(char *) * (size_t)(g->ncase * ncol + 1));
+  if (!cells) return -1;
+  for (int i = 0; i < g->ncase; i++) {
+    const case_run *r = &gr->runs[i];
+    if (!r->have_an) continue;
+    const cp_analysis_result *a = &r->an;
+    cells[nrow * ncol + 0] = r->c->label;
+    cells[nrow * ncol + 1] = a->n_mms ? report_fmt(rep, "%.3g", a->mms_err_xi) : "not computed";
+    cells[nrow * ncol + 2] = a->n_mms ? report_fmt(rep, "%.3g", a->mms_err_th) : "not computed";
+    for (int m = 0; m < 3; m++) {
+      const an_method *am = &a->method[m];
+      cells[nrow * ncol + 3 + m] = (m == AN_EXACT && !a->have_exact) || am->nbranch == 0
+                                       ? "—"
+                                       : report_fmt(rep, "%.4g (%.4g)", am->peak_a, am->peak_sigma1);
+    }
+    nrow++;
+  }
+  if (nrow)
+    page->mms_errors = (report_table){"Asymptotics against the exact answer",
+                                      "MMS errors over the whole integration window; peak amplitude of ξ on any branch "
+                                      "in the σ₁ range, and where.",
+                                      ncol, nrow, head, cells};
+  return 0;
+}
+
+/* ------------------------------------------------------------ where the paper differs */
+
+/* "Where the paper differs", with this group's numbers. */
+static int differs_paragraphs(cp_report *rep, const group_run *gr, const char **out, int max) {
+  int n = 0;
+  const cp_case *c0 = &gr->g->cases[0];
+  cp_scalings sc;
+  case_scalings(c0, &sc);
+  int any_an = 0, any_mms = 0;
+  double worst_xi = 0;
+  for (int i = 0; i < gr->g->ncase; i++) {
+    const case_run *r = &gr->runs[i];
+    if (!r->have_an) continue;
+    any_an = 1;
+    if (r->an.n_mms > 0 && isfinite(r->an.mms_err_xi)) {
+      any_mms = 1;
+      worst_xi = fmax(worst_xi, r->an.mms_err_xi);
+    }
+  }
+  if (c0->paper_claim[0] && n < max) {
+    /* what (34) gives, case by case, beside the claim */
+    cp_str got = {0};
+    for (int i = 0; i < gr->g->ncase; i++) {
+      const case_run *r = &gr->runs[i];
+      if (!r->have_an) continue;
+      const char *t = r->an.method[AN_PAPER34].intervals;
+      const char *nl = strchr(t, '\n'); /* skip the heading line */
+      t = nl ? nl + 1 : t;
+      str_addf(&got, "%s%s: ", got.len ? " — " : "", r->c->label);
+      for (; *t; t++) {
+        if (*t == '\n') {
+          if (t[1]) str_add(&got, "; ");
+        } else {
+          str_addn(&got, t, 1);
+        }
+      }
+    }
+    out[n++] = report_fmt(rep,
+                          "The paper states: %s What (34) actually gives at the same parameters (\"stable\" in the "
+                          "paper can only mean neutrally stable, see below): %s",
+                          c0->paper_claim, got.len ? got.s : "not computed");
+    str_free(&got);
+  }
+  if (any_an && n < max)
+    out[n++] = report_fmt(rep,
+                          "The paper's modulation equations (34) have no amplitude damping, so their Jacobian has zero "
+                          "trace at every steady state: Γ₁ = Γ₃ = 0 and the eigenvalues come in ± pairs. The strict "
+                          "Routh–Hurwitz conditions (40) (Γ₁ > 0, …) can therefore never hold, and no steady state of "
+                          "(34) is asymptotically stable — at best neutrally stable. The paper's printed stability "
+                          "intervals cannot follow from (34) with its own criterion; the table shows the honest "
+                          "classification, and the corrected slow flow (damping restored) beside it.");
+  if (c0->physical && n < max)
+    out[n++] = report_fmt(rep,
+                          "For any physical cart-pendulum μα = 3/2, so the coupling term εμ̂α ξ̈ of (12) is of order one, "
+                          "not small: the ε-ordering (10) does not hold. The linear natural frequencies of (6)–(7) are "
+                          "%.4f and %.4f (units of ω₁), not 1 and K = %.4f.",
+                          sc.w_lin[0], sc.w_lin[1], c0->par.K);
+  if (any_an && sc.sigma2_mismatch > 1e-3 && n < max)
+    out[n++] = report_fmt(rep,
+                          "The internal-resonance relation (28), 1 ≈ K + σ₂, is violated by the paper's own numbers: "
+                          "1 − K = %.4f while σ₂ = %g (|1 − K − σ₂| = %.4f). σ₂ is treated as the free parameter the "
+                          "paper treats it as.",
+                          1.0 - c0->par.K, c0->analysis.sigma2, sc.sigma2_mismatch);
+  if (any_mms && n < max)
+    out[n++] = report_fmt(rep,
+                          "The multiple-scales expansion is of the small-angle equations (8)–(9) with the ordering (10); "
+                          "against the numerical solution its largest error in ξ here is %.3g.",
+                          worst_xi);
+  if (any_an && n < max)
+    out[n++] = report_fmt(rep,
+                          "Misprints corrected in the computation: (35) lacks the factor a on c₁²/4 and drops cos θ₁ = ±1; "
+                          "(36) holds only for sin θ₂ = +1; Γ₄ in (39) has a sign typo (c₂² − 8(σ₁+σ₂) should read "
+                          "c₂² + 8(σ₁+σ₂)); the characteristic polynomial is computed from the Jacobian instead. The "
+                          "steady states reduce to an odd quintic in b, so at most five states with b > 0 per σ₁ (the "
+                          "paper says one to seven).");
+  return n;
+}
+
+/* ------------------------------------------------------------ provenance */
+
+static int page_provenance(const pipe_opts *o, cp_report *rep, const group_run *gr, report_case *page) {
+  const cp_group *g = gr->g;
+  const cp_case *c0 = &g->cases[0];
+  page->case_file = g->path;
+  page->case_sha256 = g->sha256;
+  page->solver = report_fmt(rep, "SUNDIALS CVODE %s, rtol %g, atol %g, τ ∈ [%g, %g], Δτ = %g",
+                            c0->method == CP_METHOD_BDF ? "BDF + Newton" : "Adams + fixed point", c0->rtol, c0->atol,
+                            c0->tau0, c0->tau1, c0->dtau);
+  report_timing *tm = report_alloc(rep, sizeof(report_timing) * RUN_NT);
+  if (!tm) return -1;
+  for (int s = 0; s < RUN_NT; s++) {
+    tm[s] = (report_timing){pipeline_stage_name(s), pipeline_stage_ran(o, s) ? 0 : -1, 0};
+    for (int i = 0; i < g->ncase && tm[s].seconds >= 0; i++) tm[s].seconds += fmax(gr->runs[i].t[s], 0);
+  }
+  if (tm[RUN_T_FIGURES].seconds >= 0) tm[RUN_T_FIGURES].seconds += gr->t_figs;
+  page->timings = tm;
+  page->ntiming = RUN_NT;
+  if (gr->runs[0].nframes > 0 || gr->runs[0].have_still) {
+    report_kv *kv = report_alloc(rep, sizeof(report_kv) * 2);
+    if (!kv) return -1;
+    kv[0] = (report_kv){"renderer",
+                        report_fmt(rep, "%s back end", gr->runs[0].anst.backend[0] ? gr->runs[0].anst.backend : "GL")};
+    page->provenance = kv;
+    page->nprov = 1;
+  }
+  return 0;
+}
+
+int pages_write_group(const pipe_opts *o, cp_report *rep, group_run *gr, char *err, size_t errsz) {
+  const cp_group *g = gr->g;
+  const cp_case *c0 = &g->cases[0];
+  report_case page;
+  memset(&page, 0, sizeof page);
+  page.name = g->name;
+  page.title = c0->title[0] ? c0->title : g->name;
+  page.description = c0->description;
+  const char **diffs = report_alloc(rep, sizeof(char *) * 8);
+  if (page_warnings(rep, gr, &page) != 0 || page_figures(rep, gr, &page) != 0 || page_frames(rep, gr, &page) != 0 ||
+      page_stability(rep, gr, &page) != 0 || page_accuracy(rep, gr, &page) != 0 || !diffs ||
+      page_provenance(o, rep, gr, &page) != 0) {
+    cp_errf(err, errsz, "report: out of memory");
+    return -1;
+  }
+  if (report_params_fill(rep, g->cases, g->ncase, &page, err, errsz) != 0) return -1;
+  page.differs = diffs;
+  page.ndiffers = differs_paragraphs(rep, gr, diffs, 8);
+  return report_write_case(rep, &page, err, errsz);
+}
