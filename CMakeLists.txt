@@ -60,7 +60,7 @@ set(CP_TEST_DATA ${CMAKE_SOURCE_DIR}/tests/data)
 # cp_<stage> and that stage's tests.  The core (case files, model, simulation)
 # comes first; the others may depend on it.
 include(cmake/core.cmake)
-foreach(stage exact analysis plot render report)
+foreach(stage exact analysis plot render report study)
   if(EXISTS ${CMAKE_SOURCE_DIR}/cmake/${stage}.cmake)
     include(cmake/${stage}.cmake)
   endif()

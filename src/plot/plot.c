@@ -12,6 +12,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "buf.h"
 #include "fs.h"
 #include "plot_int.h"
 #include "log.h"
@@ -44,6 +45,21 @@ typedef struct {
   pl_style st;
 } legend_entry;
 
+/* Tick positions and labels given by the caller (a heat map's swept values). */
+typedef struct {
+  double *v;
+  char (*label)[PL_LABEL_MAX];
+  int n;
+} fixed_ticks;
+
+/* A grid of filled cells under the data (a heat map). */
+typedef struct {
+  int nx, ny;
+  double *xe, *ye;     /* nx + 1, ny + 1 cell edges (data units, increasing) */
+  pl_rgb *rgb;         /* nx * ny, cell (i, j) at j * nx + i */
+  unsigned char *miss; /* nx * ny: 1 = no value (hatched) */
+} cell_grid;
+
 typedef struct {
   legend_entry *e;
   int n, cap;
@@ -61,6 +77,10 @@ struct pl_axes {
   vline *v;
   int nv, vcap;
   legend_list leg;
+  char *title;            /* above the frame (small multiples) */
+  int hidden;             /* an unused cell of the grid: not drawn */
+  fixed_ticks fxt, fyt;   /* caller's ticks; n == 0: automatic */
+  cell_grid cells;
   /* layout results */
   double x0, x1, y0, y1;  /* final data limits (log axes: log10 of them) */
   int has_data;           /* some finite point exists */
@@ -77,6 +97,14 @@ struct pl_figure {
   pl_axes ax[PL_MAX_ROWS * PL_MAX_COLS];
   legend_list leg;
   double W, H; /* pt */
+  struct {
+    pl_cmap_fn cmap; /* NULL: no colour bar */
+    double lo, hi;
+    char *label, *missing;
+    pl_ticks t;
+    double w;        /* width of the strip at the right (pt), from the last layout */
+    double ybar1;    /* bottom of the bar (pt), from the last drawing */
+  } cbar;
 };
 
 static char *dup_or_null(const char *s) {
@@ -93,11 +121,16 @@ pl_rgb pl_palette_color(pl_palette p, int i) {
                                      0x66CCEE, 0xAA3377, 0xBBBBBB};
   static const unsigned vibrant[7] = {0x0077BB, 0xEE7733, 0x009988, 0xCC3311,
                                       0x33BBEE, 0xEE3377, 0xBBBBBB};
+  /* muted: nine colours, so up to nine curves of a panel never share one */
+  static const unsigned muted[9] = {0x332288, 0x88CCEE, 0x44AA99, 0x117733, 0x999933,
+                                    0xDDCC77, 0xCC6677, 0x882255, 0xAA4499};
   if (i < 0) i = -i;
-  unsigned c = (p == PL_VIBRANT ? vibrant : bright)[i % 7];
+  unsigned c = p == PL_MUTED ? muted[i % 9] : (p == PL_VIBRANT ? vibrant : bright)[i % 7];
   pl_rgb r = {((c >> 16) & 0xFF) / 255.0, ((c >> 8) & 0xFF) / 255.0, (c & 0xFF) / 255.0};
   return r;
 }
+
+int pl_palette_size(pl_palette p) { return p == PL_MUTED ? 9 : 7; }
 
 pl_style pl_style_for(pl_palette p, int i) {
   static const pl_dash dashes[4] = {PL_DASH_SOLID, PL_DASH_LONG, PL_DASH_DASHDOT, PL_DASH_DOTTED};
@@ -247,6 +280,9 @@ static int legend_add(legend_list *l, const char *markup, const pl_style *st) {
   return 0;
 }
 
+static void fixed_ticks_free(fixed_ticks *t);
+static void cells_free(cell_grid *g);
+
 void pl_figure_destroy(pl_figure *f) {
   if (!f) return;
   for (int i = 0; i < PL_MAX_ROWS * PL_MAX_COLS; i++) {
@@ -263,9 +299,15 @@ void pl_figure_destroy(pl_figure *f) {
     for (int k = 0; k < a->nv; k++) free(a->v[k].label);
     free(a->v);
     legend_free(&a->leg);
+    free(a->title);
+    fixed_ticks_free(&a->fxt);
+    fixed_ticks_free(&a->fyt);
+    cells_free(&a->cells);
   }
   legend_free(&f->leg);
   free(f->title);
+  free(f->cbar.label);
+  free(f->cbar.missing);
   free(f);
 }
 
@@ -807,6 +849,320 @@ static void draw_sample(cairo_t *cr, const pl_style *st, double x, double y, dou
   if (st->marker != PL_MARK_NONE) draw_marker(cr, st, x + 0.5 * len, y);
 }
 
+/* ---- heat-map support: panel titles, fixed ticks, cells, colour bar ------ */
+
+#define CB_GAP 8.0 /* pt between the panels and the bar */
+
+static void fixed_ticks_free(fixed_ticks *t) {
+  free(t->v);
+  free(t->label);
+  memset(t, 0, sizeof *t);
+}
+
+static void cells_free(cell_grid *g) {
+  free(g->xe);
+  free(g->ye);
+  free(g->rgb);
+  free(g->miss);
+  memset(g, 0, sizeof *g);
+}
+
+void pl_axes_hide(pl_axes *a) { a->hidden = 1; }
+
+int pl_axes_ticks(const pl_axes *a, int y, pl_ticks *out) {
+  if (!a || !(a->pw > 0.0)) return -1;
+  *out = y ? a->yt : a->xt;
+  return 0;
+}
+
+int pl_figure_colorbar_box(const pl_figure *f, double r[4]) {
+  if (!f || !f->cbar.cmap || !(f->cbar.w > 0.0)) return -1;
+  r[0] = f->W - f->cbar.w + CB_GAP;
+  r[1] = f->ax[0].py;
+  r[2] = 1.2 * f->o.font_pt;
+  r[3] = f->cbar.ybar1 - f->ax[0].py;
+  return 0;
+}
+
+int pl_axes_set_title(pl_axes *a, const char *markup) {
+  char *d = NULL;
+  if (markup && !(d = dup_or_null(markup))) return -1;
+  free(a->title);
+  a->title = d;
+  return 0;
+}
+
+static int set_fixed(fixed_ticks *t, const double *v, const char *const *labels, int n) {
+  fixed_ticks nt = {0};
+  if (n < 0 || n > 100000 || (n > 0 && (!v || !labels))) return -1;
+  for (int i = 0; i < n; i++)
+    if (!isfinite(v[i]) || (i > 0 && !(v[i] > v[i - 1]))) return -1;
+  if (n > 0) {
+    nt.v = malloc((size_t)n * sizeof *nt.v);
+    nt.label = malloc((size_t)n * sizeof *nt.label);
+    if (!nt.v || !nt.label) {
+      fixed_ticks_free(&nt);
+      return -1;
+    }
+    for (int i = 0; i < n; i++) {
+      nt.v[i] = v[i];
+      snprintf(nt.label[i], PL_LABEL_MAX, "%s", labels[i] ? labels[i] : "");
+    }
+    nt.n = n;
+  }
+  fixed_ticks_free(t);
+  *t = nt;
+  return 0;
+}
+
+int pl_axes_set_xticks(pl_axes *a, const double *v, const char *const *labels, int n) {
+  return set_fixed(&a->fxt, v, labels, n);
+}
+
+int pl_axes_set_yticks(pl_axes *a, const double *v, const char *const *labels, int n) {
+  return set_fixed(&a->fyt, v, labels, n);
+}
+
+/* The caller's ticks inside [lo, hi] that fit length len (pt): every k-th
+ * labelled (k = 1, 2, 5, 10, ...) so neighbours are at least `need` pt
+ * apart (plus the label width when tc is given, an x axis), the rest minor. */
+static int fixed_fit(const fixed_ticks *ft, pl_ticks *out, double len, double lo, double hi,
+                     textctx *tc, double need) {
+  static const int steps[] = {1, 2, 5, 10, 20, 50, 100, 200, 500, 1000, 2000, 5000, 10000, 20000};
+  double wmax = 0.0;
+  if (tc) {
+    for (int i = 0; i < ft->n; i++) {
+      double w, h;
+      if (text_size(tc, ft->label[i], tc->font_pt, &w, &h)) return -2;
+      if (w > wmax) wmax = w;
+    }
+  }
+  int k = steps[0];
+  for (size_t s = 0; s < sizeof steps / sizeof steps[0]; s++) {
+    k = steps[s];
+    int nlab = 0;
+    double last = NAN, gap = INFINITY;
+    for (int i = 0; i < ft->n; i += k) {
+      if (ft->v[i] < lo || ft->v[i] > hi) continue;
+      double X = len * (ft->v[i] - lo) / (hi - lo);
+      if (!isnan(last) && X - last < gap) gap = X - last;
+      last = X;
+      nlab++;
+    }
+    if (nlab <= PL_MAX_TICKS && gap >= wmax + need) break;
+  }
+  memset(out, 0, sizeof *out);
+  for (int i = 0; i < ft->n; i++) {
+    if (ft->v[i] < lo || ft->v[i] > hi) continue;
+    if (i % k == 0 && out->n < PL_MAX_TICKS) {
+      out->v[out->n] = ft->v[i];
+      memcpy(out->label[out->n], ft->label[i], PL_LABEL_MAX);
+      out->n++;
+    } else if (out->nminor < PL_MAX_MINOR) {
+      out->minor[out->nminor++] = ft->v[i];
+    }
+  }
+  return 0;
+}
+
+int pl_axes_add_cells(pl_axes *a, int nx, int ny, const double *xe, const double *ye,
+                      const pl_rgb *rgb, const unsigned char *missing, char *err, size_t errsz) {
+  if (nx < 1 || ny < 1 || nx > 10000 || ny > 10000 || (long)nx * ny > 10000000L || !xe || !ye ||
+      !rgb) {
+    cp_errf(err, errsz, "pl_axes_add_cells: bad grid %d x %d (1..10000 a side, 1e7 cells)", nx, ny);
+    return -1;
+  }
+  for (int i = 0; i <= nx; i++)
+    if (!(isfinite(xe[i]) && fabs(xe[i]) <= MAX_ABS) || (i > 0 && !(xe[i] > xe[i - 1]))) {
+      cp_errf(err, errsz, "pl_axes_add_cells: x edges not finite and increasing at %d", i);
+      return -1;
+    }
+  for (int j = 0; j <= ny; j++)
+    if (!(isfinite(ye[j]) && fabs(ye[j]) <= MAX_ABS) || (j > 0 && !(ye[j] > ye[j - 1]))) {
+      cp_errf(err, errsz, "pl_axes_add_cells: y edges not finite and increasing at %d", j);
+      return -1;
+    }
+  size_t nc = (size_t)nx * (size_t)ny;
+  cell_grid g = {nx, ny, malloc((size_t)(nx + 1) * sizeof(double)),
+                 malloc((size_t)(ny + 1) * sizeof(double)), malloc(nc * sizeof(pl_rgb)),
+                 calloc(nc, 1)};
+  if (!g.xe || !g.ye || !g.rgb || !g.miss) {
+    cells_free(&g);
+    cp_errf(err, errsz, "pl_axes_add_cells: out of memory for %zu cells", nc);
+    return -1;
+  }
+  memcpy(g.xe, xe, (size_t)(nx + 1) * sizeof(double));
+  memcpy(g.ye, ye, (size_t)(ny + 1) * sizeof(double));
+  memcpy(g.rgb, rgb, nc * sizeof(pl_rgb));
+  if (missing) memcpy(g.miss, missing, nc);
+  cells_free(&a->cells);
+  a->cells = g;
+  return 0;
+}
+
+/* The "no value" pattern: light grey with dark diagonal hatching anchored
+ * to the page, so neighbouring missing cells join up. */
+static void hatch_rect(cairo_t *cr, double x, double y, double w, double h) {
+  cairo_save(cr);
+  cairo_new_path(cr);
+  cairo_rectangle(cr, x, y, w, h);
+  cairo_set_source_rgb(cr, 0.86, 0.86, 0.86);
+  cairo_fill_preserve(cr);
+  cairo_clip(cr);
+  const double sp = 2.5;
+  double c0 = floor((x - y - h) / sp) * sp;
+  cairo_new_path(cr);
+  for (double c = c0; c <= x + w - y; c += sp) {
+    /* the line X - Y = c across the box */
+    cairo_move_to(cr, y + c, y);
+    cairo_line_to(cr, y + h + c, y + h);
+  }
+  cairo_set_source_rgb(cr, 0.35, 0.35, 0.35);
+  cairo_set_line_width(cr, 0.4);
+  cairo_set_dash(cr, NULL, 0, 0);
+  cairo_stroke(cr);
+  cairo_restore(cr);
+}
+
+static void draw_cells(cairo_t *cr, const pl_axes *a, double colw) {
+  const cell_grid *g = &a->cells;
+  if (g->nx == 0) return;
+  /* each cell overlaps the next one drawn by a pixel: no hairline seams
+   * where anti-aliased edges meet */
+  double ov = colw > 0.2 ? colw : 0.2;
+  for (int j = 0; j < g->ny; j++) {
+    double Yb = map_y(a, g->ye[j]), Yt = map_y(a, g->ye[j + 1]);
+    double up = j + 1 < g->ny ? ov : 0.0;
+    for (int i = 0; i < g->nx; i++) {
+      size_t k = (size_t)j * (size_t)g->nx + (size_t)i;
+      if (g->miss[k]) continue;
+      double X0 = map_x(a, g->xe[i]), X1 = map_x(a, g->xe[i + 1]);
+      double right = i + 1 < g->nx ? ov : 0.0;
+      cairo_new_path(cr);
+      cairo_rectangle(cr, X0, Yt - up, X1 - X0 + right, Yb - Yt + up);
+      cairo_set_source_rgb(cr, g->rgb[k].r, g->rgb[k].g, g->rgb[k].b);
+      cairo_fill(cr);
+    }
+  }
+  for (int j = 0; j < g->ny; j++) {
+    for (int i = 0; i < g->nx; i++) {
+      size_t k = (size_t)j * (size_t)g->nx + (size_t)i;
+      if (!g->miss[k]) continue;
+      double X0 = map_x(a, g->xe[i]), X1 = map_x(a, g->xe[i + 1]);
+      double Yb = map_y(a, g->ye[j]), Yt = map_y(a, g->ye[j + 1]);
+      hatch_rect(cr, X0, Yt, X1 - X0, Yb - Yt);
+    }
+  }
+}
+
+int pl_figure_set_colorbar(pl_figure *f, pl_cmap_fn cmap, double lo, double hi, const char *label,
+                           const char *missing_label) {
+  if (!cmap || !isfinite(lo) || !isfinite(hi) || !(lo < hi)) return -1;
+  char *l = NULL, *m = NULL;
+  if ((label && !(l = dup_or_null(label))) || (missing_label && !(m = dup_or_null(missing_label)))) {
+    free(l);
+    return -1;
+  }
+  free(f->cbar.label);
+  free(f->cbar.missing);
+  f->cbar.cmap = cmap;
+  f->cbar.lo = lo;
+  f->cbar.hi = hi;
+  f->cbar.label = l;
+  f->cbar.missing = m;
+  return 0;
+}
+
+
+/* The colour bar's ticks and the width of its strip (f->cbar.w). */
+static int cbar_measure(textctx *tc, pl_figure *f, char *err, size_t errsz) {
+  f->cbar.w = 0.0;
+  if (!f->cbar.cmap) return 0;
+  double fs = f->o.font_pt, bar = 1.2 * fs;
+  if (pl_ticks_linear_max(f->cbar.lo, f->cbar.hi, 6, &f->cbar.t)) {
+    cp_errf(err, errsz, "colour bar: no ticks for [%g, %g]", f->cbar.lo, f->cbar.hi);
+    return -1;
+  }
+  double wl = 0.0, w, h;
+  for (int i = 0; i < f->cbar.t.n; i++) {
+    if (text_size(tc, f->cbar.t.label[i], fs, &w, &h)) return -1;
+    if (w > wl) wl = w;
+  }
+  double need = bar + TICK_LEN + PAD + wl;
+  if (f->cbar.label) {
+    if (text_size(tc, f->cbar.label, fs, &w, &h)) return -1;
+    need += PAD + h;
+  }
+  if (f->cbar.missing) {
+    if (text_size(tc, f->cbar.missing, 0.92 * fs, &w, &h)) return -1;
+    if (bar + PAD + w > need) need = bar + PAD + w;
+  }
+  f->cbar.w = CB_GAP + need + 2.0;
+  if (f->cbar.w > 0.4 * f->W) {
+    cp_errf(err, errsz, "figure too small: the colour bar needs %.0f of %.0f pt width", f->cbar.w,
+            f->W);
+    return -1;
+  }
+  return 0;
+}
+
+/* The bar beside the panels' frames: the colour map as a gradient, ticks
+ * and labels on its right, the quantity's label beyond them, and the
+ * "no value" swatch below it. */
+static int cbar_draw(textctx *tc, cairo_t *cr, pl_figure *f) {
+  if (!f->cbar.cmap) return 0;
+  double fs = f->o.font_pt, bar = 1.2 * fs;
+  const pl_axes *top = &f->ax[0], *bot = &f->ax[(f->o.rows - 1) * PL_MAX_COLS];
+  double x0 = f->W - f->cbar.w + CB_GAP, y0 = top->py, y1 = bot->py + bot->ph;
+  double sw = 0.0, sh = 0.0;
+  if (f->cbar.missing && text_size(tc, f->cbar.missing, 0.92 * fs, &sw, &sh)) return -1;
+  double ybar1 = f->cbar.missing ? y1 - sh - 2.0 * PAD : y1;
+  if (ybar1 - y0 < 20.0) ybar1 = y1;
+  f->cbar.ybar1 = ybar1;
+  /* the gradient: low values at the bottom */
+  cairo_pattern_t *pat = cairo_pattern_create_linear(0.0, ybar1, 0.0, y0);
+  for (int i = 0; i <= 64; i++) {
+    pl_rgb c = f->cbar.cmap(i / 64.0);
+    cairo_pattern_add_color_stop_rgb(pat, i / 64.0, c.r, c.g, c.b);
+  }
+  cairo_new_path(cr);
+  cairo_rectangle(cr, x0, y0, bar, ybar1 - y0);
+  cairo_set_source(cr, pat);
+  cairo_fill_preserve(cr);
+  cairo_pattern_destroy(pat);
+  cairo_set_source_rgb(cr, 0, 0, 0);
+  cairo_set_line_width(cr, 0.5);
+  cairo_set_dash(cr, NULL, 0, 0);
+  cairo_stroke(cr);
+  /* ticks, labels, shared exponent above */
+  const pl_ticks *t = &f->cbar.t;
+  double wl = 0.0, w, h;
+  for (int i = 0; i < t->n; i++) {
+    double Y = ybar1 - (t->v[i] - f->cbar.lo) / (f->cbar.hi - f->cbar.lo) * (ybar1 - y0);
+    cairo_new_path(cr);
+    cairo_move_to(cr, x0 + bar - TICK_LEN, Y);
+    cairo_line_to(cr, x0 + bar + TICK_LEN, Y);
+    cairo_set_line_width(cr, 0.45);
+    cairo_stroke(cr);
+    if (text_put(tc, cr, t->label[i], fs, 0, x0 + bar + TICK_LEN + PAD, Y, 0.0, 0.5, 0.0)) return -1;
+    if (text_size(tc, t->label[i], fs, &w, &h)) return -1;
+    if (w > wl) wl = w;
+  }
+  if (t->annot[0] && text_put(tc, cr, t->annot, 0.9 * fs, 0, x0, y0 - PAD, 0.0, 1.0, 0.0))
+    return -1;
+  if (f->cbar.label && text_put(tc, cr, f->cbar.label, fs, 0, x0 + bar + TICK_LEN + 2.0 * PAD + wl,
+                                0.5 * (y0 + ybar1), 0.5, 0.0, -0.5 * M_PI))
+    return -1;
+  if (f->cbar.missing && ybar1 < y1) {
+    hatch_rect(cr, x0, y1 - sh, bar, sh);
+    cairo_set_source_rgb(cr, 0, 0, 0);
+    if (text_put(tc, cr, f->cbar.missing, 0.92 * fs, 0, x0 + bar + PAD, y1 - 0.5 * sh, 0.0, 0.5,
+                 0.0))
+      return -1;
+  }
+  return 0;
+}
+
 /* ---- limits --------------------------------------------------------------- */
 
 static int valid_y(const pl_axes *a, double y) {
@@ -849,7 +1205,7 @@ static int axes_limits(pl_axes *a, char *err, size_t errsz) {
       if (s->x[i] > hi) hi = s->x[i];
     }
   }
-  a->has_data = lo <= hi;
+  a->has_data = lo <= hi || a->cells.nx > 0;
   if (!isnan(a->xlim[0])) lo = a->xlim[0];
   if (!isnan(a->xlim[1])) hi = a->xlim[1];
   if (!(lo < hi)) {
@@ -909,6 +1265,7 @@ typedef struct {
 
 /* y ticks that fit the panel height ph (labels of height lh). */
 static int fit_yticks(pl_axes *a, double ph, double lh) {
+  if (a->fyt.n > 0) return fixed_fit(&a->fyt, &a->yt, ph, a->y0, a->y1, NULL, 1.5 * lh);
   if (a->ylog) return pl_ticks_log(pow(10.0, a->y0), pow(10.0, a->y1), &a->yt);
   for (int maxn = 10; maxn >= 2; maxn--) {
     if (pl_ticks_linear_max(a->y0, a->y1, maxn, &a->yt)) return -1;
@@ -920,6 +1277,7 @@ static int fit_yticks(pl_axes *a, double ph, double lh) {
 
 /* x ticks whose labels do not collide in width pw. */
 static int fit_xticks(textctx *tc, pl_axes *a, double pw) {
+  if (a->fxt.n > 0) return fixed_fit(&a->fxt, &a->xt, pw, a->x0, a->x1, tc, 0.8 * tc->font_pt);
   for (int maxn = 10; maxn >= 2; maxn--) {
     if (pl_ticks_linear_max(a->x0, a->x1, maxn, &a->xt)) return -1;
     double wmax = 0.0;
@@ -956,7 +1314,7 @@ static int layout_all(pl_figure *f, textctx *tc, double top, char *err, size_t e
   double mt[PL_MAX_ROWS] = {0}, mb[PL_MAX_ROWS] = {0}, ml[PL_MAX_COLS] = {0}, mr[PL_MAX_COLS] = {0};
   double wsum = 0.0;
   for (int r = 0; r < R; r++) wsum += f->roww[r];
-  double gh = f->H - top - 2.0, cw = f->W / C;
+  double gh = f->H - top - 2.0, cw = (f->W - f->cbar.w) / C;
   double rowy[PL_MAX_ROWS], rowh[PL_MAX_ROWS];
   double y = top;
   for (int r = 0; r < R; r++) {
@@ -1258,6 +1616,7 @@ static int draw_axes(textctx *tc, cairo_t *cr, pl_axes *a, int index, double col
   cairo_new_path(cr);
   cairo_rectangle(cr, L, T, a->pw, a->ph);
   cairo_clip(cr);
+  draw_cells(cr, a, colw);
   for (int k = 0; k < a->nv; k++) {
     const vline *v = &a->v[k];
     if (v->x < a->x0 || v->x > a->x1) continue;
@@ -1351,6 +1710,8 @@ static int draw_axes(textctx *tc, cairo_t *cr, pl_axes *a, int index, double col
                             -0.5 * M_PI))
     return -1;
   if (a->yt.annot[0] && text_put(tc, cr, a->yt.annot, 0.9 * fs, 0, L, T - PAD, 0.0, 1.0, 0.0))
+    return -1;
+  if (a->title && text_put(tc, cr, a->title, fs, 0, L + 0.5 * a->pw, T - PAD, 0.5, 1.0, 0.0))
     return -1;
   if (a->fig->o.panel_letters && a->fig->o.rows * a->fig->o.cols > 1) {
     char letter[16];
@@ -1453,6 +1814,7 @@ static int render(pl_figure *f, cairo_t *cr, double colw, char *err, size_t errs
     cp_errf(err, errsz, "figure too small: title and legend take %.0f of %.0f pt height", top, f->H);
     goto done;
   }
+  if (cbar_measure(&tc, f, err, errsz)) goto done;
   if (layout_all(f, &tc, top, err, errsz)) goto done;
   int changed = 0;
   for (int i = 0; i < n; i++) {
@@ -1471,8 +1833,9 @@ static int render(pl_figure *f, cairo_t *cr, double colw, char *err, size_t errs
   if (draw_header(&tc, cr, f, 1, &top)) goto done;
   for (int i = 0; i < n; i++) {
     pl_axes *a = &f->ax[(i / f->o.cols) * PL_MAX_COLS + i % f->o.cols];
-    if (draw_axes(&tc, cr, a, i, colw)) goto done;
+    if (!a->hidden && draw_axes(&tc, cr, a, i, colw)) goto done;
   }
+  if (cbar_draw(&tc, cr, f)) goto done;
   cairo_status_t st = cairo_status(cr);
   if (st != CAIRO_STATUS_SUCCESS) {
     cp_errf(err, errsz, "cairo drawing: %s", cairo_status_to_string(st));
@@ -1601,4 +1964,30 @@ int pl_axes_legend_box(const pl_axes *a, double r[4]) {
   r[2] = a->lw;
   r[3] = a->lh;
   return 0;
+}
+
+int pl_figure_save_formats(pl_figure *f, unsigned formats, double dpi, const char *outbase,
+                           char *err, size_t errsz) {
+  static const struct {
+    pl_format f;
+    const char *ext;
+  } fmts[3] = {{PL_PNG, "png"}, {PL_SVG, "svg"}, {PL_PDF, "pdf"}};
+  if (!(formats & (PL_PNG | PL_SVG | PL_PDF))) {
+    cp_errf(err, errsz, "%s: no figure format requested", outbase);
+    return -1;
+  }
+  cp_str path = {0};
+  int rc = 0;
+  for (int i = 0; i < 3 && rc == 0; i++) {
+    if (!(formats & (unsigned)fmts[i].f)) continue;
+    str_clear(&path);
+    if (str_addf(&path, "%s.%s", outbase, fmts[i].ext)) {
+      cp_errf(err, errsz, "%s: out of memory", outbase);
+      rc = -1;
+    } else {
+      rc = pl_figure_save(f, str_cstr(&path), fmts[i].f, dpi > 0 ? dpi : 300.0, err, errsz);
+    }
+  }
+  str_free(&path);
+  return rc;
 }

@@ -21,7 +21,7 @@
 
 typedef enum { PL_PNG = 1, PL_SVG = 2, PL_PDF = 4 } pl_format;
 
-typedef enum { PL_BRIGHT = 0, PL_VIBRANT = 1 } pl_palette;
+typedef enum { PL_BRIGHT = 0, PL_VIBRANT = 1, PL_MUTED = 2 } pl_palette;
 
 typedef enum {
   PL_DASH_SOLID = 0,
@@ -73,8 +73,15 @@ typedef struct {
 typedef struct pl_figure pl_figure;
 typedef struct pl_axes pl_axes;
 
-/* The i-th colour of a Paul Tol palette (bright: 7 colours, vibrant: 7; cycles). */
+/* The i-th colour of a Paul Tol palette (bright: 7 colours, vibrant: 7,
+ * muted: 9; cycles). */
 pl_rgb pl_palette_color(pl_palette p, int i);
+
+/* Number of distinct colours of a palette (7 or 9). */
+int pl_palette_size(pl_palette p);
+
+/* A colour map: t in [0, 1] -> colour (e.g. hm_cmap_viridis). */
+typedef pl_rgb (*pl_cmap_fn)(double t);
 
 /* A style for the i-th case: palette colour, 1 pt solid line, and for
  * i > 0 a distinct dash pattern so cases survive black-and-white printing. */
@@ -143,11 +150,50 @@ int pl_axes_add_legend(pl_axes *a, const char *markup, const pl_style *st);
 int pl_axes_add_vline(pl_axes *a, double x, const char *label, const pl_style *st, char *err,
                       size_t errsz);
 
+/* Leave this panel of the grid empty (not drawn). */
+void pl_axes_hide(pl_axes *a);
+
+/* The x (y = 0) or y (y = 1) ticks of a panel as laid out by the last
+ * save.  Returns 0, or -1 before any save. */
+int pl_axes_ticks(const pl_axes *a, int y, pl_ticks *out);
+
+/* The colour bar's box from the last save ({x, y, w, h}, pt; low values at
+ * the bottom).  Returns 0, or -1 when there is none. */
+int pl_figure_colorbar_box(const pl_figure *f, double r[4]);
+
+/* Title centred above the panel's frame (markup; NULL: none).  0 or -1. */
+int pl_axes_set_title(pl_axes *a, const char *markup);
+
+/* Ticks at the caller's n positions (increasing) with their labels
+ * (markup, copied; a heat map's swept values) instead of automatic ones.
+ * When labels would collide, every k-th is labelled (k = 2, 5, 10, ...)
+ * and the rest are minor ticks.  n = 0 restores automatic ticks.  0 or -1. */
+int pl_axes_set_xticks(pl_axes *a, const double *v, const char *const *labels, int n);
+int pl_axes_set_yticks(pl_axes *a, const double *v, const char *const *labels, int n);
+
+/* A grid of nx x ny filled cells under the data: cell (i, j) spans
+ * [xe[i], xe[i+1]] x [ye[j], ye[j+1]] in data units (edges increasing),
+ * colour rgb[j * nx + i]; missing (may be NULL) marks cells with no value,
+ * drawn hatched grey.  Replaces earlier cells.  Returns 0 or -1 + err. */
+int pl_axes_add_cells(pl_axes *a, int nx, int ny, const double *xe, const double *ye,
+                      const pl_rgb *rgb, const unsigned char *missing, char *err, size_t errsz);
+
+/* A colour bar at the right of all panels for values lo..hi (lo < hi)
+ * through cmap, labelled label (markup, may be NULL); missing_label (may
+ * be NULL) adds the hatched "no value" swatch with that text.  0 or -1. */
+int pl_figure_set_colorbar(pl_figure *f, pl_cmap_fn cmap, double lo, double hi, const char *label,
+                           const char *missing_label);
+
 /* Draw the figure into path as fmt (PNG at dpi, 50..2400; dpi is ignored
  * for vector formats).  Written to a temporary name, then renamed.
  * Returns 0 or -1 + err naming the failed call. */
 int pl_figure_save(pl_figure *f, const char *path, pl_format fmt, double dpi, char *err,
                    size_t errsz);
+
+/* pl_figure_save for each format in the mask, to outbase.png/.svg/.pdf.
+ * Returns 0 or -1 + err (none requested, or the failed save). */
+int pl_figure_save_formats(pl_figure *f, unsigned formats, double dpi, const char *outbase,
+                           char *err, size_t errsz);
 
 /* The plot rectangle (frame) of a panel as laid out by the last save:
  * r = {x, y, w, h} in pt from the top left.  Returns 0, or -1 before any save. */
