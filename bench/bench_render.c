@@ -134,7 +134,7 @@ int main(int argc, char **argv) {
   snprintf(path, sizeof path, "%s/encode.png", dir);
   t0 = cp_now();
   for (long i = 0; i < n; i++)
-    if (png_write_rgb(path, out, o.width, o.height, &po, err, sizeof err) != 0) {
+    if (cp_png_write_rgb(path, out, o.width, o.height, &po, err, sizeof err) != 0) {
       fprintf(stderr, "bench_render: %s\n", err);
       return 1;
     }

@@ -163,9 +163,16 @@ static void fail_locked(pipeline *p, const char *msg) {
   pthread_cond_broadcast(&p->cv);
 }
 
+int anim_frame_name(char *out, size_t n, long i) {
+  int k;
+  if (i < 0 || i >= CP_ANIM_HARD_MAX) return -1;
+  k = snprintf(out, n, ANIM_FRAME_PATTERN, (int)(i + 1));
+  return k < 0 || (size_t)k >= n ? -1 : 0;
+}
+
 static int frame_path(char *out, size_t n, const char *dir, long i) {
   char name[32];
-  snprintf(name, sizeof name, "frame_%06ld.png", i + 1);
+  if (anim_frame_name(name, sizeof name, i) != 0) return -1;
   return fs_join(out, n, dir, name);
 }
 
@@ -221,7 +228,7 @@ static void *worker_main(void *arg) {
       pthread_mutex_unlock(&p->mu);
       break;
     }
-    if (png_write_rgb(path, out, p->o->width, p->o->height, &po, err, sizeof err) != 0) {
+    if (cp_png_write_rgb(path, out, p->o->width, p->o->height, &po, err, sizeof err) != 0) {
       pthread_mutex_lock(&p->mu);
       fail_locked(p, err);
       pthread_mutex_unlock(&p->mu);
@@ -424,7 +431,7 @@ int anim_write_still(const cp_anim_opts *o, const cp_scene *s, const cp_frame *f
   rgb = malloc((size_t)o->width * (size_t)o->height * 3);
   if (!rgb)
     snprintf(err, errsz, "still: out of memory");
-  else if (render_frame(r, f, rgb, err, errsz) == 0 && png_write_rgb(path, rgb, o->width, o->height, &po, err, errsz) == 0)
+  else if (render_frame(r, f, rgb, err, errsz) == 0 && cp_png_write_rgb(path, rgb, o->width, o->height, &po, err, errsz) == 0)
     rc = 0;
   free(rgb);
   render_destroy(r);
@@ -547,7 +554,7 @@ int anim_write_labelled_still(const cp_anim_opts *o, const cp_scene *s, const cp
       uint8_t *p = rgb + 3 * ((size_t)y * (size_t)W + (size_t)x);
       p[0] = (uint8_t)(v >> 16), p[1] = (uint8_t)(v >> 8), p[2] = (uint8_t)v;
     }
-  if (png_write_rgb(path, rgb, W, H, &po, err, errsz) != 0) goto done;
+  if (cp_png_write_rgb(path, rgb, W, H, &po, err, errsz) != 0) goto done;
   rc = 0;
   log_info("render", "labelled still %dx%d -> %s", W, H, path);
 done:
@@ -585,7 +592,7 @@ int anim_make_video(const char *outdir, double fps, const char *path, char *err,
     snprintf(err, errsz, "ffmpeg is not installed: no video made (the PNG frames are in %s)", outdir);
     return 1;
   }
-  if (!(fps > 0) || fs_join(pattern, sizeof pattern, outdir, "frame_%06d.png") != 0) {
+  if (!(fps > 0) || fs_join(pattern, sizeof pattern, outdir, ANIM_FRAME_PATTERN) != 0) {
     snprintf(err, errsz, "video: bad fps %g or frame path", fps);
     return -1;
   }

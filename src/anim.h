@@ -15,6 +15,14 @@
 #include "case.h"
 #include "render.h"
 
+/* Frame file names: frame_000001.png ... (frame i, 0-based, is number i+1).
+ * ANIM_FRAME_PATTERN is the same name as a printf/ffmpeg pattern of an int. */
+#define ANIM_FRAME_PATTERN "frame_%06d.png"
+
+/* Name (no directory) of frame i (0-based) into out[n].  Returns 0, or -1
+ * when out is too small or i is negative. */
+int anim_frame_name(char *out, size_t n, long i);
+
 /* Largest frame count accepted at all (even with force). */
 #define CP_ANIM_HARD_MAX 10000000L
 
@@ -46,7 +54,7 @@ double anim_frame_time(const cp_anim_opts *o, long i);
  * free space of outdir's file system (unless o->force).  0 or -1 + err. */
 int anim_check(const cp_anim_opts *o, long n, const char *outdir, char *err, size_t errsz);
 
-/* Render frames[0..n-1] to outdir/frame_%06d.png (numbered from 1), creating
+/* Render frames[0..n-1] to outdir/<anim_frame_name(i)>, creating
  * outdir.  Progress on stderr when it is a terminal, a summary line through
  * log_info at the end; stale frame files numbered past n are removed.
  * stats may be NULL.  Returns 0, or -1 + err with no frame of this run left. */

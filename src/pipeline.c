@@ -707,7 +707,7 @@ static int write_group_page(const pipe_opts *o, cp_report *rep, group_run *gr, c
   if (ra->nframes > 0) {
     const char **files = report_alloc(rep, sizeof(char *) * (size_t)ra->nframes);
     if (!files) goto nomem;
-    for (long i = 0; i < ra->nframes; i++) files[i] = report_fmt(rep, "frame_%06ld.png", i + 1);
+    for (long i = 0; i < ra->nframes; i++) files[i] = report_fmt(rep, ANIM_FRAME_PATTERN, (int)(i + 1));
     page.frames.dir = report_fmt(rep, "%s/frames", ra->dir);
     page.frames.files = files;
     page.frames.nfiles = (int)ra->nframes;

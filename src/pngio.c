@@ -26,7 +26,7 @@ static void on_warning(png_structp png, png_const_charp msg) {
   (void)msg;
 }
 
-int png_write_rgb(const char *path, const uint8_t *rgb, int w, int h, const cp_png_opts *o, char *err,
+int cp_png_write_rgb(const char *path, const uint8_t *rgb, int w, int h, const cp_png_opts *o, char *err,
                   size_t errsz) {
   static const int filters[] = {PNG_FILTER_NONE, PNG_FILTER_SUB, PNG_FILTER_UP, PNG_FILTER_AVG,
                                 PNG_FILTER_PAETH, PNG_ALL_FILTERS};
@@ -37,11 +37,11 @@ int png_write_rgb(const char *path, const uint8_t *rgb, int w, int h, const cp_p
   png_bytep *volatile rows = NULL;
   int level = o ? o->level : 1, filter = o ? o->filter : 0;
   if (w <= 0 || h <= 0 || !rgb) {
-    snprintf(err, errsz, "png_write_rgb: %s: bad image %dx%d", path, w, h);
+    snprintf(err, errsz, "cp_png_write_rgb: %s: bad image %dx%d", path, w, h);
     return -1;
   }
   if (level < 0 || level > 9 || filter < 0 || filter > CP_PNG_FILTER_ALL) {
-    snprintf(err, errsz, "png_write_rgb: level %d (0..9) or filter %d (0..5) out of range", level, filter);
+    snprintf(err, errsz, "cp_png_write_rgb: level %d (0..9) or filter %d (0..5) out of range", level, filter);
     return -1;
   }
   if (ofile_open(&of, path, err, errsz) != 0) return -1;
@@ -57,7 +57,7 @@ int png_write_rgb(const char *path, const uint8_t *rgb, int w, int h, const cp_p
   }
   rows = malloc((size_t)h * sizeof *rows);
   if (!rows) {
-    snprintf(err, errsz, "png_write_rgb: %s: out of memory", path);
+    snprintf(err, errsz, "cp_png_write_rgb: %s: out of memory", path);
     goto fail;
   }
   for (int y = 0; y < h; y++) rows[y] = (png_bytep)(uintptr_t)(rgb + (size_t)y * (size_t)w * 3);
@@ -89,7 +89,7 @@ fail:
   return -1;
 }
 
-int png_read_rgb(const char *path, uint8_t **rgb, int *w, int *h, char *err, size_t errsz) {
+int cp_png_read_rgb(const char *path, uint8_t **rgb, int *w, int *h, char *err, size_t errsz) {
   png_errbuf e = {""};
   png_structp png = NULL;
   png_infop info = NULL;
@@ -123,7 +123,7 @@ int png_read_rgb(const char *path, uint8_t **rgb, int *w, int *h, char *err, siz
   buf = malloc((size_t)pw * ph * 3);
   rows = malloc(ph * sizeof *rows);
   if (!buf || !rows) {
-    snprintf(err, errsz, "png_read_rgb: %s: out of memory", path);
+    snprintf(err, errsz, "cp_png_read_rgb: %s: out of memory", path);
     goto fail;
   }
   for (png_uint_32 y = 0; y < ph; y++) rows[y] = buf + (size_t)y * pw * 3;

@@ -21,11 +21,11 @@ typedef struct {
 /* Write rgb (w*h*3 bytes, top row first) to path through a temporary file
  * renamed into place.  Returns 0, or -1 with the failing call in err; on
  * failure no file is left at path's temporary name and path is unchanged. */
-int png_write_rgb(const char *path, const uint8_t *rgb, int w, int h, const cp_png_opts *o, char *err,
+int cp_png_write_rgb(const char *path, const uint8_t *rgb, int w, int h, const cp_png_opts *o, char *err,
                   size_t errsz);
 
-/* Read an 8-bit RGB PNG (as written by png_write_rgb) for tests and checks.
+/* Read an 8-bit RGB PNG (as written by cp_png_write_rgb) for tests and checks.
  * Caller frees *rgb.  Returns 0 or -1 + err. */
-int png_read_rgb(const char *path, uint8_t **rgb, int *w, int *h, char *err, size_t errsz);
+int cp_png_read_rgb(const char *path, uint8_t **rgb, int *w, int *h, char *err, size_t errsz);
 
 #endif

@@ -80,10 +80,11 @@ static int write_run(const char *outdir) {
 static int same_files(const char *d1, const char *d2, long n) {
   int same = 1;
   for (long i = 1; i <= n && same; i++) {
-    char p1[700], p2[700], err[256], *a = NULL, *b = NULL;
+    char p1[700], p2[700], nm[32], err[256], *a = NULL, *b = NULL;
     size_t na = 0, nb = 0;
-    snprintf(p1, sizeof p1, "%s/frame_%06ld.png", d1, i);
-    snprintf(p2, sizeof p2, "%s/frame_%06ld.png", d2, i);
+    if (anim_frame_name(nm, sizeof nm, i - 1) != 0) return 0;
+    snprintf(p1, sizeof p1, "%s/%s", d1, nm);
+    snprintf(p2, sizeof p2, "%s/%s", d2, nm);
     if (fs_read_all(p1, &a, &na, err, sizeof err) || fs_read_all(p2, &b, &nb, err, sizeof err) || na != nb ||
         memcmp(a, b, na))
       same = 0;
@@ -105,6 +106,14 @@ int main(int argc, char **argv) {
   render_scene_defaults(&s, 0.5);
   opts(&o);
   states(f, NF, &o);
+  /* frame file names: one spelling, numbered from 1, refused when too long */
+  {
+    char nm[32], tiny[8];
+    CHECK(anim_frame_name(nm, sizeof nm, 0) == 0 && !strcmp(nm, "frame_000001.png"));
+    CHECK(anim_frame_name(nm, sizeof nm, 999999) == 0 && !strcmp(nm, "frame_1000000.png"));
+    CHECK(anim_frame_name(tiny, sizeof tiny, 0) == -1);
+    CHECK(anim_frame_name(nm, sizeof nm, -1) == -1);
+  }
   {
     cp_render *r = render_create(NULL, &o, &s, err, sizeof err);
     if (!r) {
@@ -145,11 +154,12 @@ int main(int argc, char **argv) {
   CHECK(count(d1, &hidden) == NF && hidden == 0);
   CHECK(st.frames == NF && st.workers >= 1 && st.bytes > 0 && st.fps > 0);
   for (int i = 1; i <= NF; i++) {
-    char p[700];
+    char p[700], nm[32];
     uint8_t *rgb = NULL;
     int w = 0, h = 0;
-    snprintf(p, sizeof p, "%s/frame_%06d.png", d1, i);
-    CHECK_MSG(png_read_rgb(p, &rgb, &w, &h, err, sizeof err) == 0, "%s", err);
+    CHECK(anim_frame_name(nm, sizeof nm, i - 1) == 0);
+    snprintf(p, sizeof p, "%s/%s", d1, nm);
+    CHECK_MSG(cp_png_read_rgb(p, &rgb, &w, &h, err, sizeof err) == 0, "%s", err);
     CHECK(w == W && h == H);
     free(rgb);
   }
@@ -238,13 +248,13 @@ int main(int argc, char **argv) {
     int w = 0, h = 0;
     snprintf(p, sizeof p, "%s/still.png", dir);
     CHECK_MSG(anim_write_still(&o, &s, &f[3], p, err, sizeof err) == 0, "%s", err);
-    CHECK(png_read_rgb(p, &rgb, &w, &h, err, sizeof err) == 0 && w == W && h == H);
+    CHECK(cp_png_read_rgb(p, &rgb, &w, &h, err, sizeof err) == 0 && w == W && h == H);
     /* the still is frame 4 of the sequence, byte for byte in pixels */
     {
       uint8_t *fr = NULL;
       char q[700];
       snprintf(q, sizeof q, "%s/frame_000004.png", d1);
-      CHECK(png_read_rgb(q, &fr, &w, &h, err, sizeof err) == 0);
+      CHECK(cp_png_read_rgb(q, &fr, &w, &h, err, sizeof err) == 0);
       CHECK(fr && rgb && memcmp(fr, rgb, (size_t)W * H * 3) == 0);
       free(fr);
     }

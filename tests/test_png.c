@@ -49,8 +49,8 @@ int main(void) {
   for (int level = 0; level <= 9; level += 3)
     for (int filter = 0; filter <= CP_PNG_FILTER_ALL; filter++) {
       cp_png_opts o = {level, filter};
-      CHECK_MSG(png_write_rgb(path, img, w, h, &o, err, sizeof err) == 0, "%s", err);
-      CHECK_MSG(png_read_rgb(path, &back, &rw, &rh, err, sizeof err) == 0, "%s", err);
+      CHECK_MSG(cp_png_write_rgb(path, img, w, h, &o, err, sizeof err) == 0, "%s", err);
+      CHECK_MSG(cp_png_read_rgb(path, &back, &rw, &rh, err, sizeof err) == 0, "%s", err);
       CHECK(rw == w && rh == h);
       CHECK_MSG(back && memcmp(back, img, nbytes) == 0, "level %d filter %d differs", level, filter);
       free(back);
@@ -64,8 +64,8 @@ int main(void) {
     cp_png_opts o = {1, 0};
     char *a = NULL, *b = NULL;
     size_t na = 0, nb = 0;
-    CHECK(png_write_rgb(path, img, w, h, &o, err, sizeof err) == 0);
-    CHECK(png_write_rgb(path2, img, w, h, &o, err, sizeof err) == 0);
+    CHECK(cp_png_write_rgb(path, img, w, h, &o, err, sizeof err) == 0);
+    CHECK(cp_png_write_rgb(path2, img, w, h, &o, err, sizeof err) == 0);
     CHECK(fs_read_all(path, &a, &na, err, sizeof err) == 0 && fs_read_all(path2, &b, &nb, err, sizeof err) == 0);
     CHECK(na == nb && na > 0 && memcmp(a, b, na) == 0);
     /* level 9 with all filters is smaller than level 0 without filtering */
@@ -73,10 +73,10 @@ int main(void) {
       cp_png_opts z = {0, 0}, best = {9, CP_PNG_FILTER_ALL};
       char *c = NULL;
       size_t n0 = 0, n9 = 0;
-      CHECK(png_write_rgb(path2, img, w, h, &z, err, sizeof err) == 0);
+      CHECK(cp_png_write_rgb(path2, img, w, h, &z, err, sizeof err) == 0);
       CHECK(fs_read_all(path2, &c, &n0, err, sizeof err) == 0);
       free(c);
-      CHECK(png_write_rgb(path2, img, w, h, &best, err, sizeof err) == 0);
+      CHECK(cp_png_write_rgb(path2, img, w, h, &best, err, sizeof err) == 0);
       CHECK(fs_read_all(path2, &c, &n9, err, sizeof err) == 0);
       free(c);
       CHECK_MSG(n9 < n0, "level 9 %zu bytes, level 0 %zu bytes", n9, n0);
@@ -90,14 +90,14 @@ int main(void) {
   {
     cp_png_opts o = {1, 0}, bad = {12, 0};
     char missing[600];
-    CHECK(png_write_rgb(path, img, 0, h, &o, err, sizeof err) != 0);
+    CHECK(cp_png_write_rgb(path, img, 0, h, &o, err, sizeof err) != 0);
     CHECK_STR_CONTAINS(err, "bad image");
-    CHECK(png_write_rgb(path, img, w, h, &bad, err, sizeof err) != 0);
+    CHECK(cp_png_write_rgb(path, img, w, h, &bad, err, sizeof err) != 0);
     CHECK_STR_CONTAINS(err, "level 12");
     snprintf(missing, sizeof missing, "%s/no/such/dir/x.png", dir);
-    CHECK(png_write_rgb(missing, img, w, h, &o, err, sizeof err) != 0);
+    CHECK(cp_png_write_rgb(missing, img, w, h, &o, err, sizeof err) != 0);
     CHECK_STR_CONTAINS(err, "no/such/dir");
-    CHECK(png_read_rgb(missing, &back, &rw, &rh, err, sizeof err) != 0);
+    CHECK(cp_png_read_rgb(missing, &back, &rw, &rh, err, sizeof err) != 0);
     CHECK_STR_CONTAINS(err, "x.png");
     CHECK(count_hidden(dir) == 0);
   }

@@ -106,7 +106,7 @@ static int dump(const char *path) {
   o.width = W;
   o.height = H;
   if (buf && (r = render_create(NULL, &o, &s, err, sizeof err))) {
-    if (render_one(r, &f, buf) == 0 && png_write_rgb(path, buf, W, H, &po, err, sizeof err) == 0) rc = 0;
+    if (render_one(r, &f, buf) == 0 && cp_png_write_rgb(path, buf, W, H, &po, err, sizeof err) == 0) rc = 0;
     render_destroy(r);
   }
   if (rc) fprintf(stderr, "dump: %s\n", err);
@@ -267,7 +267,7 @@ static void test_determinism(const char *self, const char *dir) {
   CHECK_MSG(na == nb && a && b && memcmp(a, b, na) == 0, "same input, different PNG bytes");
   CHECK_MSG(na == nc && a && c && memcmp(a, c, na) == 0, "LP_NUM_THREADS=1 gives different PNG bytes");
   /* size and validity */
-  CHECK(png_read_rgb(p1, &rgb, &w, &h, err, sizeof err) == 0);
+  CHECK(cp_png_read_rgb(p1, &rgb, &w, &h, err, sizeof err) == 0);
   CHECK(w == W && h == H);
   snprintf(cmd, sizeof cmd, "pngcheck -q '%s' >/dev/null", p1);
   CHECK_MSG(system(cmd) == 0, "pngcheck rejected %s", p1);

@@ -51,9 +51,9 @@ int main(void) {
   CHECK_MSG(anim_write_labelled_still(&o, &s, &f, b2, err, sizeof err) == 0, "%s", err);
   uint8_t *pa = NULL, *pb = NULL, *pb2 = NULL;
   int w, h, w2, h2, w3, h3;
-  CHECK(png_read_rgb(a, &pa, &w, &h, err, sizeof err) == 0);
-  CHECK(png_read_rgb(b, &pb, &w2, &h2, err, sizeof err) == 0);
-  CHECK(png_read_rgb(b2, &pb2, &w3, &h3, err, sizeof err) == 0);
+  CHECK(cp_png_read_rgb(a, &pa, &w, &h, err, sizeof err) == 0);
+  CHECK(cp_png_read_rgb(b, &pb, &w2, &h2, err, sizeof err) == 0);
+  CHECK(cp_png_read_rgb(b2, &pb2, &w3, &h3, err, sizeof err) == 0);
   if (pa && pb && pb2 && w == w2 && h == h2) {
     int total = changed(pa, pb, w, 0, 0, w, h);
     /* "M" is drawn about 2.2 label units (h/22) above the cart's centre */
