@@ -11,11 +11,6 @@
 #include "log.h"
 #include "report_params.h"
 
-int pages_frame_name(cp_str *out, long i) {
-  str_clear(out);
-  return str_addf(out, "frame_%06ld.png", i + 1);
-}
-
 /* ------------------------------------------------------------ warnings */
 
 /* Load-time, analysis and failure messages of every case; one that several
@@ -138,15 +133,11 @@ static int page_frames(cp_report *rep, const group_run *gr, report_case *page) {
   const case_run *ra = &gr->runs[0];
   if (ra->nframes <= 0) return 0;
   const char **files = report_alloc(rep, sizeof(char *) * (size_t)ra->nframes);
-  cp_str name = {0};
   if (!files) return -1;
   for (long i = 0; i < ra->nframes; i++) {
-    if (pages_frame_name(&name, i) != 0 || !(files[i] = report_fmt(rep, "%s", name.s))) {
-      str_free(&name);
-      return -1;
-    }
+    char name[64];
+    if (anim_frame_name(name, sizeof name, i) != 0 || !(files[i] = report_fmt(rep, "%s", name))) return -1;
   }
-  str_free(&name);
   report_frames *fr = &page->frames;
   fr->dir = report_fmt(rep, "%s/frames", ra->dir.s);
   fr->files = files;

@@ -13,7 +13,4 @@
 /* Write the group's page into rep.  0 or -1 + err. */
 int pages_write_group(const pipe_opts *o, cp_report *rep, group_run *gr, char *err, size_t errsz);
 
-/* Base name of the animation's frame i (0-based), as the renderer writes it. */
-int pages_frame_name(cp_str *out, long i);
-
 #endif
