@@ -22,7 +22,8 @@ cp_add_test(test_slowflow_mms cp_slowflow)
 
 # the per-case driver: needs the exact periodic responses of cmake/exact.cmake
 if(TARGET cp_exact OR EXISTS ${CMAKE_SOURCE_DIR}/cmake/exact.cmake)
-  add_library(cp_analysis STATIC src/analyse.c)
+  # the stage's registry and driver (analysis.c) and its methods' run functions (methods.c)
+  add_library(cp_analysis STATIC src/analysis/analysis.c src/analysis/methods.c)
   target_link_libraries(cp_analysis PUBLIC cp_slowflow cp_exact cp_core)
-  cp_add_test(test_analyse cp_analysis)
+  cp_add_test(test_analysis cp_analysis)
 endif()

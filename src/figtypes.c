@@ -173,7 +173,7 @@ static int draw_modulation(const fig_job *j, sf_kind fl, char *err, size_t errsz
   for (int i = 0; i < gr->g->ncase; i++) {
     const case_run *r = &gr->runs[i];
     if (r->failed || !r->have_an || r->an.hist[fl].n == 0) continue;
-    const an_history *h = &r->an.hist[fl];
+    const analysis_history *h = &r->an.hist[fl];
     double *a = scratch_alloc(&sc, sizeof(double) * h->n), *b = scratch_alloc(&sc, sizeof(double) * h->n);
     if (!a || !b) goto nomem;
     for (size_t q = 0; q < h->n; q++) a[q] = h->u[4 * q], b[q] = h->u[4 * q + 1];
@@ -199,7 +199,7 @@ static int draw_modulation_corrected(const fig_job *j, char *err, size_t errsz) 
 }
 
 /* one plotted branch from an analysis branch (stable: 1 unless unstable) */
-static int plot_branch(scratch *sc, const an_branch *ab, fig_branch *out) {
+static int plot_branch(scratch *sc, const analysis_branch *ab, fig_branch *out) {
   unsigned char *s = scratch_alloc(sc, (size_t)ab->n);
   if (!s) return -1;
   for (int q = 0; q < ab->n; q++) s[q] = ab->stable[q] >= 0;
@@ -218,8 +218,8 @@ static int draw_frc(const fig_job *j, int m, char *err, size_t errsz) {
   for (int i = 0; i < gr->g->ncase; i++) {
     const case_run *r = &gr->runs[i];
     if (r->failed || !r->have_an) continue;
-    const an_method *mm = &r->an.method[m];
-    const an_method *ex = r->an.have_exact ? &r->an.method[AN_EXACT] : NULL;
+    const analysis_out *mm = &r->an.out[m];
+    const analysis_out *ex = r->an.out[ANALYSIS_EXACT].done ? &r->an.out[ANALYSIS_EXACT] : NULL;
     int nb = mm->nbranch, ne = ex ? ex->nbranch : 0;
     fig_branch *b = scratch_alloc(&sc, sizeof *b * (size_t)(nb + ne));
     double *vl = scratch_alloc(&sc, sizeof(double) * 2);
@@ -239,7 +239,7 @@ static int draw_frc(const fig_job *j, int m, char *err, size_t errsz) {
   }
   rc = 1;
   if (k > 0 && any > 0) {
-    rc = fig_frc(fc, k, m == AN_PAPER34 ? "paper eq. (34)" : "corrected slow flow", j->fo, j->base, err, errsz);
+    rc = fig_frc(fc, k, m == ANALYSIS_PAPER34 ? "paper eq. (34)" : "corrected slow flow", j->fo, j->base, err, errsz);
     if (rc == 0 && fig_var(j->vars, "sigma2", "%g", gr->g->cases[0].analysis.sigma2) != 0) goto nomem;
   }
   goto done;
@@ -251,10 +251,10 @@ done:
   return rc;
 }
 
-static int draw_frc_paper34(const fig_job *j, char *err, size_t errsz) { return draw_frc(j, AN_PAPER34, err, errsz); }
+static int draw_frc_paper34(const fig_job *j, char *err, size_t errsz) { return draw_frc(j, ANALYSIS_PAPER34, err, errsz); }
 
 static int draw_frc_corrected(const fig_job *j, char *err, size_t errsz) {
-  return draw_frc(j, AN_CORRECTED, err, errsz);
+  return draw_frc(j, ANALYSIS_CORRECTED, err, errsz);
 }
 
 /* the MMS reconstruction of one case against its integration */

@@ -49,7 +49,7 @@ static int anim_on(const cp_case *c) { return c->anim.enabled; }
 /* row i fills the timing slot i of run.h (RUN_T_*) */
 static const case_stage case_stages[] = {
     {"simulate", STAGE_SIMULATE, always, stage_simulate},
-    {"analysis", STAGE_ANALYSE, analysis_on, stage_analysis},
+    {"analysis", STAGE_ANALYSIS, analysis_on, stage_analysis},
     {"figures", STAGE_PLOT, plot_on, stage_case_figures},
     {"frames", STAGE_RENDER, anim_on, stage_frames},
 };
@@ -95,7 +95,7 @@ void pipeline_defaults(pipe_opts *o) {
 
 int pipeline_set_command(pipe_opts *o, const char *w) {
   static const struct { const char *word; cp_stage s; } T[] = {
-      {"check", STAGE_CHECK}, {"simulate", STAGE_SIMULATE}, {"analyse", STAGE_ANALYSE}, {"analyze", STAGE_ANALYSE},
+      {"check", STAGE_CHECK}, {"simulate", STAGE_SIMULATE}, {"analyse", STAGE_ANALYSIS}, {"analyze", STAGE_ANALYSIS},
       {"plot", STAGE_PLOT},   {"render", STAGE_RENDER},     {"run", STAGE_RUN},
   };
   for (size_t i = 0; i < sizeof T / sizeof T[0]; i++)

@@ -5,7 +5,7 @@
 
 #include "case.h"
 
-typedef enum { STAGE_CHECK = 0, STAGE_SIMULATE, STAGE_ANALYSE, STAGE_PLOT, STAGE_RENDER, STAGE_RUN } cp_stage;
+typedef enum { STAGE_CHECK = 0, STAGE_SIMULATE, STAGE_ANALYSIS, STAGE_PLOT, STAGE_RENDER, STAGE_RUN } cp_stage;
 
 /* Run-wide options from the command line (override the case files); the
  * strings are the caller's (argv) and outlive the run. */

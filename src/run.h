@@ -4,7 +4,7 @@
 #ifndef CP_RUN_H
 #define CP_RUN_H
 
-#include "analyse.h"
+#include "analysis.h"
 #include "anim.h"
 #include "buf.h"
 #include "case.h"
@@ -39,7 +39,7 @@ typedef struct {
   char err[1024];
   cp_traj traj;
   cp_sim_stats st;
-  cp_analysis_result an;
+  analysis_result an;
   int have_an;
   long nframes;             /* frames written (0: none) */
   int have_mp4;             /* animation.mp4 made (ffmpeg installed) */

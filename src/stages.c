@@ -43,11 +43,14 @@ done:
 int stage_analysis(const pipe_opts *o, case_run *r) {
   (void)o;
   double t0 = cp_now();
-  if (analyse_case(r->c, &r->traj, r->dir.s, &r->an, r->err, sizeof r->err) != 0) return -1;
+  if (analysis_run(r->c, &r->traj, r->dir.s, &r->an, r->err, sizeof r->err) != 0) return -1;
   r->have_an = 1;
-  log_info("analyse", "%s: branches (34) %d, corrected %d, exact %d; %.2f s", r->c->name,
-           r->an.method[AN_PAPER34].nbranch, r->an.method[AN_CORRECTED].nbranch,
-           r->an.have_exact ? r->an.method[AN_EXACT].nbranch : 0, cp_now() - t0);
+  cp_str line = {0};
+  for (int m = 0; m < ANALYSIS_NMETHOD; m++)
+    if (r->an.out[m].done && (analysis_methods[m].flags & ANALYSIS_BRANCHES))
+      str_addf(&line, "%s %s %d", line.len ? "," : "", analysis_methods[m].short_label, r->an.out[m].nbranch);
+  log_info("analysis", "%s: branches%s; %.2f s", r->c->name, str_cstr(&line), cp_now() - t0);
+  str_free(&line);
   return 0;
 }
 

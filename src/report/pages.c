@@ -154,30 +154,30 @@ static int page_frames(cp_report *rep, const group_run *gr, report_case *page) {
 
 /* ------------------------------------------------------------ tables */
 
-/* stability intervals per case and method */
+/* stability intervals per case and method (the registry's methods with branches) */
 static int page_stability(cp_report *rep, const group_run *gr, report_case *page) {
   const cp_group *g = gr->g;
   int ncol = 3, nrow = 0;
-  const char **cells = report_alloc(rep, sizeof(char *) * (size_t)(g->ncase * AN_NMETHOD * ncol + 1));
+  const char **cells = report_alloc(rep, sizeof(char *) * (size_t)(g->ncase * ANALYSIS_NMETHOD * ncol + 1));
   static const char *head[3] = {"case", "method", "stability in σ₁ (intervals, folds, Hopf points)"};
   if (!cells) return -1;
   for (int i = 0; i < g->ncase; i++) {
     const case_run *r = &gr->runs[i];
-    if (!r->have_an) continue;
-    for (int m = 0; m < AN_NMETHOD; m++) {
-      if (m == AN_EXACT && !r->an.have_exact) continue;
-      const an_method *am = &r->an.method[m];
-      cells[nrow * ncol + 0] = r->c->label;
-      cells[nrow * ncol + 1] = am->label ? am->label : "";
-      if (m == AN_PAPER34 && am->nbranch > 0)
+    for (int m = 0; r->have_an && m < ANALYSIS_NMETHOD; m++) {
+      const analysis_out *am = &r->an.out[m];
+      if (!(analysis_methods[m].flags & ANALYSIS_BRANCHES) || !am->done) continue;
+      cp_str t = {0};
+      int bad = am->nbranch == 0 ? str_add(&t, "no steady state in range") : analysis_intervals_text(am, &t);
+      if (!bad && m == ANALYSIS_PAPER34 && am->nbranch > 0)
         /* the zero-trace structure of (34), shown rather than hidden */
-        cells[nrow * ncol + 2] =
-            report_fmt(rep, "%s\nΓ₁ = Γ₃ = 0 at every state (max |Γ₁| = %.2g, max |Γ₃| = %.2g, against max |Γ₂| = %.2g, "
-                            "max |Γ₄| = %.2g): eigenvalues in ± pairs, never asymptotically stable.",
-                       am->intervals, am->gamma_absmax[0], am->gamma_absmax[2], am->gamma_absmax[1],
-                       am->gamma_absmax[3]);
-      else
-        cells[nrow * ncol + 2] = report_fmt(rep, "%s", am->intervals[0] ? am->intervals : "no steady state in range");
+        bad = str_addf(&t, "Γ₁ = Γ₃ = 0 at every state (max |Γ₁| = %.2g, max |Γ₃| = %.2g, against max |Γ₂| = %.2g, "
+                           "max |Γ₄| = %.2g): eigenvalues in ± pairs, never asymptotically stable.",
+                       am->gamma_absmax[0], am->gamma_absmax[2], am->gamma_absmax[1], am->gamma_absmax[3]);
+      cells[nrow * ncol + 0] = r->c->label;
+      cells[nrow * ncol + 1] = analysis_methods[m].label;
+      cells[nrow * ncol + 2] = bad ? NULL : report_fmt(rep, "%s", t.s);
+      str_free(&t);
+      if (!cells[nrow * ncol + 2]) return -1;
       nrow++;
     }
   }
@@ -189,26 +189,32 @@ static int page_stability(cp_report *rep, const group_run *gr, report_case *page
   return 0;
 }
 
-/* MMS and resonance peaks per method */
+/* MMS errors, and the resonance peak of every method with branches */
 static int page_accuracy(cp_report *rep, const group_run *gr, report_case *page) {
   const cp_group *g = gr->g;
-  int ncol = 6, nrow = 0;
-  static const char *head[6] = {"case", "max |ξ_MMS − ξ|", "max |θ_MMS − θ| (rad)", "peak a, (34) (σ₁)",
-                                "peak a, corrected (σ₁)", "peak a, exact (σ₁)"};
+  int meth[ANALYSIS_NMETHOD], nm = 0;
+  for (int m = 0; m < ANALYSIS_NMETHOD; m++)
+    if (analysis_methods[m].flags & ANALYSIS_BRANCHES) meth[nm++] = m;
+  int ncol = 3 + nm, nrow = 0;
+  const char **head = report_alloc(rep, sizeof(char *) * (size_t)ncol);
   const char **cells = report_alloc(rep, sizeof(char *) * (size_t)(g->ncase * ncol + 1));
-  if (!cells) return -1;
+  if (!head || !cells) return -1;
+  head[0] = "case";
+  head[1] = "max |ξ_MMS − ξ|";
+  head[2] = "max |θ_MMS − θ| (rad)";
+  for (int k = 0; k < nm; k++)
+    if (!(head[3 + k] = report_fmt(rep, "peak a, %s (σ₁)", analysis_methods[meth[k]].short_label))) return -1;
   for (int i = 0; i < g->ncase; i++) {
     const case_run *r = &gr->runs[i];
     if (!r->have_an) continue;
-    const cp_analysis_result *a = &r->an;
-    cells[nrow * ncol + 0] = r->c->label;
-    cells[nrow * ncol + 1] = a->n_mms ? report_fmt(rep, "%.3g", a->mms_err_xi) : "not computed";
-    cells[nrow * ncol + 2] = a->n_mms ? report_fmt(rep, "%.3g", a->mms_err_th) : "not computed";
-    for (int m = 0; m < 3; m++) {
-      const an_method *am = &a->method[m];
-      cells[nrow * ncol + 3 + m] = (m == AN_EXACT && !a->have_exact) || am->nbranch == 0
-                                       ? "—"
-                                       : report_fmt(rep, "%.4g (%.4g)", am->peak_a, am->peak_sigma1);
+    const analysis_result *a = &r->an;
+    const char **row = cells + nrow * ncol;
+    row[0] = r->c->label;
+    row[1] = a->n_mms ? report_fmt(rep, "%.3g", a->mms_err_xi) : "not computed";
+    row[2] = a->n_mms ? report_fmt(rep, "%.3g", a->mms_err_th) : "not computed";
+    for (int k = 0; k < nm; k++) {
+      const analysis_out *am = &a->out[meth[k]];
+      row[3 + k] = !am->done || am->nbranch == 0 ? "—" : report_fmt(rep, "%.4g (%.4g)", am->peak_a, am->peak_sigma1);
     }
     nrow++;
   }
@@ -244,18 +250,15 @@ static int differs_paragraphs(cp_report *rep, const group_run *gr, const char **
     cp_str got = {0};
     for (int i = 0; i < gr->g->ncase; i++) {
       const case_run *r = &gr->runs[i];
-      if (!r->have_an) continue;
-      const char *t = r->an.method[AN_PAPER34].intervals;
-      const char *nl = strchr(t, '\n'); /* skip the heading line */
-      t = nl ? nl + 1 : t;
-      str_addf(&got, "%s%s: ", got.len ? " — " : "", r->c->label);
-      for (; *t; t++) {
-        if (*t == '\n') {
-          if (t[1]) str_add(&got, "; ");
-        } else {
-          str_addn(&got, t, 1);
-        }
-      }
+      const analysis_out *m = &r->an.out[ANALYSIS_PAPER34];
+      if (!r->have_an || !m->done) continue;
+      str_addf(&got, "%s%s:", got.len ? " — " : "", r->c->label);
+      for (int k = 0; k < m->ninterval; k++)
+        str_addf(&got, "%s branch %d: %s [%.6g, %.6g]", k ? ";" : "", m->iv[k].branch + 1,
+                 analysis_class_name(m->iv[k].cls), fmin(m->iv[k].from, m->iv[k].to), fmax(m->iv[k].from, m->iv[k].to));
+      for (int e = 0; e < m->nevent; e++)
+        str_addf(&got, "; %s at σ₁ = %.6g on branch %d", m->ev[e].kind, m->ev[e].sigma1, m->ev[e].branch + 1);
+      if (m->ninterval == 0) str_add(&got, " no steady state in range");
     }
     out[n++] = report_fmt(rep,
                           "The paper states: %s What (34) actually gives at the same parameters (\"stable\" in the "

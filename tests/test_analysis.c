@@ -1,4 +1,4 @@
-/* test_analyse.c: the per-case driver on a dimensionless near-resonant case:
+/* test_analysis.c: the analysis stage (its registry of methods) on a dimensionless near-resonant case:
  * every product file is written with its label line, summary.json carries
  * the branch counts, intervals and errors, the result arrays agree with the
  * files, small divisors are warned about, and (with the exact FRC on) the
@@ -9,7 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "analyse.h"
+#include "analysis.h"
 #include "check.h"
 #include "fs.h"
 #include "mms.h"
@@ -56,8 +56,8 @@ int main(void) {
   cp_sim_stats st;
   CHECK_MSG(sim_trajectory(&c, &tr, &st, err, sizeof err) == 0, "%s", err);
 
-  cp_analysis_result r;
-  int rc = analyse_case(&c, &tr, dir, &r, err, sizeof err);
+  analysis_result r;
+  int rc = analysis_run(&c, &tr, dir, &r, err, sizeof err);
   CHECK_MSG(rc == 0, "%s", err);
   /* p = 1.02 is near the primary resonance: the MMS says so */
   int divwarn = 0;
@@ -81,21 +81,47 @@ int main(void) {
     printf("reconstruction error vs trajectory: corrected %.3g, (34) %.3g; MMS order 2 %.3g\n", ec, e34, r.mms_err_xi);
     CHECK(ec < e34);
   }
-  CHECK(r.method[AN_PAPER34].nbranch >= 1);
-  CHECK(r.method[AN_CORRECTED].nbranch >= 1);
-  for (int m = 0; m < 2; m++)
-    for (int i = 0; i < r.method[m].nbranch; i++)
-      for (int j = 0; j < r.method[m].br[i].n; j++) {
-        CHECK(r.method[m].br[i].a[j] > 0 && r.method[m].br[i].b[j] > 0);
-        CHECK(m != AN_PAPER34 || r.method[m].br[i].stable[j] != 1); /* (34): never asymptotically stable */
+  CHECK(r.out[ANALYSIS_PAPER34].nbranch >= 1);
+  CHECK(r.out[ANALYSIS_CORRECTED].nbranch >= 1);
+  for (int m = ANALYSIS_PAPER34; m <= ANALYSIS_CORRECTED; m++) {
+    const analysis_out *o = &r.out[m];
+    CHECK(o->done);
+    for (int i = 0; i < o->nbranch; i++)
+      for (int j = 0; j < o->br[i].n; j++) {
+        CHECK(o->br[i].a[j] > 0 && o->br[i].b[j] > 0);
+        CHECK(m != ANALYSIS_PAPER34 || o->br[i].stable[j] != ANALYSIS_STABLE); /* (34): never asymptotically stable */
       }
-  printf("%s%s", r.method[AN_PAPER34].intervals, r.method[AN_CORRECTED].intervals);
+    /* the intervals tile every branch in order, each of one class, ending at its last point */
+    int k = 0;
+    for (int i = 0; i < o->nbranch; i++) {
+      const analysis_branch *b = &o->br[i];
+      if (b->n == 0) continue;
+      CHECK(k < o->ninterval && o->iv[k].branch == i && o->iv[k].from == b->sigma1[0]);
+      while (k + 1 < o->ninterval && o->iv[k + 1].branch == i) {
+        CHECK(o->iv[k + 1].from == o->iv[k].to && o->iv[k + 1].cls != o->iv[k].cls);
+        k++;
+      }
+      CHECK(k < o->ninterval && o->iv[k].to == b->sigma1[b->n - 1]);
+      k++;
+    }
+    CHECK(k == o->ninterval);
+    int nf = 0;
+    for (int e = 0; e < o->nevent; e++) nf += !strcmp(o->ev[e].kind, "fold");
+    CHECK(nf == o->nfold && o->nevent - nf == o->nhopf);
+    cp_str t = {0};
+    CHECK(analysis_intervals_text(o, &t) == 0);
+    printf("%s", str_cstr(&t));
+    str_free(&t);
+  }
+  /* the registry: one row per method, in id order, each named */
+  for (int m = 0; m < ANALYSIS_NMETHOD; m++)
+    CHECK(analysis_methods[m].id == (analysis_id)m && analysis_methods[m].key && analysis_methods[m].run);
 
   /* files with label lines */
   const char *files[] = {"mms.csv", "slowflow_paper34.csv", "slowflow_corrected.csv", "steady_paper34.csv",
                          "steady_corrected.csv", "summary.json"};
   const char *labels[] = {"multiple-scales", "paper eq. (34)", "corrected slow flow", "paper eq. (34)",
-                          "corrected slow flow", "\"steady\""};
+                          "corrected slow flow", "\"methods\""};
   for (int i = 0; i < 6; i++) {
     char *txt = slurp(dir, files[i]);
     CHECK_MSG(txt != NULL, "%s missing", files[i]);
@@ -113,7 +139,7 @@ int main(void) {
       CHECK_STR_CONTAINS(txt, "\"intervals\": [");
       CHECK_STR_CONTAINS(txt, "\"warnings\": [");
       char want[64];
-      snprintf(want, sizeof want, "\"branches\": %d", r.method[AN_PAPER34].nbranch);
+      snprintf(want, sizeof want, "\"branches\": %d", r.out[ANALYSIS_PAPER34].nbranch);
       CHECK_STR_CONTAINS(txt, want);
     }
     free(txt);
@@ -127,22 +153,23 @@ int main(void) {
   c.analysis.sigma1_min = -0.06;
   c.analysis.sigma1_max = 0.06;
   c.analysis.sigma1_points = 25;
-  rc = analyse_case(&c, &tr, dir, &r, err, sizeof err);
+  rc = analysis_run(&c, &tr, dir, &r, err, sizeof err);
   CHECK_MSG(rc == 0, "%s", err);
-  CHECK(r.have_exact);
+  CHECK(r.out[ANALYSIS_EXACT].done);
   for (int i = 0; i < r.nwarn; i++) printf("warning: %s\n", r.warn[i]);
-  if (r.have_exact) {
+  if (r.out[ANALYSIS_EXACT].done) {
     printf("resonance peak a: exact %.5g at %.5g; corrected %.5g at %.5g; (34) %.5g at %.5g\n",
-           r.method[AN_EXACT].peak_a, r.method[AN_EXACT].peak_sigma1, r.method[AN_CORRECTED].peak_a,
-           r.method[AN_CORRECTED].peak_sigma1, r.method[AN_PAPER34].peak_a, r.method[AN_PAPER34].peak_sigma1);
+           r.out[ANALYSIS_EXACT].peak_a, r.out[ANALYSIS_EXACT].peak_sigma1, r.out[ANALYSIS_CORRECTED].peak_a,
+           r.out[ANALYSIS_CORRECTED].peak_sigma1, r.out[ANALYSIS_PAPER34].peak_a, r.out[ANALYSIS_PAPER34].peak_sigma1);
     /* mu alpha = 0.02: the corrected first-order flow is close to the truth */
-    CHECK_NEAR(r.method[AN_CORRECTED].peak_a, r.method[AN_EXACT].peak_a, 0.2 * r.method[AN_EXACT].peak_a);
-    CHECK_NEAR(r.method[AN_CORRECTED].peak_sigma1, r.method[AN_EXACT].peak_sigma1, 0.01);
+    CHECK_NEAR(r.out[ANALYSIS_CORRECTED].peak_a, r.out[ANALYSIS_EXACT].peak_a, 0.2 * r.out[ANALYSIS_EXACT].peak_a);
+    CHECK_NEAR(r.out[ANALYSIS_CORRECTED].peak_sigma1, r.out[ANALYSIS_EXACT].peak_sigma1, 0.01);
     char *txt = slurp(dir, "exact_frc.csv");
     CHECK(txt && strstr(txt, "shooting"));
     free(txt);
   }
-  CHECK(r.sweep[0].n > 0 && r.sweep[1].n > 0);
+  CHECK(r.out[ANALYSIS_SWEEPS].done && r.out[ANALYSIS_SWEEPS].nbranch == 2);
+  CHECK(r.out[ANALYSIS_SWEEPS].br[0].n > 0 && r.out[ANALYSIS_SWEEPS].br[1].n > 0);
   analysis_result_free(&r);
   traj_free(&tr);
   fs_remove_tree(dir);

@@ -1,0 +1,58 @@
+/* analysis_int.h: what the analysis methods share (analysis.c, methods.c):
+ * the context a method's run function gets, warnings, output files, branch
+ * helpers.  Not used outside the analysis stage. */
+#ifndef CP_ANALYSIS_INT_H
+#define CP_ANALYSIS_INT_H
+
+#include <stdio.h>
+
+#include "analysis.h"
+#include "fs.h"
+#include "steady.h"
+
+/* What a method's run function gets. */
+typedef struct analysis_ctx {
+  const cp_case *c;
+  const cp_traj *traj;      /* the simulated trajectory, or NULL */
+  const double *tau;        /* n: the tau samples (the trajectory's, else a grid) */
+  size_t n;
+  const char *outdir;       /* where files go, or NULL: none */
+  analysis_result *res;
+} analysis_ctx;
+
+/* Add a warning to the result (and the log). */
+void analysis_warn(analysis_result *r, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+
+/* An output file of outdir, written to a temporary name (fs.h). */
+typedef struct {
+  cp_ofile o;
+  FILE *fp;
+} analysis_file;
+int analysis_file_open(analysis_file *f, const char *dir, const char *name, char *err, size_t errsz);
+int analysis_file_commit(analysis_file *f, char *err, size_t errsz);
+
+/* n points of a branch (all arrays; freed by analysis_result_free). */
+int analysis_branch_alloc(analysis_branch *b, int n);
+
+/* Room for nbranch branches in m (zeroed). */
+int analysis_out_branches(analysis_out *m, int nbranch);
+
+/* Fill m from a steady-state diagram: branches, intervals, events, peaks, Gamma maxima. */
+int analysis_out_from_diagram(analysis_out *m, const st_diagram *d);
+
+/* Fill m's intervals from its branches (a class boundary at the next point,
+ * or at an event located there) and its peak.  ev_index[e]: the point index
+ * event e lies at (-1 unknown), for nevent events already in m. */
+int analysis_out_finish(analysis_out *m, const int *ev_index);
+
+/* "full (6)-(7)" / "small-angle (8)-(9)": the integrated model, in CSV label lines. */
+const char *analysis_model_name(const cp_case *c);
+
+/* The run functions of the registry's rows (methods.c). */
+int analysis_run_mms(analysis_ctx *x, char *err, size_t errsz);
+int analysis_run_paper34(analysis_ctx *x, char *err, size_t errsz);
+int analysis_run_corrected(analysis_ctx *x, char *err, size_t errsz);
+int analysis_run_exact(analysis_ctx *x, char *err, size_t errsz);
+int analysis_run_sweeps(analysis_ctx *x, char *err, size_t errsz);
+
+#endif
