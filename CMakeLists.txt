@@ -32,16 +32,15 @@ find_package(Threads REQUIRED)
 find_package(LAPACK REQUIRED)
 pkg_check_modules(YAML REQUIRED IMPORTED_TARGET yaml-0.1)
 
-# SUNDIALS 6.x (Debian 12): CVODE(S), KINSOL, dense linear solver.
+# SUNDIALS 6.x (Debian 12): CVODES, dense linear solver, Newton and fixed-point iterations.
 find_library(SUNDIALS_CVODES sundials_cvodes REQUIRED)
-find_library(SUNDIALS_KINSOL sundials_kinsol REQUIRED)
 find_library(SUNDIALS_NVEC sundials_nvecserial REQUIRED)
 find_library(SUNDIALS_SUNMAT sundials_sunmatrixdense REQUIRED)
 find_library(SUNDIALS_SUNLS sundials_sunlinsoldense REQUIRED)
 find_library(SUNDIALS_NLS sundials_sunnonlinsolnewton REQUIRED)
 find_library(SUNDIALS_NLSFP sundials_sunnonlinsolfixedpoint REQUIRED)
 add_library(cp_sundials INTERFACE)
-target_link_libraries(cp_sundials INTERFACE ${SUNDIALS_CVODES} ${SUNDIALS_KINSOL}
+target_link_libraries(cp_sundials INTERFACE ${SUNDIALS_CVODES}
   ${SUNDIALS_SUNLS} ${SUNDIALS_SUNMAT} ${SUNDIALS_NLS} ${SUNDIALS_NLSFP} ${SUNDIALS_NVEC} m)
 
 # Version and git commit, baked in for provenance.

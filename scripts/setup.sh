@@ -6,7 +6,7 @@ set -euo pipefail
 PKGS=(
   build-essential cmake pkg-config git bc
   clang                    # CI builds with clang too: the code must stay warning-free under both compilers
-  libsundials-dev          # CVODE/CVODES/KINSOL: ODE integration, sensitivities, Newton
+  libsundials-dev          # CVODES: ODE integration and sensitivities (src/ode.c)
   liblapack-dev libblas-dev # dense eigenvalues (dgeev/dhseqr) for Jacobians and companion matrices
   nettle-dev               # SHA-256 of case files (provenance, result cache)
   libyaml-dev              # case files (YAML, with line/column marks for errors)
@@ -17,6 +17,7 @@ PKGS=(
   libxml2-dev              # figure tests: parse the SVG output as XML
   chromium fonts-dejavu-core      # browser test of the report; deterministic fonts
   nodejs                   # runs the browser test (tests/browser, Playwright driving chromium)
+  python3                  # bench/compare.sh only (timings and old/new comparison, standard library)
 
 )
 

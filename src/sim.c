@@ -1,18 +1,13 @@
-/* sim.c: CVODE integration of the case's equations of motion. */
+/* sim.c: CVODE integration of the case's equations of motion (through ode.h). */
 #include "sim.h"
 
-#include <cvodes/cvodes.h>
 #include <math.h>
-#include <nvector/nvector_serial.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sundials/sundials_context.h>
-#include <sunlinsol/sunlinsol_dense.h>
-#include <sunmatrix/sunmatrix_dense.h>
-#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
 #include "fs.h"
 #include "log.h"
+#include "ode.h"
 
 typedef struct {
   const cp_params *par;
@@ -20,55 +15,25 @@ typedef struct {
   int singular;     /* set when the mass matrix turned singular */
 } rhs_data;
 
-static int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *ud) {
+static int rhs(double t, const double *y, double *dy, void *ud) {
   rhs_data *d = ud;
-  const double *yy = N_VGetArrayPointer(y);
-  double *dy = N_VGetArrayPointer(ydot);
-  for (int i = 0; i < 4; i++)
-    if (!isfinite(yy[i])) return 1; /* recoverable: CVODE retries with a smaller step */
-  if (model_rhs(d->par, d->model, t, yy, dy) != 0) {
+  if (model_rhs(d->par, d->model, t, y, dy) != 0) {
     d->singular = 1;
     return -1;
   }
   return 0;
 }
 
-static int jac(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix Jm, void *ud, N_Vector t1, N_Vector t2,
-               N_Vector t3) {
-  (void)fy, (void)t1, (void)t2, (void)t3;
+static int jac(double t, const double *y, double *J, void *ud) {
   rhs_data *d = ud;
-  double J[16];
-  if (model_jac(d->par, d->model, t, N_VGetArrayPointer(y), J) != 0) return -1;
-  for (sunindextype i = 0; i < 4; i++)
-    for (sunindextype j = 0; j < 4; j++) SM_ELEMENT_D(Jm, i, j) = J[i * 4 + j];
-  return 0;
-}
-
-static void cv_quiet(int code, const char *module, const char *function, char *msg, void *user) {
-  (void)user;
-  log_debug("cvode", "%s: %s (%d): %s", module, function, code, msg);
-}
-
-int sim_cvode_quiet(void *cvode_mem) { return CVodeSetErrHandlerFn(cvode_mem, cv_quiet, NULL); }
-
-static const char *cv_flag(int flag) {
-  char *name = CVodeGetReturnFlagName(flag);
-  static _Thread_local char buf[64];
-  snprintf(buf, sizeof buf, "%s", name ? name : "unknown");
-  free(name);
-  return buf;
+  return model_jac(d->par, d->model, t, y, J) != 0 ? -1 : 0;
 }
 
 int sim_run(const cp_case *c, const double *tau_out, size_t n, double *y_out, cp_sim_stats *st, char *err,
             size_t errsz) {
   double t_start = cp_now();
-  SUNContext ctx = NULL;
-  N_Vector y = NULL;
-  SUNMatrix A = NULL;
-  SUNLinearSolver LS = NULL;
-  SUNNonlinearSolver NLS = NULL;
-  void *mem = NULL;
-  int rc = -1, flag;
+  ode *s = NULL;
+  int rc = -1;
   rhs_data d = {&c->par, c->model, 0};
 
   if (st) memset(st, 0, sizeof *st);
@@ -81,56 +46,19 @@ int sim_run(const cp_case *c, const double *tau_out, size_t n, double *y_out, cp
     snprintf(err, errsz, "sim: singular mass matrix at the initial state");
     return -1;
   }
-
-#define CHECK_CV(call)                                                        \
-  do {                                                                        \
-    flag = (call);                                                            \
-    if (flag < 0) {                                                           \
-      snprintf(err, errsz, "%s: %s", #call, cv_flag(flag));                   \
-      goto cleanup;                                                           \
-    }                                                                         \
-  } while (0)
-
-  if (SUNContext_Create(NULL, &ctx) != 0) {
-    snprintf(err, errsz, "SUNContext_Create failed");
-    return -1;
-  }
-  y = N_VNew_Serial(4, ctx);
-  if (!y) {
-    snprintf(err, errsz, "N_VNew_Serial failed");
-    goto cleanup;
-  }
-  memcpy(N_VGetArrayPointer(y), c->y0, sizeof c->y0);
   /* Adams for these lightly damped, non-stiff equations (fixed-point
    * iteration, no Jacobian); BDF with Newton and the analytic Jacobian. */
-  mem = CVodeCreate(c->method == CP_METHOD_BDF ? CV_BDF : CV_ADAMS, ctx);
-  if (!mem) {
-    snprintf(err, errsz, "CVodeCreate failed");
-    goto cleanup;
-  }
-  CHECK_CV(sim_cvode_quiet(mem));
-  CHECK_CV(CVodeInit(mem, rhs, c->tau0, y));
-  CHECK_CV(CVodeSetUserData(mem, &d));
-  CHECK_CV(CVodeSStolerances(mem, c->rtol, c->atol));
-  CHECK_CV(CVodeSetMaxNumSteps(mem, c->max_steps));
-  CHECK_CV(CVodeSetStopTime(mem, tau_out[n - 1]));
-  if (c->method == CP_METHOD_BDF) {
-    A = SUNDenseMatrix(4, 4, ctx);
-    LS = A ? SUNLinSol_Dense(y, A, ctx) : NULL;
-    if (!LS) {
-      snprintf(err, errsz, "SUNLinSol_Dense failed");
-      goto cleanup;
-    }
-    CHECK_CV(CVodeSetLinearSolver(mem, LS, A));
-    CHECK_CV(CVodeSetJacFn(mem, jac));
-  } else {
-    NLS = SUNNonlinSol_FixedPoint(y, 0, ctx);
-    if (!NLS) {
-      snprintf(err, errsz, "SUNNonlinSol_FixedPoint failed");
-      goto cleanup;
-    }
-    CHECK_CV(CVodeSetNonlinearSolver(mem, NLS));
-  }
+  ode_opts o;
+  ode_opts_default(&o);
+  int bdf = c->method == CP_METHOD_BDF;
+  o.method = bdf ? ODE_BDF : ODE_ADAMS;
+  o.iter = bdf ? ODE_NEWTON : ODE_FIXED_POINT;
+  o.rtol = c->rtol;
+  o.atol = c->atol;
+  o.max_steps = c->max_steps;
+  o.tname = "tau";
+  if (ode_create(4, rhs, bdf ? jac : NULL, &d, &o, c->tau0, c->y0, &s, err, errsz) != 0) return -1;
+  if (ode_stop_at(s, tau_out[n - 1], err, errsz) != 0) goto cleanup;
 
   for (size_t i = 0; i < n; i++) {
     double tout = tau_out[i], t = c->tau0;
@@ -142,49 +70,27 @@ int sim_run(const cp_case *c, const double *tau_out, size_t n, double *y_out, cp
       memcpy(y_out + 4 * i, c->y0, sizeof c->y0);
       continue;
     }
-    /* CV_NORMAL returns y(tout) from CVODE's interpolant: dense output */
-    flag = CVode(mem, tout, y, &t, CV_NORMAL);
-    if (flag < 0) {
-      double tc = t;
-      CVodeGetCurrentTime(mem, &tc);
-      if (d.singular)
-        snprintf(err, errsz, "CVode: singular mass matrix at tau=%.6g", tc);
-      else
-        snprintf(err, errsz, "CVode: %s at tau=%.6g", cv_flag(flag), tc);
+    /* dense output: y(tout) from CVODE's interpolant */
+    int r = ode_advance(s, tout, y_out + 4 * i, &t, err, errsz);
+    if (r != 0) {
+      if (r == -2 && d.singular) snprintf(err, errsz, "CVode: singular mass matrix at tau=%.6g", t);
       goto cleanup;
-    }
-    const double *yy = N_VGetArrayPointer(y);
-    for (int k = 0; k < 4; k++) {
-      if (!isfinite(yy[k])) {
-        snprintf(err, errsz, "CVode: non-finite state at tau=%.6g", t);
-        goto cleanup;
-      }
-      y_out[4 * i + (size_t)k] = yy[k];
     }
   }
   rc = 0;
   if (st) {
-    long v;
-    if (CVodeGetNumSteps(mem, &v) == CV_SUCCESS) st->nsteps = v;
-    if (CVodeGetNumRhsEvals(mem, &v) == CV_SUCCESS) st->nrhs = v;
-    if (CVodeGetNumErrTestFails(mem, &v) == CV_SUCCESS) st->netf = v;
-    if (CVodeGetNumNonlinSolvConvFails(mem, &v) == CV_SUCCESS) st->nncf = v;
-    if (c->method == CP_METHOD_BDF) {
-      if (CVodeGetNumJacEvals(mem, &v) == CV_SUCCESS) st->njac = v;
-      if (CVodeGetNumLinRhsEvals(mem, &v) == CV_SUCCESS) st->nrhs += v;
-    }
-    double h;
-    if (CVodeGetLastStep(mem, &h) == CV_SUCCESS) st->hlast = h;
+    ode_stats os;
+    ode_stats_get(s, &os);
+    st->nsteps = os.nsteps;
+    st->nrhs = os.nrhs;
+    st->njac = os.njac;
+    st->netf = os.netf;
+    st->nncf = os.nncf;
+    st->hlast = os.hlast;
   }
 
 cleanup:
-#undef CHECK_CV
-  CVodeFree(&mem);
-  SUNNonlinSolFree(NLS);
-  SUNLinSolFree(LS);
-  SUNMatDestroy(A);
-  N_VDestroy(y);
-  SUNContext_Free(&ctx);
+  ode_destroy(s);
   if (st) st->seconds = cp_now() - t_start;
   return rc;
 }

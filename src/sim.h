@@ -39,11 +39,6 @@ int sim_trajectory(const cp_case *c, cp_traj *tr, cp_sim_stats *st, char *err, s
 
 void traj_free(cp_traj *tr);
 
-/* Route a CVODE instance's own error printing to the debug log: callers
- * report failures themselves, with the flag and time ("CVode: ... at tau=").
- * Returns CVodeSetErrHandlerFn's flag. */
-int sim_cvode_quiet(void *cvode_mem);
-
 /* Write the trajectory CSV (tau,xi,xi_dot,theta,theta_dot[,t,X]) atomically. */
 int sim_write_csv(const cp_case *c, const cp_traj *tr, const char *path, char *err, size_t errsz);
 

@@ -13,6 +13,7 @@
 #include <string.h>
 
 #include "check.h"
+#include "conv.h"
 #include "mms.h"
 
 static int exact_rhs(double t, const double *y, double *dy, void *user) {
@@ -57,16 +58,6 @@ static int errors(double eps, double W, double err_xi[3], double err_th[3]) {
   return 0;
 }
 
-/* fitted slope of log(err) against log(eps) */
-static double slope(const double *eps, const double *e) {
-  double sx = 0, sy = 0, sxx = 0, sxy = 0;
-  for (int k = 0; k < 3; k++) {
-    double lx = log(eps[k]), ly = log(e[k]);
-    sx += lx, sy += ly, sxx += lx * lx, sxy += lx * ly;
-  }
-  return (3 * sxy - sx * sy) / (3 * sxx - sx * sx);
-}
-
 int main(void) {
   const double eps[3] = {0.04, 0.02, 0.01};
   const double windows[2] = {20.0, 0.0};
@@ -77,7 +68,7 @@ int main(void) {
     for (int order = 0; order <= 2; order++) {
       double sx[3], st[3];
       for (int k = 0; k < 3; k++) sx[k] = ex[k][order], st[k] = et[k][order];
-      double mx = slope(eps, sx), mt = slope(eps, st);
+      double mx = conv_slope(3, eps, sx), mt = conv_slope(3, eps, st);
       printf("window %s, order %d: max|xi err| %.3e %.3e %.3e (ratios %.2f %.2f) ~ eps^%.2f; "
              "max|theta err| %.3e %.3e %.3e ~ eps^%.2f\n",
              w == 0 ? "[0,20]" : "[0,1/eps]", order, sx[0], sx[1], sx[2], sx[0] / sx[1], sx[1] / sx[2], mx, st[0],

@@ -12,6 +12,7 @@
 #include <string.h>
 
 #include "check.h"
+#include "conv.h"
 #include "mms.h"
 
 static int exact_rhs(double t, const double *y, double *dy, void *user) {
@@ -51,15 +52,6 @@ static int recon_error(double eps, sf_kind k, double *exi, double *eth) {
   return 0;
 }
 
-static double slope(const double *eps, double e0, double e1, double e2) {
-  double e[3] = {e0, e1, e2}, sx = 0, sy = 0, sxx = 0, sxy = 0;
-  for (int k = 0; k < 3; k++) {
-    double lx = log(eps[k]), ly = log(e[k]);
-    sx += lx, sy += ly, sxx += lx * lx, sxy += lx * ly;
-  }
-  return (3 * sxy - sx * sy) / (3 * sxx - sx * sx);
-}
-
 int main(void) {
   const double eps[3] = {0.04, 0.02, 0.01};
   double ec[3][2], ep[3][2];
@@ -71,7 +63,8 @@ int main(void) {
     CHECK(ep[k][0] > 10.0 * ec[k][0]);
   }
   for (int j = 0; j < 2; j++) {
-    double sc = slope(eps, ec[0][j], ec[1][j], ec[2][j]), sp = slope(eps, ep[0][j], ep[1][j], ep[2][j]);
+    double ecj[3] = {ec[0][j], ec[1][j], ec[2][j]}, epj[3] = {ep[0][j], ep[1][j], ep[2][j]};
+    double sc = conv_slope(3, eps, ecj), sp = conv_slope(3, eps, epj);
     printf("%s: corrected flow error ~ eps^%.2f, (34) error ~ eps^%.2f\n", j ? "theta" : "xi", sc, sp);
     CHECK_MSG(fabs(sc - 1.0) < 0.2, "corrected slope %.2f", sc);
     CHECK_MSG(fabs(sp) < 0.2, "(34) slope %.2f", sp);

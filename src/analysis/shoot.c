@@ -9,15 +9,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include <cvodes/cvodes.h>
-#include <nvector/nvector_serial.h>
-#include <sundials/sundials_context.h>
-#include <sunlinsol/sunlinsol_dense.h>
-#include <sunmatrix/sunmatrix_dense.h>
-
 #include "linalg.h"
 #include "log.h"
-#include "sim.h"
+#include "ode.h"
 
 #define NS 5 /* sensitivities: 4 initial conditions + p */
 #define TWO_PI 6.283185307179586476925286766559
@@ -26,23 +20,10 @@ struct shooter {
   cp_params P;         /* P.p set per call */
   cp_model model;
   shoot_opts o;
-  SUNContext ctx;
-  void *cv;            /* CVODES memory */
-  N_Vector y;
-  N_Vector *yS;        /* NS sensitivity vectors */
-  SUNMatrix A;
-  SUNLinearSolver LS;
-  int sens_on;         /* sensitivities currently active in cv */
+  ode *ode;            /* CVODES memory reused between periods */
   long nperiods;
   char err[256];       /* last failure, for the continuation callbacks */
 };
-
-/* "CVode: CV_TOO_MUCH_WORK at s=1.2" */
-static void cv_err(char *err, size_t errsz, const char *call, int flag, double s) {
-  char *name = CVodeGetReturnFlagName((long)flag);
-  cp_errf(err, errsz, "%s: %s at s=%.6g", call, name ? name : "?", s);
-  free(name);
-}
 
 void shoot_opts_default(shoot_opts *o) {
   o->rtol = 1e-10;
@@ -65,47 +46,35 @@ long shoot_nperiods(const shooter *s) { return s ? s->nperiods : 0; }
 const cp_params *shoot_params(const shooter *s) { return &s->P; }
 
 /* dy/ds = f(y, tau = s/p) / p; the forcing is then f cos(s) */
-static int rhs(realtype s, N_Vector yv, N_Vector dv, void *user) {
+static int rhs(double s, const double *y, double *d, void *user) {
   shooter *sh = user;
-  double *y = N_VGetArrayPointer(yv), *d = N_VGetArrayPointer(dv);
   double p = sh->P.p;
   if (model_rhs(&sh->P, sh->model, s / p, y, d) != 0) return 1; /* singular mass matrix: retry */
   for (int i = 0; i < 4; i++) d[i] /= p;
   return 0;
 }
 
-static int jac(realtype s, N_Vector yv, N_Vector fy, SUNMatrix Jm, void *user, N_Vector t1, N_Vector t2,
-               N_Vector t3) {
-  (void)fy;
-  (void)t1;
-  (void)t2;
-  (void)t3;
+static int jac(double s, const double *y, double *J, void *user) {
   shooter *sh = user;
-  double J[16], p = sh->P.p;
-  if (model_jac(&sh->P, sh->model, s / p, N_VGetArrayPointer(yv), J) != 0) return 1;
-  for (int i = 0; i < 4; i++)
-    for (int j = 0; j < 4; j++) SM_ELEMENT_D(Jm, i, j) = J[i * 4 + j] / p;
+  double p = sh->P.p;
+  if (model_jac(&sh->P, sh->model, s / p, y, J) != 0) return 1;
+  for (int i = 0; i < 16; i++) J[i] /= p;
   return 0;
 }
 
 /* sensitivities: S_i' = (J/p) S_i for the initial conditions; the p one adds
  * dg/dp = -g/p (the forcing cos(s) does not depend on p at fixed s) */
-static int rhs_sens(int Ns, realtype s, N_Vector yv, N_Vector ydot, N_Vector *yS, N_Vector *ySdot, void *user,
-                    N_Vector t1, N_Vector t2) {
-  (void)t1;
-  (void)t2;
+static int rhs_sens(double s, const double *y, const double *g, int Ns, const double *const *S, double *const *D,
+                    void *user) {
   shooter *sh = user;
   double J[16], p = sh->P.p;
-  if (model_jac(&sh->P, sh->model, s / p, N_VGetArrayPointer(yv), J) != 0) return 1;
-  const double *g = N_VGetArrayPointer(ydot);
+  if (model_jac(&sh->P, sh->model, s / p, y, J) != 0) return 1;
   for (int k = 0; k < Ns; k++) {
-    const double *S = N_VGetArrayPointer(yS[k]);
-    double *D = N_VGetArrayPointer(ySdot[k]);
     for (int i = 0; i < 4; i++) {
       double acc = 0.0;
-      for (int j = 0; j < 4; j++) acc += J[i * 4 + j] * S[j];
-      D[i] = acc / p;
-      if (k == 4) D[i] -= g[i] / p;
+      for (int j = 0; j < 4; j++) acc += J[i * 4 + j] * S[k][j];
+      D[k][i] = acc / p;
+      if (k == 4) D[k][i] -= g[i] / p;
     }
   }
   return 0;
@@ -126,162 +95,63 @@ int shoot_create(const cp_params *P, cp_model model, const shoot_opts *o, shoote
   else
     shoot_opts_default(&s->o);
   if (s->o.nsamples < 8) s->o.nsamples = 8;
-  int flag;
-  if ((flag = SUNContext_Create(NULL, &s->ctx)) != 0) {
-    cp_errf(err, errsz, "SUNContext_Create: flag %d", flag);
-    goto fail;
-  }
-  s->y = N_VNew_Serial(4, s->ctx);
-  if (!s->y) {
-    cp_errf(err, errsz, "N_VNew_Serial: NULL");
-    goto fail;
-  }
-  N_VConst(0.0, s->y);
-  s->yS = N_VCloneVectorArray(NS, s->y);
-  if (!s->yS) {
-    cp_errf(err, errsz, "N_VCloneVectorArray: NULL");
-    goto fail;
-  }
-  for (int k = 0; k < NS; k++) N_VConst(0.0, s->yS[k]);
   /* Adams: the equations are not stiff; Newton with the analytic Jacobian */
-  s->cv = CVodeCreate(CV_ADAMS, s->ctx);
-  if (!s->cv) {
-    cp_errf(err, errsz, "CVodeCreate: NULL");
-    goto fail;
+  ode_opts oo;
+  ode_opts_default(&oo);
+  oo.method = ODE_ADAMS;
+  oo.iter = ODE_NEWTON;
+  oo.rtol = s->o.rtol;
+  oo.atol = s->o.atol;
+  oo.max_steps = s->o.max_steps;
+  oo.tname = "s";
+  oo.nsens = NS;
+  oo.sens = rhs_sens;
+  static const double zero[4] = {0, 0, 0, 0};
+  if (ode_create(4, rhs, jac, s, &oo, 0.0, zero, &s->ode, err, errsz) != 0) {
+    shoot_destroy(s);
+    return -1;
   }
-  if ((flag = sim_cvode_quiet(s->cv)) != CV_SUCCESS) {
-    cv_err(err, errsz, "CVodeSetErrHandlerFn", flag, 0.0);
-    goto fail;
-  }
-  if ((flag = CVodeInit(s->cv, rhs, 0.0, s->y)) != CV_SUCCESS) {
-    cv_err(err, errsz, "CVodeInit", flag, 0.0);
-    goto fail;
-  }
-  if ((flag = CVodeSetUserData(s->cv, s)) != CV_SUCCESS) {
-    cv_err(err, errsz, "CVodeSetUserData", flag, 0.0);
-    goto fail;
-  }
-  if ((flag = CVodeSStolerances(s->cv, s->o.rtol, s->o.atol)) != CV_SUCCESS) {
-    cv_err(err, errsz, "CVodeSStolerances", flag, 0.0);
-    goto fail;
-  }
-  if ((flag = CVodeSetMaxNumSteps(s->cv, s->o.max_steps)) != CV_SUCCESS) {
-    cv_err(err, errsz, "CVodeSetMaxNumSteps", flag, 0.0);
-    goto fail;
-  }
-  s->A = SUNDenseMatrix(4, 4, s->ctx);
-  s->LS = s->A ? SUNLinSol_Dense(s->y, s->A, s->ctx) : NULL;
-  if (!s->LS) {
-    cp_errf(err, errsz, "SUNDenseMatrix/SUNLinSol_Dense: NULL");
-    goto fail;
-  }
-  if ((flag = CVodeSetLinearSolver(s->cv, s->LS, s->A)) != CVLS_SUCCESS) {
-    cv_err(err, errsz, "CVodeSetLinearSolver", flag, 0.0);
-    goto fail;
-  }
-  if ((flag = CVodeSetJacFn(s->cv, jac)) != CVLS_SUCCESS) {
-    cv_err(err, errsz, "CVodeSetJacFn", flag, 0.0);
-    goto fail;
-  }
-  if ((flag = CVodeSensInit(s->cv, NS, CV_SIMULTANEOUS, rhs_sens, s->yS)) != CV_SUCCESS) {
-    cv_err(err, errsz, "CVodeSensInit", flag, 0.0);
-    goto fail;
-  }
-  if ((flag = CVodeSensSStolerances(s->cv, s->o.rtol, (double[]){s->o.atol, s->o.atol, s->o.atol, s->o.atol, s->o.atol})) !=
-      CV_SUCCESS) {
-    cv_err(err, errsz, "CVodeSensSStolerances", flag, 0.0);
-    goto fail;
-  }
-  if ((flag = CVodeSetSensErrCon(s->cv, SUNTRUE)) != CV_SUCCESS) {
-    cv_err(err, errsz, "CVodeSetSensErrCon", flag, 0.0);
-    goto fail;
-  }
-  s->sens_on = 1;
   *out = s;
   return 0;
-fail:
-  shoot_destroy(s);
-  return -1;
 }
 
 void shoot_destroy(shooter *s) {
   if (!s) return;
-  if (s->cv) CVodeFree(&s->cv);
-  if (s->LS) SUNLinSolFree(s->LS);
-  if (s->A) SUNMatDestroy(s->A);
-  if (s->yS) N_VDestroyVectorArray(s->yS, NS);
-  if (s->y) N_VDestroy(s->y);
-  if (s->ctx) SUNContext_Free(&s->ctx);
+  ode_destroy(s->ode);
   free(s);
 }
 
 int shoot_flow(shooter *s, double p, const double y0[4], double yT[4], double *M, double *dydp, double *samp,
                char *err, size_t errsz) {
-  int flag, want_sens = (M || dydp);
+  int want_sens = (M || dydp);
   if (!(p > 0.0) || !isfinite(p)) {
     cp_errf(err, errsz, "shoot_flow: forcing frequency p=%g not positive", p);
     return -1;
   }
   s->P.p = p;
-  double *y = N_VGetArrayPointer(s->y);
-  for (int i = 0; i < 4; i++) y[i] = y0[i];
-  if ((flag = CVodeReInit(s->cv, 0.0, s->y)) != CV_SUCCESS) {
-    cv_err(err, errsz, "CVodeReInit", flag, 0.0);
-    return -1;
-  }
-  if (want_sens) {
-    for (int k = 0; k < NS; k++) {
-      double *S = N_VGetArrayPointer(s->yS[k]);
-      for (int i = 0; i < 4; i++) S[i] = (i == k) ? 1.0 : 0.0;
-    }
-    if ((flag = CVodeSensReInit(s->cv, CV_SIMULTANEOUS, s->yS)) != CV_SUCCESS) {
-      cv_err(err, errsz, "CVodeSensReInit", flag, 0.0);
-      return -1;
-    }
-    s->sens_on = 1;
-  } else if (s->sens_on) {
-    if ((flag = CVodeSensToggleOff(s->cv)) != CV_SUCCESS) {
-      cv_err(err, errsz, "CVodeSensToggleOff", flag, 0.0);
-      return -1;
-    }
-    s->sens_on = 0;
-  }
-  if ((flag = CVodeSetStopTime(s->cv, TWO_PI)) != CV_SUCCESS) {
-    cv_err(err, errsz, "CVodeSetStopTime", flag, 0.0);
-    return -1;
-  }
+  /* sensitivities start at the identity in y0 and zero in p */
+  double S[NS * 4] = {0};
+  for (int k = 0; k < 4; k++) S[k * 4 + k] = 1.0;
+  if (ode_restart(s->ode, 0.0, y0, want_sens ? S : NULL, err, errsz) != 0) return -1;
+  if (ode_stop_at(s->ode, TWO_PI, err, errsz) != 0) return -1;
   s->nperiods++;
   int ns = samp ? s->o.nsamples : 1;
-  double t = 0.0;
+  double t = 0.0, y[4];
   if (samp)
     for (int i = 0; i < 4; i++) samp[i] = y0[i];
   for (int k = 1; k <= ns; k++) {
     double tout = (k == ns) ? TWO_PI : TWO_PI * k / ns;
-    flag = CVode(s->cv, tout, s->y, &t, CV_NORMAL);
-    if (flag < 0) {
-      cv_err(err, errsz, "CVode", flag, t);
-      return -1;
-    }
+    if (ode_advance(s->ode, tout, y, &t, err, errsz) != 0) return -1;
     if (samp && k < ns)
       for (int i = 0; i < 4; i++) samp[k * 4 + i] = y[i];
   }
-  for (int i = 0; i < 4; i++) {
-    yT[i] = y[i];
-    if (!isfinite(y[i])) {
-      cp_errf(err, errsz, "shoot_flow: state not finite at s=2pi (p=%g)", p);
-      return -1;
-    }
-  }
+  for (int i = 0; i < 4; i++) yT[i] = y[i];
   if (want_sens) {
-    if ((flag = CVodeGetSens(s->cv, &t, s->yS)) != CV_SUCCESS) {
-      cv_err(err, errsz, "CVodeGetSens", flag, t);
-      return -1;
-    }
+    if (ode_sens_get(s->ode, S, err, errsz) != 0) return -1;
     for (int k = 0; k < NS; k++) {
-      const double *S = N_VGetArrayPointer(s->yS[k]);
       for (int i = 0; i < 4; i++) {
-        if (k < 4 && M) M[i * 4 + k] = S[i];
-        if (k == 4 && dydp) dydp[i] = S[i];
+        if (k < 4 && M) M[i * 4 + k] = S[k * 4 + i];
+        if (k == 4 && dydp) dydp[i] = S[k * 4 + i];
       }
     }
   }

@@ -1,17 +1,14 @@
 /* slowflow.c: the paper's modulation equations (34) and the corrected slow flow
  * (NOTES §7), their analytic Jacobians, and CVODE integration over tau. */
 #include "slowflow.h"
-#include "sim.h"
 
-#include <cvodes/cvodes.h>
 #include <math.h>
-#include <nvector/nvector_serial.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sundials/sundials_context.h>
-#include <sunlinsol/sunlinsol_dense.h>
-#include <sunmatrix/sunmatrix_dense.h>
+
+#include "log.h"
+#include "ode.h"
 
 const char *sf_name(sf_kind k) {
   return k == SF_PAPER34 ? "paper eq. (34)" : "corrected slow flow (NOTES §7)";
@@ -116,55 +113,14 @@ int sf_jac(sf_kind k, const sf_params *P, const double u[4], double J[16]) {
   return 0;
 }
 
-/* ---- generic CVODE driver ---- */
-
-typedef struct {
-  int n;
-  sf_ode_fn f;
-  sf_ode_jac_fn jac;
-  void *user;
-  int stop;        /* set when f asked to stop (<0) */
-} ode_data;
-
-static int cv_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *ud) {
-  ode_data *d = ud;
-  const double *yy = N_VGetArrayPointer(y);
-  for (int i = 0; i < d->n; i++)
-    if (!isfinite(yy[i])) return 1; /* recoverable: CVODE retries with a smaller step */
-  int rc = d->f(t, yy, N_VGetArrayPointer(ydot), d->user);
-  if (rc < 0) d->stop = 1;
-  return rc;
-}
-
-static int cv_jac(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix Jm, void *ud, N_Vector t1, N_Vector t2,
-                  N_Vector t3) {
-  (void)fy, (void)t1, (void)t2, (void)t3;
-  ode_data *d = ud;
-  double J[256];
-  int rc = d->jac(t, N_VGetArrayPointer(y), J, d->user);
-  if (rc != 0) return rc;
-  for (sunindextype i = 0; i < d->n; i++)
-    for (sunindextype j = 0; j < d->n; j++) SM_ELEMENT_D(Jm, i, j) = J[i * d->n + j];
-  return 0;
-}
-
-static void flag_msg(char *err, size_t errsz, const char *call, int flag, double t) {
-  char *name = CVodeGetReturnFlagName(flag);
-  if (err) snprintf(err, errsz, "%s: %s at t=%.9g", call, name ? name : "unknown flag", t);
-  free(name);
-}
+/* ---- generic CVODE driver (ode.h) ---- */
 
 int sf_ode_solve(int n, sf_ode_fn f, sf_ode_jac_fn jac, void *user, const double *y0, const double *t,
                  size_t nt, double rtol, double atol, double *out, size_t *nout, char *err,
                  size_t errsz) {
-  SUNContext ctx = NULL;
-  N_Vector y = NULL;
-  SUNMatrix A = NULL;
-  SUNLinearSolver LS = NULL;
-  void *mem = NULL;
-  int rc = -1, flag;
+  ode *s = NULL;
+  int rc = -1;
   size_t k = 0;
-  ode_data d = {n, f, jac, user, 0};
   if (nout) *nout = 0;
   if (n < 1 || n > 16 || nt == 0) {
     if (err) snprintf(err, errsz, "sf_ode_solve: bad size n=%d nt=%zu", n, nt);
@@ -177,61 +133,26 @@ int sf_ode_solve(int n, sf_ode_fn f, sf_ode_jac_fn jac, void *user, const double
     rc = 0;
     goto done;
   }
-  if ((flag = SUNContext_Create(NULL, &ctx)) != 0) {
-    if (err) snprintf(err, errsz, "SUNContext_Create: flag %d", flag);
-    goto done;
-  }
-  y = N_VNew_Serial(n, ctx);
-  if (!y) {
-    if (err) snprintf(err, errsz, "N_VNew_Serial: out of memory");
-    goto done;
-  }
-  memcpy(N_VGetArrayPointer(y), y0, (size_t)n * sizeof(double));
-  mem = CVodeCreate(CV_BDF, ctx);
-  if (!mem) {
-    if (err) snprintf(err, errsz, "CVodeCreate: failed");
-    goto done;
-  }
-#define CVCHK(call, expr)                      \
-  if ((flag = (expr)) != CV_SUCCESS) {         \
-    flag_msg(err, errsz, call, flag, t[0]);    \
-    goto done;                                 \
-  }
-  CVCHK("CVodeSetErrHandlerFn", sim_cvode_quiet(mem));
-  CVCHK("CVodeInit", CVodeInit(mem, cv_rhs, t[0], y));
-  CVCHK("CVodeSStolerances", CVodeSStolerances(mem, rtol, atol));
-  CVCHK("CVodeSetUserData", CVodeSetUserData(mem, &d));
-  CVCHK("CVodeSetMaxNumSteps", CVodeSetMaxNumSteps(mem, 1000000L));
-  A = SUNDenseMatrix(n, n, ctx);
-  LS = A ? SUNLinSol_Dense(y, A, ctx) : NULL;
-  if (!A || !LS) {
-    if (err) snprintf(err, errsz, "SUNDenseMatrix/SUNLinSol_Dense: out of memory");
-    goto done;
-  }
-  CVCHK("CVodeSetLinearSolver", CVodeSetLinearSolver(mem, LS, A));
-  if (jac) CVCHK("CVodeSetJacFn", CVodeSetJacFn(mem, cv_jac));
-#undef CVCHK
+  ode_opts o;
+  ode_opts_default(&o);
+  o.method = ODE_BDF;
+  o.iter = ODE_NEWTON;
+  o.rtol = rtol;
+  o.atol = atol;
+  o.max_steps = 1000000L;
+  if (ode_create(n, f, jac, user, &o, t[0], y0, &s, err, errsz) != 0) goto done;
   for (; k < nt; k++) {
     double tr = t[k - 1];
-    flag = CVode(mem, t[k], y, &tr, CV_NORMAL);
-    if (flag < 0) {
-      if (d.stop) {
-        if (err) snprintf(err, errsz, "CVode: right-hand side refused the state at t=%.9g", tr);
-      } else {
-        flag_msg(err, errsz, "CVode", flag, tr);
-      }
+    int r = ode_advance(s, t[k], out + k * (size_t)n, &tr, err, errsz);
+    if (r != 0) {
+      if (r == -2) cp_errf(err, errsz, "CVode: right-hand side refused the state at t=%.9g", tr);
       goto done;
     }
-    memcpy(out + k * (size_t)n, N_VGetArrayPointer(y), (size_t)n * sizeof *out);
   }
   rc = 0;
 done:
   if (nout) *nout = k;
-  CVodeFree(&mem);
-  SUNLinSolFree(LS);
-  SUNMatDestroy(A);
-  N_VDestroy(y);
-  SUNContext_Free(&ctx);
+  ode_destroy(s);
   return rc;
 }
 

@@ -1,0 +1,346 @@
+#!/usr/bin/env python3
+"""compare.py: issue 12's figures for two builds of cartpend, new/old.
+
+Called by bench/compare.sh (which builds both).  Every row is measured for
+the old and the new program in the same run, alternating, and reported as
+the median of the runs, the ratio new/old and the goal met or missed.  The
+exact frequency response is also compared point by point: events (folds,
+Neimark-Sacker) in sigma1 and amplitudes against the old curve.
+Standard library only.
+"""
+import argparse
+import csv
+import json
+import os
+import re
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+
+ap = argparse.ArgumentParser()
+ap.add_argument("--old", required=True)
+ap.add_argument("--old-src", required=True)
+ap.add_argument("--old-name", default="old")
+ap.add_argument("--new", required=True)
+ap.add_argument("--new-src", required=True)
+ap.add_argument("--quick", action="store_true")
+ap.add_argument("--keep")
+args = ap.parse_args()
+
+PROG = {"old": os.path.abspath(args.old), "new": os.path.abspath(args.new)}
+SRC = {"old": os.path.abspath(args.old_src), "new": os.path.abspath(args.new_src)}
+tmp = os.path.abspath(args.keep) if args.keep else tempfile.mkdtemp(prefix="cartpend-compare.")
+os.makedirs(tmp, exist_ok=True)
+SLOW = 1 if args.quick else 3
+rows = []          # (label, new, old, unit, goal text, met: True/False/None)
+notes = []
+
+
+def run_rss(which, argv, cwd=None):
+    """As run, with the peak RSS (MiB) of the process from wait4."""
+    path = os.path.join(PROG[which], argv[0])
+    t0 = time.perf_counter()
+    p = subprocess.Popen([path] + argv[1:], cwd=cwd or SRC[which], stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE)
+    # read the pipes in threads so a chatty child cannot block
+    bufs = {"o": b"", "e": b""}
+
+    def rd(k, f):
+        bufs[k] = f.read()
+    th = [threading.Thread(target=rd, args=("o", p.stdout)), threading.Thread(target=rd, args=("e", p.stderr))]
+    for t in th:
+        t.start()
+    _, status, ru = os.wait4(p.pid, 0)
+    t1 = time.perf_counter()
+    for t in th:
+        t.join()
+    p.returncode = os.waitstatus_to_exitcode(status)
+    text = bufs["e"].decode(errors="replace") + bufs["o"].decode(errors="replace")
+    if p.returncode not in (0, 1):
+        sys.stderr.write(text[-2000:])
+        raise SystemExit(f"compare: {which}: {' '.join(argv)} exited {p.returncode}")
+    return t1 - t0, ru.ru_maxrss / 1024.0, text
+
+
+def paired(argv_fn, n, rss=False):
+    """Median wall time of n alternating runs of old and new."""
+    res = {"old": [], "new": []}
+    last = {}
+    for i in range(n):
+        for w in (("old", "new") if i % 2 == 0 else ("new", "old")):
+            t, m, text = run_rss(w, argv_fn(w, i))
+            res[w].append(t)
+            last[w] = (m, text)
+    return {w: statistics.median(res[w]) for w in res}, last
+
+
+def add(label, new, old, unit, goal, met):
+    rows.append((label, new, old, unit, goal, met))
+
+
+def write(path, text):
+    with open(path, "w") as f:
+        f.write(text)
+
+
+def stage_totals(text):
+    m = re.search(r"stage totals \(summed over workers\): (.*)", text)
+    out = {}
+    if m:
+        for k, v in re.findall(r"([a-z]+) ([0-9.]+) s", m.group(1)):
+            out[k] = float(v)
+    return out
+
+
+# ---- inputs shared by both programs ---------------------------------------
+hyst_src = os.path.join(SRC["new"], "cases/examples/hysteresis.yaml")
+hyst = open(hyst_src).read()
+hyst_nosweep = hyst.replace("sweeps: true", "sweeps: false")
+assert hyst_nosweep != hyst, "hysteresis.yaml: 'sweeps: true' not found"
+write(f"{tmp}/hyst_nosweep.yaml", hyst_nosweep)
+write(f"{tmp}/hyst_sweep.yaml", hyst)
+write(f"{tmp}/one.yaml", """name: one
+model: full
+parameters: {mu: 0.1, alpha: 15, K: 0.9, c1: 0.05, c2: 0.04, f: 0.005, p: 0.95}
+initial: {xi: 0.02, theta: 0.3}
+time: {tau_end: 200, dtau: 0.05}
+solver: {method: adams, rtol: 1.0e-10, atol: 1.0e-12}
+""")
+write(f"{tmp}/frames1000.yaml", """name: frames1000
+model: full
+parameters: {mu: 0.1, alpha: 15, K: 0.9, c1: 0.05, c2: 0.04, f: 0.005, p: 0.95}
+initial: {xi: 0.02, theta: 0.3}
+time: {tau_end: 200, dtau: 0.05}
+analysis: {exact: false}
+animation: {width: 1280, height: 720, time_unit: tau, start: 0, end: 99.9, fps: 10}
+""")
+fig02 = os.path.join(SRC["new"], "cases/paper/fig02.yaml")
+# the figure row times simulation + figures: the exact response left out
+write(f"{tmp}/fig02_plot.yaml", open(fig02).read().rstrip("\n") + "\nanalysis: {exact: false, sweeps: false}\n")
+
+# ---- start-up ---------------------------------------------------------------
+med, _ = paired(lambda w, i: ["cartpend", "--version"], 11)
+add("cartpend --version", med["new"] * 1e3, med["old"] * 1e3, "ms", "< 10 ms and >= 8x faster",
+    med["new"] < 0.010 and med["new"] <= med["old"] / 8)
+med, _ = paired(lambda w, i: ["cartpend", "check", fig02], 11)
+add("cartpend check fig02.yaml", med["new"] * 1e3, med["old"] * 1e3, "ms", "< 10 ms and >= 8x faster",
+    med["new"] < 0.010 and med["new"] <= med["old"] / 8)
+med, _ = paired(lambda w, i: ["cartpend", "-q", "simulate", f"{tmp}/one.yaml", "-o", f"{tmp}/sim-{w}"], 7)
+# the scipy process of issue 12 (solve_ivp, same case, whole process): 363 ms
+add("simulate one case (tau 0..200, rtol 1e-10)", med["new"] * 1e3, med["old"] * 1e3, "ms",
+    "<= 0.1 x scipy (36.3 ms)", med["new"] <= 0.0363)
+
+# ---- exact frequency response ------------------------------------------------
+exact = {"old": [], "new": []}
+logs = {}
+for i in range(SLOW):
+    for w in (("old", "new") if i % 2 == 0 else ("new", "old")):
+        t, m, text = run_rss(w, ["cartpend", "analyse", f"{tmp}/hyst_nosweep.yaml", "-o", f"{tmp}/exact-{w}"])
+        st = stage_totals(text)
+        exact[w].append(st.get("analyse", t))
+        logs[w] = text
+e_old, e_new = statistics.median(exact["old"]), statistics.median(exact["new"])
+add("exact FRC hysteresis.yaml, sweeps off (analyse stage)", e_new, e_old, "s", ">= 10x faster",
+    e_new <= e_old / 10)
+
+
+def events(w):
+    s = json.load(open(f"{tmp}/exact-{w}/hysteresis/summary.json"))
+    txt = s["exact"]["intervals_text"]
+    return [(k, float(v)) for k, v in re.findall(r"(fold|Neimark-Sacker|branch point|period doubling) at sigma1 = ([-+0-9.eE]+)", txt)]
+
+
+def branches(w):
+    br = {}
+    with open(f"{tmp}/exact-{w}/hysteresis/exact_frc.csv") as f:
+        for r in csv.DictReader(x for x in f if not x.startswith("#")):
+            br.setdefault(r["branch"], []).append((float(r["sigma1"]), float(r["amp_xi"]), float(r["amp_theta"])))
+    return [br[k] for k in sorted(br)]
+
+
+ev_old, ev_new = events("old"), events("new")
+dev = 0.0
+if [k for k, _ in ev_old] != [k for k, _ in ev_new]:
+    dev = float("inf")
+    notes.append(f"events differ: old {ev_old}, new {ev_new}")
+else:
+    dev = max([abs(a[1] - b[1]) for a, b in zip(ev_old, ev_new)] or [0.0])
+add(f"  fold/NS sigma1, {len(ev_new)} events: max |new - old|", dev, 0.0, "", "<= 1e-7", dev <= 1e-7)
+
+
+def lagrange(us, vs, u):
+    s = 0.0
+    for i, (ui, vi) in enumerate(zip(us, vs)):
+        w = vi
+        for j, uj in enumerate(us):
+            if j != i:
+                w *= (u - uj) / (ui - uj)
+        s += w
+    return s
+
+
+def curve_dev(old, new):
+    """Largest amplitude difference of the new points from the old (dense)
+    curve: the old curve is interpolated (degree 4 in its chord length)
+    around each new point; where the curve runs steeply in sigma1 (a fold),
+    the distance normal to it in the (sigma1, amplitude) plane is used."""
+    worst = [0.0, 0.0]
+    chord = [0.0]
+    for a, b in zip(old, old[1:]):
+        chord.append(chord[-1] + ((a[0] - b[0]) ** 2 + (a[1] - b[1]) ** 2 + (a[2] - b[2]) ** 2) ** 0.5)
+    for q in new:
+        k = min(range(len(old)), key=lambda i: (old[i][0] - q[0]) ** 2 + (old[i][1] - q[1]) ** 2 + (old[i][2] - q[2]) ** 2)
+        lo = max(0, min(k - 2, len(old) - 5))
+        idx = list(range(lo, min(lo + 5, len(old))))
+        us = [chord[i] for i in idx]
+        for c in (1, 2):
+            fs = [old[i][0] for i in idx]
+            vs = [old[i][c] for i in idx]
+            # closest point of the interpolant to q in (sigma1, amp): golden search
+            a_, b_ = us[0], us[-1]
+            g = (5 ** 0.5 - 1) / 2
+            dist = lambda u: (lagrange(us, fs, u) - q[0]) ** 2 + (lagrange(us, vs, u) - q[c]) ** 2
+            x1, x2 = b_ - g * (b_ - a_), a_ + g * (b_ - a_)
+            for _ in range(80):
+                if dist(x1) < dist(x2):
+                    b_ = x2
+                else:
+                    a_ = x1
+                x1, x2 = b_ - g * (b_ - a_), a_ + g * (b_ - a_)
+            u = 0.5 * (a_ + b_)
+            # same sigma1 where the curve is not steep: Newton on sigma1(u) = q
+            h = 1e-7 * (us[-1] - us[0])
+            for _ in range(20):
+                d1 = (lagrange(us, fs, u + h) - lagrange(us, fs, u - h)) / (2 * h)
+                dv = (lagrange(us, vs, u + h) - lagrange(us, vs, u - h)) / (2 * h)
+                if abs(d1) < 0.2 * abs(dv):
+                    break
+                u -= (lagrange(us, fs, u) - q[0]) / d1
+            worst[c - 1] = max(worst[c - 1], dist(u) ** 0.5)
+    return worst
+
+
+bo, bn = branches("old"), branches("new")
+if len(bo) != len(bn):
+    notes.append(f"exact FRC: {len(bo)} branch(es) old, {len(bn)} new")
+    amp = [float("inf")] * 2
+else:
+    amp = [0.0, 0.0]
+    for o, n in zip(bo, bn):
+        w = curve_dev(o, n)
+        amp = [max(amp[0], w[0]), max(amp[1], w[1])]
+npts_old, npts_new = sum(len(b) for b in bo), sum(len(b) for b in bn)
+add(f"  amplitudes xi, theta ({npts_new} new points on the old {npts_old}): max |new - old|",
+    max(amp), 0.0, "", "<= 1e-8", max(amp) <= 1e-8)
+notes.append(f"exact FRC amplitude deviations: xi {amp[0]:.2e}, theta {amp[1]:.2e}; events old {ev_old}")
+
+# ---- time sweeps ---------------------------------------------------------------
+sw = {"old": [], "new": []}
+for i in range(max(1, SLOW - 2)):
+    for w in (("old", "new") if i % 2 == 0 else ("new", "old")):
+        t, m, text = run_rss(w, ["cartpend", "analyse", f"{tmp}/hyst_sweep.yaml", "-o", f"{tmp}/sweep-{w}"])
+        sw[w].append(stage_totals(text).get("analyse", t))
+s_old = statistics.median(sw["old"]) - e_old
+s_new = statistics.median(sw["new"]) - e_new
+add("time sweeps up+down, hysteresis.yaml (analyse with - without)", s_new, s_old, "s", ">= 5x faster",
+    s_new <= s_old / 5)
+
+
+def jumps(w, name):
+    pts = []
+    with open(f"{tmp}/sweep-{w}/hysteresis/{name}") as f:
+        for r in csv.DictReader(x for x in f if not x.startswith("#")):
+            pts.append((float(r["sigma1"]), float(r["amp_theta"]), int(r["converged"])))
+    # a jump: between two settled points the theta amplitude changes by > 20 %,
+    # or the sweep leaves / regains settled (periodic) motion
+    out = []
+    for a, b in zip(pts, pts[1:]):
+        if a[2] != b[2] or (a[2] and abs(a[1] - b[1]) > 0.2 * max(a[1], b[1])):
+            out.append(round(0.5 * (a[0] + b[0]), 6))
+    nconv = sum(p[2] for p in pts)
+    return out, nconv, len(pts)
+
+
+same = True
+for name in ("sweep_up.csv", "sweep_down.csv"):
+    jo, co, no = jumps("old", name)
+    jn, cn, nn = jumps("new", name)
+    same = same and jo == jn
+    notes.append(f"{name}: jumps old {jo} (settled {co}/{no}), new {jn} (settled {cn}/{nn})")
+add("  sweep jump locations (sigma1 intervals) identical", 1.0 if same else 0.0, 1.0, "", "same", same)
+
+# ---- paper job ------------------------------------------------------------------
+cold = {"old": [], "new": []}
+warm = {"old": [], "new": []}
+stg = {}
+rss_paper = {}
+for i in range(SLOW if not args.quick else 1):
+    for w in (("old", "new") if i % 2 == 0 else ("new", "old")):
+        out = f"{tmp}/paper-{w}"
+        shutil.rmtree(out, ignore_errors=True)
+        t, m, text = run_rss(w, ["cartpend", "run", "-o", out])
+        cold[w].append(t)
+        rss_paper[w] = max(rss_paper.get(w, 0.0), m)
+        stg.setdefault(w, []).append(stage_totals(text))
+        t, m, text = run_rss(w, ["cartpend", "run", "-o", out])
+        warm[w].append(t)
+c_old, c_new = statistics.median(cold["old"]), statistics.median(cold["new"])
+add("paper job cold (cartpend run, empty OUT)", c_new, c_old, "s", "< 10 s", c_new < 10.0)
+for k in ("simulate", "analyse", "figures", "frames"):
+    vo = statistics.median(s.get(k, 0.0) for s in stg["old"])
+    vn = statistics.median(s.get(k, 0.0) for s in stg["new"])
+    add(f"  stage {k} (CPU-s summed over workers)", vn, vo, "s", "", None)
+w_old, w_new = statistics.median(warm["old"]), statistics.median(warm["new"])
+add("paper job warm (nothing changed)", w_new, w_old, "s", "< 0.3 s", w_new < 0.3)
+add("peak RSS, paper job cold", rss_paper["new"], rss_paper["old"], "MiB", "stated", None)
+
+# ---- frames ------------------------------------------------------------------------
+fps = {}
+for w in ("old", "new"):
+    vals = []
+    for i in range(SLOW):
+        _, _, text = run_rss(w, ["bench_render", "-n", "300"], cwd=tmp)
+        m = re.search(r"end to end\s+[0-9.]+ ms/frame\s+([0-9.]+) frames/s", text)
+        if m:
+            vals.append(float(m.group(1)))
+    fps[w] = statistics.median(vals) if vals else float("nan")
+add("frames/s end to end 1280x720 (bench_render)", fps["new"], fps["old"], "1/s", ">= 150 frames/s",
+    fps["new"] >= 150)
+rssf = {}
+tf = {}
+for w in ("old", "new"):
+    out = f"{tmp}/frames-{w}"
+    shutil.rmtree(out, ignore_errors=True)
+    t, m, text = run_rss(w, ["cartpend", "render", f"{tmp}/frames1000.yaml", "-o", out])
+    nfr = len([x for x in os.listdir(f"{out}/frames1000/frames")]) if os.path.isdir(f"{out}/frames1000/frames") else 0
+    rssf[w], tf[w] = m, t
+    notes.append(f"1000-frame render ({w}): {nfr} frames, {t:.2f} s, peak RSS {m:.0f} MiB")
+add("peak RSS, 1000-frame render 1280x720", rssf["new"], rssf["old"], "MiB", "stated", None)
+
+# ---- one figure type ------------------------------------------------------------------
+med, _ = paired(lambda w, i: ["cartpend", "-q", "plot", f"{tmp}/fig02_plot.yaml", "--formats", "png,pdf", "--dpi", "300", "-o",
+                              f"{tmp}/plot-{w}-{i}"], 5)
+add("plot fig02 (3 cases, PNG 300 dpi + PDF, whole process)", med["new"], med["old"], "s",
+    "<= 0.078 s (10x matplotlib 0.78 s)", med["new"] <= 0.078)
+
+# ---- table ----------------------------------------------------------------------------
+print(f"\ncartpend benchmark: new = {SRC['new']} vs old = {args.old_name}; "
+      f"medians of paired runs ({'quick' if args.quick else 'full'}); machine load {os.getloadavg()[0]:.1f}\n")
+print(f"| {'figure':<62} | {'new':>10} | {'old':>10} | {'new/old':>8} | {'goal':<34} | met |")
+print(f"|{'-' * 64}|{'-' * 12}|{'-' * 12}|{'-' * 10}|{'-' * 36}|-----|")
+for label, n, o, unit, goal, met in rows:
+    fmt = (lambda v: f"{v:.3g} {unit}".strip()) if unit else (lambda v: f"{v:.2e}")
+    ratio = f"{n / o:.3f}" if o else ""
+    ms = "" if met is None else ("yes" if met else "NO")
+    print(f"| {label:<62} | {fmt(n):>10} | {fmt(o) if o else '':>10} | {ratio:>8} | {goal:<34} | {ms:<3} |")
+print()
+for n in notes:
+    print("note:", n)
+if not args.keep:
+    shutil.rmtree(tmp, ignore_errors=True)
+else:
+    print("outputs kept in", tmp)
