@@ -1,11 +1,11 @@
 # core: file utilities, linear algebra, model equations (cp_util), then case
 # files and simulation (cp_core).
 pkg_check_modules(NETTLE REQUIRED IMPORTED_TARGET nettle)
-add_library(cp_util STATIC src/util/fs.c src/util/log.c src/util/buf.c src/model.c src/linalg.c src/anim_opts.c)
+add_library(cp_util STATIC src/util/fs.c src/util/log.c src/util/buf.c src/model.c src/linalg.c)
 target_include_directories(cp_util PUBLIC src src/util ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(cp_util PUBLIC cp_warnings PkgConfig::NETTLE ${LAPACK_LIBRARIES} Threads::Threads m)
 
-add_library(cp_core STATIC src/case.c src/sim.c src/meta.c)
+add_library(cp_core STATIC src/case.c src/case_keys.c src/case_read.c src/anim_opts.c src/outpath.c src/sim.c src/meta.c)
 target_link_libraries(cp_core PUBLIC cp_util cp_sundials PkgConfig::YAML)
 
 # test helper: tiny assertion macros shared by every test program

@@ -16,7 +16,7 @@ target_include_directories(cp_render PUBLIC src/render src)
 # the CPU anti-aliasing is the hot loop of every frame: let it vectorise
 set_source_files_properties(src/render/aa.c PROPERTIES COMPILE_OPTIONS -O3)
 target_compile_definitions(cp_render PRIVATE CP_SHADER_INSTALL_DIR="${CP_SHADER_INSTALL_DIR}")
-target_link_libraries(cp_render PUBLIC cp_util PkgConfig::PANGOCAIRO Threads::Threads m)
+target_link_libraries(cp_render PUBLIC cp_core cp_util PkgConfig::PANGOCAIRO Threads::Threads m)
 
 # Back ends are optional: a build with neither still builds, and
 # render_create then says which one is missing.  The GL entry points come

@@ -1,16 +1,18 @@
-/* case.c: YAML case files (libyaml document API) -> cp_group of cp_case.
+/* case.c: checked case-file text -> cp_group of read-only cp_case.
  *
- * The file is loaded once into a libyaml document, whose nodes keep their
- * line/column marks, then walked against a key table.  Sweeps (lists given
- * for scalar keys) are found in a first walk and expanded by re-walking the
- * document once per combination, so each case is built from defaults by the
- * same code path. */
+ * The libyaml document (its nodes keep line/column marks) is walked against
+ * the key table (case_keys.c) once per sweep combination, so every case is
+ * built from the defaults by the same code; the parameter form is resolved,
+ * then the cross-key checks run (time window and samples, animation window
+ * and frames, picture and figure sizes, names and folders).  case_read.c has
+ * bounded the bytes and the YAML shape before this sees them. */
 #include "case.h"
 
 #include <ctype.h>
 #include <errno.h>
 #include <math.h>
 #include <stdarg.h>
+#include <stdatomic.h>
 #include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -18,92 +20,25 @@
 #include <strings.h>
 #include <yaml.h>
 
+#include "case_int.h"
 #include "fs.h"
+#include "log.h"
 
 #define MAX_SWEEPS 4
-#define MAX_GROUP_CASES 256
+#define KEYS CP_KEYS
+#define NKEYS CP_NKEYS
+#define SECTIONS CP_SECTIONS
+#define NSECTIONS CP_NSECTIONS
 
-/* ---- defaults ---------------------------------------------------------- */
 
-void case_defaults(cp_case *c) {
-  memset(c, 0, sizeof *c);
-  c->model = CP_MODEL_FULL;
-  c->given = CP_GIVEN_DIMLESS;
-  c->phys.g = 9.81;
-  c->par.p = 1.0;
-  c->tau0 = 0.0;
-  c->tau1 = 200.0;
-  c->dtau = 0.1;
-  c->method = CP_METHOD_ADAMS;
-  c->rtol = 1e-10;
-  c->atol = 1e-12;
-  c->max_steps = 500000;
-
-  cp_analysis_opts *a = &c->analysis;
-  a->enabled = 1;
-  a->sigma1_min = -0.1;
-  a->sigma1_max = 0.1;
-  a->sigma1_points = 201;
-  a->sigma2 = 0.003;
-  a->eps = 0.0;
-  a->a0 = -1.0; /* <0: from the initial conditions */
-  a->b0 = -1.0;
-  a->exact = 1; /* the exact periodic responses (shooting + continuation), ~1-2 s a case */
-  a->sweeps = 0; /* slow (integration to steady state per sigma1): opt in */
-  a->sweep_points = 41;
-
-  /* the renderer's suggested look, animated in tau by default */
-  case_anim_defaults(&c->anim);
-  c->anim.enabled = 1;
-  c->anim.fps = 25.0;
-  c->anim.time_in_tau = 1;
-  c->anim.t_end = 20.0;
-
-  cp_plot_opts *p = &c->plot;
-  p->enabled = 1;
-  snprintf(p->formats, sizeof p->formats, "png,svg,pdf");
-  p->width_mm = 175.0;
-  p->height_mm = 0.0;
-  p->font_pt = 8.0;
-  p->dpi = 300.0;
-  p->windows[0] = 100.0;
-  p->windows[1] = 200.0;
-}
-
-void case_warn(cp_case *c, const char *fmt, ...) {
-  if (c->nwarn >= CP_MAX_WARN) return;
-  va_list ap;
-  va_start(ap, fmt);
-  vsnprintf(c->warn[c->nwarn], sizeof c->warn[0], fmt, ap);
-  va_end(ap);
-  c->nwarn++;
-}
-
-/* ---- key table --------------------------------------------------------- */
-
-typedef enum { T_NUM, T_INT, T_BOOL, T_STR, T_VEC3, T_VEC2, T_MODEL, T_METHOD, T_TIMEUNIT } ktype;
-
-/* value constraints */
-enum { C_ANY = 0, C_POS = 1, C_NONNEG = 2, C_UNIT = 3 /* 0..1 */ };
-
-/* parameter keys are recorded as "given" so the parameter form can be told */
-enum {
-  G_NONE = 0,
-  G_M, G_m, G_l, G_k, G_b1, G_b2, G_F, G_Omega, G_g,
-  G_omega1, G_omega2, G_c1, G_c2, G_f, G_p, G_mu, G_alpha, G_K,
-  G_COUNT
-};
+/* ---- walking context --------------------------------------------------- */
 
 typedef struct {
-  const char *section; /* "" for top level */
-  const char *key;
-  ktype type;
-  size_t off;          /* offset into cp_case (or into the scratch for params) */
-  size_t size;         /* for strings */
-  int constraint;
-  int given;           /* G_* for parameter keys */
-  const char *help;
-} keydef;
+  yaml_node_t *node;   /* the sequence given for a scalar key */
+  const cp_keydef *k;
+  char key[64];        /* "section.key" */
+  int count;
+} sweep;
 
 /* Parameters are read into a scratch block first: the form (physical,
  * paper, dimensionless) is only known once all keys are seen. */
@@ -113,120 +48,6 @@ typedef struct {
   yaml_mark_t mark[G_COUNT];
 } pscratch;
 
-#define OFF(field) offsetof(cp_case, field)
-#define SZ(field) sizeof(((cp_case *)0)->field)
-
-static const keydef KEYS[] = {
-    {"", "name", T_STR, OFF(name), SZ(name), 0, 0, "case name (file-name safe)"},
-    {"", "title", T_STR, OFF(title), SZ(title), 0, 0, "title"},
-    {"", "description", T_STR, OFF(description), SZ(description), 0, 0, "description"},
-    {"", "label", T_STR, OFF(label), SZ(label), 0, 0, "legend label"},
-    {"", "model", T_MODEL, OFF(model), 0, 0, 0, "full | small-angle"},
-    {"", "output", T_STR, 0, 0, 0, 0, "output sub-folder (inside OUT)"},
-    {"", "paper_claim", T_STR, OFF(paper_claim), SZ(paper_claim), 0, 0, "what the paper states, for comparison"},
-    {"", "figure_note", T_STR, OFF(figure_note), SZ(figure_note), 0, 0, "caption note (what was assumed)"},
-
-    {"parameters", "M", T_NUM, 0, 0, C_POS, G_M, "cart mass, kg"},
-    {"parameters", "m", T_NUM, 0, 0, C_POS, G_m, "link mass, kg"},
-    {"parameters", "l", T_NUM, 0, 0, C_POS, G_l, "link length, m"},
-    {"parameters", "k", T_NUM, 0, 0, C_POS, G_k, "spring stiffness, N/m"},
-    {"parameters", "b1", T_NUM, 0, 0, C_NONNEG, G_b1, "cart damping, N s/m"},
-    {"parameters", "b2", T_NUM, 0, 0, C_NONNEG, G_b2, "hinge damping, N m s"},
-    {"parameters", "F", T_NUM, 0, 0, C_ANY, G_F, "force amplitude F*, N"},
-    {"parameters", "Omega", T_NUM, 0, 0, C_POS, G_Omega, "forcing frequency, rad/s"},
-    {"parameters", "g", T_NUM, 0, 0, C_POS, G_g, "gravity, m/s^2"},
-    {"parameters", "omega1", T_NUM, 0, 0, C_POS, G_omega1, "sqrt(k/J), 1/s"},
-    {"parameters", "omega2", T_NUM, 0, 0, C_POS, G_omega2, "sqrt(3g/2l), 1/s"},
-    {"parameters", "c1", T_NUM, 0, 0, C_NONNEG, G_c1, "dimensionless cart damping"},
-    {"parameters", "c2", T_NUM, 0, 0, C_NONNEG, G_c2, "dimensionless hinge damping"},
-    {"parameters", "f", T_NUM, 0, 0, C_ANY, G_f, "dimensionless force amplitude"},
-    {"parameters", "p", T_NUM, 0, 0, C_POS, G_p, "Omega/omega1"},
-    {"parameters", "mu", T_NUM, 0, 0, C_POS, G_mu, "m/2J"},
-    {"parameters", "alpha", T_NUM, 0, 0, C_POS, G_alpha, "3J/m"},
-    {"parameters", "K", T_NUM, 0, 0, C_POS, G_K, "omega2/omega1"},
-
-    {"initial", "xi", T_NUM, OFF(y0[0]), 0, 0, 0, "X/l at tau0"},
-    {"initial", "xi_dot", T_NUM, OFF(y0[1]), 0, 0, 0, "dxi/dtau"},
-    {"initial", "theta", T_NUM, OFF(y0[2]), 0, 0, 0, "link angle, rad"},
-    {"initial", "theta_dot", T_NUM, OFF(y0[3]), 0, 0, 0, "dtheta/dtau"},
-
-    {"time", "tau_start", T_NUM, OFF(tau0), 0, C_NONNEG, 0, "start of integration"},
-    {"time", "tau_end", T_NUM, OFF(tau1), 0, C_POS, 0, "end of integration"},
-    {"time", "dtau", T_NUM, OFF(dtau), 0, C_POS, 0, "output spacing"},
-
-    {"solver", "method", T_METHOD, OFF(method), 0, 0, 0, "adams | bdf"},
-    {"solver", "rtol", T_NUM, OFF(rtol), 0, C_POS, 0, "relative tolerance"},
-    {"solver", "atol", T_NUM, OFF(atol), 0, C_POS, 0, "absolute tolerance"},
-    {"solver", "max_steps", T_INT, OFF(max_steps), 0, C_POS, 0, "CVODE mxstep"},
-
-    {"analysis", "enabled", T_BOOL, OFF(analysis.enabled), 0, 0, 0, ""},
-    {"analysis", "sigma1_min", T_NUM, OFF(analysis.sigma1_min), 0, 0, 0, ""},
-    {"analysis", "sigma1_max", T_NUM, OFF(analysis.sigma1_max), 0, 0, 0, ""},
-    {"analysis", "sigma1_points", T_INT, OFF(analysis.sigma1_points), 0, C_POS, 0, ""},
-    {"analysis", "sigma2", T_NUM, OFF(analysis.sigma2), 0, 0, 0, ""},
-    {"analysis", "eps", T_NUM, OFF(analysis.eps), 0, C_NONNEG, 0, ""},
-    {"analysis", "a0", T_NUM, OFF(analysis.a0), 0, 0, 0, ""},
-    {"analysis", "b0", T_NUM, OFF(analysis.b0), 0, 0, 0, ""},
-    {"analysis", "theta1_0", T_NUM, OFF(analysis.phase1_0), 0, 0, 0, ""},
-    {"analysis", "theta2_0", T_NUM, OFF(analysis.phase2_0), 0, 0, 0, ""},
-    {"analysis", "exact", T_BOOL, OFF(analysis.exact), 0, 0, 0, ""},
-    {"analysis", "sweeps", T_BOOL, OFF(analysis.sweeps), 0, 0, 0, ""},
-    {"analysis", "sweep_points", T_INT, OFF(analysis.sweep_points), 0, C_POS, 0, "sigma1 values per sweep"},
-
-    {"animation", "enabled", T_BOOL, OFF(anim.enabled), 0, 0, 0, ""},
-    {"animation", "width", T_INT, OFF(anim.width), 0, C_POS, 0, ""},
-    {"animation", "height", T_INT, OFF(anim.height), 0, C_POS, 0, ""},
-    {"animation", "fps", T_NUM, OFF(anim.fps), 0, C_POS, 0, ""},
-    {"animation", "time_unit", T_TIMEUNIT, OFF(anim.time_in_tau), 0, 0, 0, "tau | seconds"},
-    {"animation", "start", T_NUM, OFF(anim.t_start), 0, 0, 0, ""},
-    {"animation", "end", T_NUM, OFF(anim.t_end), 0, 0, 0, ""},
-    {"animation", "still_at", T_NUM, OFF(anim.still_at), 0, 0, 0, ""},
-    {"animation", "msaa", T_INT, OFF(anim.msaa), 0, C_NONNEG, 0, "0 none, 1 FXAA, >=2 MSAA samples"},
-    {"animation", "overlay", T_BOOL, OFF(anim.overlay), 0, 0, 0, ""},
-    {"animation", "x_scale", T_NUM, OFF(anim.x_scale), 0, C_POS, 0, ""},
-    {"animation", "camera_eye", T_VEC3, OFF(anim.cam_eye), 0, 0, 0, ""},
-    {"animation", "camera_target", T_VEC3, OFF(anim.cam_target), 0, 0, 0, ""},
-    {"animation", "fov_deg", T_NUM, OFF(anim.fov_deg), 0, 0, 0, "<= 0: orthographic"},
-    {"animation", "ortho_height", T_NUM, OFF(anim.ortho_height), 0, C_NONNEG, 0, ""},
-    {"animation", "background", T_VEC3, OFF(anim.bg), 0, C_UNIT, 0, ""},
-    {"animation", "cart_color", T_VEC3, OFF(anim.cart_rgb), 0, C_UNIT, 0, ""},
-    {"animation", "link_color", T_VEC3, OFF(anim.link_rgb), 0, C_UNIT, 0, ""},
-    {"animation", "spring_color", T_VEC3, OFF(anim.spring_rgb), 0, C_UNIT, 0, ""},
-    {"animation", "arrow_color", T_VEC3, OFF(anim.arrow_rgb), 0, C_UNIT, 0, ""},
-    {"animation", "png_level", T_INT, OFF(anim.png_level), 0, C_NONNEG, 0, "zlib 0..9"},
-    {"animation", "png_filter", T_INT, OFF(anim.png_filter), 0, C_NONNEG, 0, "0..5"},
-    {"animation", "max_frames", T_INT, OFF(anim.max_frames), 0, C_POS, 0, ""},
-    {"animation", "force", T_BOOL, OFF(anim.force), 0, 0, 0, ""},
-    {"animation", "backend", T_STR, OFF(anim.backend), SZ(anim.backend), 0, 0, "osmesa | egl"},
-
-    {"paper_figures", "time_history", T_STR, OFF(pfig_time_history), SZ(pfig_time_history), 0, 0, "e.g. Fig. 2"},
-    {"paper_figures", "modulation", T_STR, OFF(pfig_modulation), SZ(pfig_modulation), 0, 0, "e.g. Figs 6-7"},
-    {"paper_figures", "frequency_response", T_STR, OFF(pfig_frc), SZ(pfig_frc), 0, 0, "e.g. Figs 10-11"},
-    {"paper_figures", "model", T_STR, OFF(pfig_model), SZ(pfig_model), 0, 0, "e.g. Fig. 1"},
-
-    {"figures", "enabled", T_BOOL, OFF(plot.enabled), 0, 0, 0, ""},
-    {"figures", "formats", T_STR, OFF(plot.formats), SZ(plot.formats), 0, 0, "png,svg,pdf"},
-    {"figures", "width_mm", T_NUM, OFF(plot.width_mm), 0, C_POS, 0, ""},
-    {"figures", "height_mm", T_NUM, OFF(plot.height_mm), 0, C_NONNEG, 0, ""},
-    {"figures", "font_pt", T_NUM, OFF(plot.font_pt), 0, C_POS, 0, ""},
-    {"figures", "dpi", T_NUM, OFF(plot.dpi), 0, C_POS, 0, ""},
-    {"figures", "windows", T_VEC2, OFF(plot.windows), 0, C_POS, 0, "two tau windows"},
-};
-#define NKEYS (sizeof KEYS / sizeof KEYS[0])
-
-static const char *SECTIONS[] = {"parameters", "initial", "time",    "solver",
-                                 "analysis",   "animation", "figures", "paper_figures"};
-#define NSECTIONS (sizeof SECTIONS / sizeof SECTIONS[0])
-
-/* ---- walking context --------------------------------------------------- */
-
-typedef struct {
-  yaml_node_t *node;   /* the sequence given for a scalar key */
-  char key[64];        /* "section.key" */
-  char shortkey[32];   /* "key" */
-  int count;
-} sweep;
-
 typedef struct {
   const char *path;
   yaml_document_t *doc;
@@ -235,12 +56,11 @@ typedef struct {
   sweep sweeps[MAX_SWEEPS];
   int nsweep;
   int choice[MAX_SWEEPS];
-  int discovering;     /* first walk: register sweeps */
+  int discovering;             /* first walk: register sweeps */
   pscratch ps;
-  char output[CP_PATH_MAX];
-  yaml_mark_t output_mark;
-  yaml_mark_t params_mark;
-  yaml_mark_t anim_mark;   /* the 'animation' key, for cross-key errors */
+  int have[NKEYS_MAX];              /* key given (this walk) */
+  yaml_mark_t mark[NKEYS_MAX];      /* where its value is */
+  yaml_mark_t smark[NSECTIONS_MAX]; /* where each section's key is */
   int have_params;
 } walk;
 
@@ -251,9 +71,17 @@ static int fail(walk *w, yaml_mark_t m, const char *fmt, ...) {
   va_start(ap, fmt);
   vsnprintf(msg, sizeof msg, fmt, ap);
   va_end(ap);
-  snprintf(w->err, w->errsz, "%s:%lu:%lu: %s", w->path, (unsigned long)m.line + 1,
-           (unsigned long)m.column + 1, msg);
+  cp_errf(w->err, w->errsz, "%s:%lu:%lu: %s", w->path, (unsigned long)m.line + 1, (unsigned long)m.column + 1, msg);
   return -1;
+}
+
+/* Where a cross-key error points: the key's value, else its section, else 1:1. */
+static yaml_mark_t mark_of(const walk *w, const char *section, const char *key) {
+  const cp_keydef *k = key_find(section, key);
+  if (k && w->have[k - KEYS]) return w->mark[k - KEYS];
+  for (size_t i = 0; i < NSECTIONS; i++)
+    if (!strcmp(SECTIONS[i], section)) return w->smark[i];
+  return (yaml_mark_t){0, 0, 0};
 }
 
 static const char *scalar(yaml_node_t *n) { return (const char *)n->data.scalar.value; }
@@ -262,7 +90,7 @@ static const char *scalar(yaml_node_t *n) { return (const char *)n->data.scalar.
 static size_t edit_distance(const char *a, const char *b) {
   size_t la = strlen(a), lb = strlen(b);
   size_t row[64];
-  if (lb >= 63) return 99;
+  if (lb >= 63 || la > 200) return 99;
   for (size_t j = 0; j <= lb; j++) row[j] = j;
   for (size_t i = 1; i <= la; i++) {
     size_t prev = row[0];
@@ -295,7 +123,9 @@ static const char *suggest(const char *section, const char *key) {
   return best;
 }
 
-static int parse_number(walk *w, yaml_node_t *n, const char *key, int constraint, double *out) {
+/* A finite number within the row's bounds. */
+static int parse_number(walk *w, yaml_node_t *n, const cp_keydef *k, double *out) {
+  const char *key = k->key;
   if (n->type != YAML_SCALAR_NODE) return fail(w, n->start_mark, "'%s': expected a number", key);
   const char *s = scalar(n);
   if (s[0] == '\0') return fail(w, n->start_mark, "'%s': missing value", key);
@@ -303,23 +133,35 @@ static int parse_number(walk *w, yaml_node_t *n, const char *key, int constraint
   const char *t = (s[0] == '-' || s[0] == '+') ? s + 1 : s;
   if (!strcasecmp(t, ".nan") || !strcasecmp(t, ".inf") || !strcasecmp(t, "nan") || !strcasecmp(t, "inf") ||
       !strcasecmp(t, "infinity"))
-    return fail(w, n->start_mark, "'%s': value must be finite, got '%s'", key, s);
+    return fail(w, n->start_mark, "'%s': value must be finite, got '%.40s'", key, s);
   char *end = NULL;
   errno = 0;
   double v = strtod(s, &end);
   while (end && isspace((unsigned char)*end)) end++;
   if (end == s || (end && *end != '\0'))
-    return fail(w, n->start_mark, "'%s': expected a number, got '%s'", key, s);
-  /* YAML spells these .nan/.inf; strtod's nan/inf are caught here too */
-  if (!isfinite(v))
-    return fail(w, n->start_mark, "'%s': value must be finite, got '%s'", key, s);
-  if (errno == ERANGE) return fail(w, n->start_mark, "'%s': value out of range: '%s'", key, s);
-  if (constraint == C_POS && !(v > 0.0))
-    return fail(w, n->start_mark, "'%s': must be positive, got %g", key, v);
-  if (constraint == C_NONNEG && !(v >= 0.0))
-    return fail(w, n->start_mark, "'%s': must not be negative, got %g", key, v);
-  if (constraint == C_UNIT && !(v >= 0.0 && v <= 1.0))
-    return fail(w, n->start_mark, "'%s': must lie in [0, 1], got %g", key, v);
+    return fail(w, n->start_mark, "'%s': expected a number, got '%.40s'", key, s);
+  if (!isfinite(v)) return fail(w, n->start_mark, "'%s': value must be finite, got '%.40s'", key, s);
+  if (errno == ERANGE && fabs(v) > 1.0) return fail(w, n->start_mark, "'%s': value out of range: '%.40s'", key, s);
+  if (k->type == CP_KEY_INT && v != floor(v))
+    return fail(w, n->start_mark, "'%s': expected an integer, got %g", key, v);
+  if ((k->flags & CP_KF_ZERO_OK) && v == 0.0) return *out = v, 0;
+  int lo_ok = (k->flags & CP_KF_LO_OPEN) ? v > k->lo : v >= k->lo;
+  if (!lo_ok && k->lo >= 0 && !(v > 0.0))
+    return fail(w, n->start_mark, "'%s': must be %s, got %g", key,
+                (k->lo > 0 || (k->flags & CP_KF_LO_OPEN)) ? "positive" : "non-negative", v);
+  if (!lo_ok || v > k->hi) {
+    char lo[32], hi[32];
+    num_text(lo, sizeof lo, k->lo);
+    num_text(hi, sizeof hi, k->hi);
+    if (k->hi >= NOLIM)
+      return fail(w, n->start_mark, "'%s': %g must be %s %s%s%s", key, v, (k->flags & CP_KF_LO_OPEN) ? ">" : ">=", lo,
+                  k->unit && k->unit[0] ? " " : "", k->unit ? k->unit : "");
+    if (k->lo <= -NOLIM)
+      return fail(w, n->start_mark, "'%s': %g must be <= %s%s%s", key, v, hi, k->unit && k->unit[0] ? " " : "",
+                  k->unit ? k->unit : "");
+    return fail(w, n->start_mark, "'%s': %g is outside %s..%s%s%s%s", key, v, lo, hi, k->unit && k->unit[0] ? " " : "",
+                k->unit ? k->unit : "", (k->flags & CP_KF_ZERO_OK) ? " (or 0)" : "");
+  }
   *out = v;
   return 0;
 }
@@ -333,123 +175,141 @@ static int parse_bool(walk *w, yaml_node_t *n, const char *key, int *out) {
   return fail(w, n->start_mark, "'%s': expected true or false", key);
 }
 
+/* The word's value, or an error listing the words. */
+static int parse_word(walk *w, yaml_node_t *n, const cp_keydef *k, const char *s, int *value) {
+  for (int i = 0; k->words[i].word; i++)
+    if (!strcmp(k->words[i].word, s)) return *value = k->words[i].value, 0;
+  cp_str list = {0};
+  words_text(&list, k->words, k->type == CP_KEY_ENUM, "'");
+  int rc = fail(w, n->start_mark, "'%s': expected %s, got '%.60s'", k->key, str_cstr(&list), s);
+  str_free(&list);
+  return rc;
+}
+
 /* The node to use for a scalar key: the node itself, or the chosen element
  * of a sweep list (registered in the first walk). */
-static int pick(walk *w, yaml_node_t *n, const char *section, const char *key, yaml_node_t **out) {
-  if (n->type != YAML_SEQUENCE_NODE) {
+static int pick(walk *w, yaml_node_t *n, const cp_keydef *k, yaml_node_t **out) {
+  if (n->type != YAML_SEQUENCE_NODE || !(k->flags & CP_KF_SWEEP)) {
     *out = n;
     return 0;
   }
   int count = (int)(n->data.sequence.items.top - n->data.sequence.items.start);
-  if (count == 0) return fail(w, n->start_mark, "'%s': empty sweep list", key);
+  if (count == 0) return fail(w, n->start_mark, "'%s': empty sweep list", k->key);
   int idx = -1;
   for (int i = 0; i < w->nsweep; i++)
     if (w->sweeps[i].node == n) idx = i;
   if (idx < 0) {
-    if (!w->discovering) return fail(w, n->start_mark, "'%s': internal: unknown sweep", key);
-    if (w->nsweep >= MAX_SWEEPS) return fail(w, n->start_mark, "'%s': at most %d sweep keys per file", key, MAX_SWEEPS);
+    if (!w->discovering) return fail(w, n->start_mark, "'%s': internal: unknown sweep", k->key);
+    if (w->nsweep >= MAX_SWEEPS) return fail(w, n->start_mark, "'%s': at most %d sweep keys per file", k->key, MAX_SWEEPS);
     idx = w->nsweep++;
     sweep *s = &w->sweeps[idx];
     s->node = n;
+    s->k = k;
     s->count = count;
-    snprintf(s->key, sizeof s->key, "%s%s%s", section, section[0] ? "." : "", key);
-    snprintf(s->shortkey, sizeof s->shortkey, "%s", key);
+    snprintf(s->key, sizeof s->key, "%s%s%s", k->section, k->section[0] ? "." : "", k->key);
     w->choice[idx] = 0;
+    /* every value is checked once, in the first walk */
+    for (int i = 0; i < count; i++) {
+      yaml_node_t *it = yaml_document_get_node(w->doc, n->data.sequence.items.start[i]);
+      if (!it || it->type != YAML_SCALAR_NODE)
+        return fail(w, it ? it->start_mark : n->start_mark, "'%s': sweep values must be %s", k->key,
+                    k->type == CP_KEY_ENUM ? "words" : "numbers");
+    }
   }
   yaml_node_t *item = yaml_document_get_node(w->doc, n->data.sequence.items.start[w->choice[idx]]);
-  if (!item || item->type != YAML_SCALAR_NODE)
-    return fail(w, n->start_mark, "'%s': sweep values must be numbers", key);
+  if (!item || item->type != YAML_SCALAR_NODE) return fail(w, n->start_mark, "'%s': sweep values must be scalars", k->key);
   *out = item;
   return 0;
 }
 
-static int parse_vec(walk *w, yaml_node_t *n, const keydef *k, double *dst, int dim) {
-  if (n->type != YAML_SEQUENCE_NODE) return fail(w, n->start_mark, "'%s': expected a list of %d numbers", k->key, dim);
+static int parse_list(walk *w, yaml_node_t *n, const cp_keydef *k, cp_case *c) {
+  if (n->type != YAML_SEQUENCE_NODE)
+    return fail(w, n->start_mark, "'%s': expected a list of %d numbers", k->key, k->nmax);
   int count = (int)(n->data.sequence.items.top - n->data.sequence.items.start);
-  if (count != dim) return fail(w, n->start_mark, "'%s': expected %d numbers, got %d", k->key, dim, count);
-  for (int i = 0; i < dim; i++) {
-    yaml_node_t *it = yaml_document_get_node(w->doc, n->data.sequence.items.start[i]);
-    if (!it || parse_number(w, it, k->key, k->constraint, &dst[i]) != 0) return -1;
+  if (count < k->nmin || count > k->nmax) {
+    if (k->nmin == k->nmax) return fail(w, n->start_mark, "'%s': expected %d numbers, got %d", k->key, k->nmax, count);
+    return fail(w, n->start_mark, "'%s': expected %d to %d numbers, got %d", k->key, k->nmin, k->nmax, count);
   }
+  double *dst = (double *)(void *)((char *)c + k->off);
+  for (int i = 0; i < count; i++) {
+    yaml_node_t *it = yaml_document_get_node(w->doc, n->data.sequence.items.start[i]);
+    if (!it || parse_number(w, it, k, &dst[i]) != 0) return -1;
+  }
+  if (k->nmin < k->nmax) *(int *)(void *)((char *)c + k->cnt_off) = count;
   return 0;
 }
 
-static int set_key(walk *w, cp_case *c, const keydef *k, yaml_node_t *val) {
-  char *base = (char *)c;
-  yaml_node_t *n = val;
-  if (k->type == T_NUM || k->type == T_INT) {
-    if (pick(w, val, k->section, k->key, &n) != 0) return -1;
-  } else if (val->type == YAML_MAPPING_NODE) {
-    return fail(w, val->start_mark, "'%s': expected a value, got a mapping", k->key);
+/* CP_KF_CSV: a non-empty comma list of the row's words */
+static int check_csv(walk *w, yaml_node_t *n, const cp_keydef *k, const char *s) {
+  int ntok = 0;
+  for (const char *p = s; *p;) {
+    while (*p == ',' || isspace((unsigned char)*p)) p++;
+    if (!*p) break;
+    const char *q = p;
+    while (*q && *q != ',' && !isspace((unsigned char)*q)) q++;
+    char tok[32];
+    if ((size_t)(q - p) >= sizeof tok) return fail(w, n->start_mark, "'%s': '%.40s' is not in the list", k->key, p);
+    memcpy(tok, p, (size_t)(q - p));
+    tok[q - p] = '\0';
+    int v;
+    if (parse_word(w, n, k, tok, &v) != 0) return -1;
+    ntok++;
+    p = q;
   }
+  if (ntok == 0) return fail(w, n->start_mark, "'%s': empty list", k->key);
+  return 0;
+}
+
+static int set_key(walk *w, cp_case *c, const cp_keydef *k, yaml_node_t *val) {
+  char *f = (char *)c + k->off;
+  yaml_node_t *n = val;
+  if (k->type == CP_KEY_LIST) return parse_list(w, val, k, c);
+  if (pick(w, val, k, &n) != 0) return -1;
+  if (n->type == YAML_MAPPING_NODE) return fail(w, n->start_mark, "'%s': expected a value, got a mapping", k->key);
   switch (k->type) {
-    case T_NUM: {
+    case CP_KEY_NUM: {
       double v;
-      if (parse_number(w, n, k->key, k->constraint, &v) != 0) return -1;
-      if (k->given) {
-        w->ps.v[k->given] = v;
-        w->ps.have[k->given] = 1;
-        w->ps.mark[k->given] = n->start_mark;
+      if (parse_number(w, n, k, &v) != 0) return -1;
+      if (k->flags & CP_KF_PARAM) {
+        w->ps.v[k->param] = v;
+        w->ps.have[k->param] = 1;
+        w->ps.mark[k->param] = n->start_mark;
       } else {
-        *(double *)(void *)(base + k->off) = v;
+        *(double *)(void *)f = v;
       }
       return 0;
     }
-    case T_INT: {
+    case CP_KEY_INT: {
       double v;
-      if (parse_number(w, n, k->key, k->constraint, &v) != 0) return -1;
-      if (v != floor(v) || fabs(v) > 1e9) return fail(w, n->start_mark, "'%s': expected an integer, got %g", k->key, v);
-      if (!strcmp(k->key, "max_steps") || !strcmp(k->key, "max_frames"))
-        *(long *)(void *)(base + k->off) = (long)v;
-      else
-        *(int *)(void *)(base + k->off) = (int)v;
+      if (parse_number(w, n, k, &v) != 0) return -1;
+      if (k->size == sizeof(long)) *(long *)(void *)f = (long)v;
+      else *(int *)(void *)f = (int)v;
       return 0;
     }
-    case T_BOOL:
-      return parse_bool(w, n, k->key, (int *)(void *)(base + k->off));
-    case T_STR: {
+    case CP_KEY_BOOL: return parse_bool(w, n, k->key, (int *)(void *)f);
+    case CP_KEY_ENUM:
+      if (n->type != YAML_SCALAR_NODE) return fail(w, n->start_mark, "'%s': expected a word", k->key);
+      return parse_word(w, n, k, scalar(n), (int *)(void *)f);
+    case CP_KEY_STR: {
       if (n->type != YAML_SCALAR_NODE) return fail(w, n->start_mark, "'%s': expected a string", k->key);
       const char *s = scalar(n);
-      if (!strcmp(k->key, "output")) {
-        if (strlen(s) >= sizeof w->output) return fail(w, n->start_mark, "'output': path too long");
-        strcpy(w->output, s);
-        w->output_mark = n->start_mark;
-        return 0;
-      }
-      if (strlen(s) >= k->size) return fail(w, n->start_mark, "'%s': longer than %zu characters", k->key, k->size - 1);
-      strcpy(base + k->off, s);
+      if (n->data.scalar.length >= k->size)
+        return fail(w, n->start_mark, "'%s': longer than %zu bytes", k->key, k->size - 1);
+      int v;
+      if (k->words && !(k->flags & CP_KF_CSV) && parse_word(w, n, k, s, &v) != 0) return -1;
+      if (k->words && (k->flags & CP_KF_CSV) && check_csv(w, n, k, s) != 0) return -1;
+      memcpy(f, s, n->data.scalar.length + 1);
       return 0;
     }
-    case T_VEC3:
-      return parse_vec(w, n, k, (double *)(void *)(base + k->off), 3);
-    case T_VEC2:
-      return parse_vec(w, n, k, (double *)(void *)(base + k->off), 2);
-    case T_MODEL: {
-      const char *s = n->type == YAML_SCALAR_NODE ? scalar(n) : "";
-      if (!strcmp(s, "full")) c->model = CP_MODEL_FULL;
-      else if (!strcmp(s, "small-angle") || !strcmp(s, "small_angle")) c->model = CP_MODEL_SMALL;
-      else return fail(w, n->start_mark, "'model': expected 'full' or 'small-angle', got '%s'", s);
-      return 0;
-    }
-    case T_METHOD: {
-      const char *s = n->type == YAML_SCALAR_NODE ? scalar(n) : "";
-      if (!strcmp(s, "adams")) c->method = CP_METHOD_ADAMS;
-      else if (!strcmp(s, "bdf")) c->method = CP_METHOD_BDF;
-      else return fail(w, n->start_mark, "'method': expected 'adams' or 'bdf', got '%s'", s);
-      return 0;
-    }
-    case T_TIMEUNIT: {
-      const char *s = n->type == YAML_SCALAR_NODE ? scalar(n) : "";
-      if (!strcmp(s, "tau")) c->anim.time_in_tau = 1;
-      else if (!strcmp(s, "seconds") || !strcmp(s, "s")) c->anim.time_in_tau = 0;
-      else return fail(w, n->start_mark, "'time_unit': expected 'tau' or 'seconds', got '%s'", s);
-      return 0;
-    }
+    case CP_KEY_LIST: break;
   }
   return 0;
 }
 
 static int walk_mapping(walk *w, cp_case *c, yaml_node_t *map, const char *section) {
+  unsigned char seen[NKEYS_MAX], sseen[NSECTIONS_MAX];
+  memset(seen, 0, sizeof seen);
+  memset(sseen, 0, sizeof sseen);
   for (yaml_node_pair_t *pr = map->data.mapping.pairs.start; pr < map->data.mapping.pairs.top; pr++) {
     yaml_node_t *kn = yaml_document_get_node(w->doc, pr->key);
     yaml_node_t *vn = yaml_document_get_node(w->doc, pr->value);
@@ -458,33 +318,33 @@ static int walk_mapping(walk *w, cp_case *c, yaml_node_t *map, const char *secti
     const char *key = scalar(kn);
 
     /* a section: recurse */
-    int is_section = 0;
+    int sec = -1;
     if (section[0] == '\0')
       for (size_t i = 0; i < NSECTIONS; i++)
-        if (!strcmp(key, SECTIONS[i])) is_section = 1;
-    if (is_section) {
+        if (!strcmp(key, SECTIONS[i])) sec = (int)i;
+    if (sec >= 0) {
+      if (sseen[sec]++) return fail(w, kn->start_mark, "section '%s' given twice", key);
       if (vn->type != YAML_MAPPING_NODE) return fail(w, vn->start_mark, "'%s': expected a mapping of keys", key);
-      if (!strcmp(key, "parameters")) {
-        w->params_mark = kn->start_mark;
-        w->have_params = 1;
-      }
-      if (!strcmp(key, "animation")) w->anim_mark = kn->start_mark;
+      w->smark[sec] = kn->start_mark;
+      if (!strcmp(key, "parameters")) w->have_params = 1;
       if (walk_mapping(w, c, vn, key) != 0) return -1;
       continue;
     }
 
-    const keydef *k = NULL;
-    for (size_t i = 0; i < NKEYS; i++)
-      if (!strcmp(KEYS[i].section, section) && !strcmp(KEYS[i].key, key)) k = &KEYS[i];
+    const cp_keydef *k = key_find(section, key);
     if (!k) {
       const char *s = suggest(section, key);
       char where[80] = "";
       if (section[0]) snprintf(where, sizeof where, " in '%s'", section);
-      if (s) return fail(w, kn->start_mark, "unknown key '%s'%s (did you mean '%s'?)", key, where, s);
-      return fail(w, kn->start_mark, "unknown key '%s'%s", key, where);
+      if (s) return fail(w, kn->start_mark, "unknown key '%.60s'%s (did you mean '%s'?)", key, where, s);
+      return fail(w, kn->start_mark, "unknown key '%.60s'%s", key, where);
     }
+    size_t ki = (size_t)(k - KEYS);
+    if (seen[ki]++) return fail(w, kn->start_mark, "key '%s' given twice%s%s", key, section[0] ? " in " : "", section);
     if (vn->type == YAML_SCALAR_NODE && scalar(vn)[0] == '\0' && vn->data.scalar.style == YAML_PLAIN_SCALAR_STYLE)
       return fail(w, vn->start_mark, "'%s': missing value", key);
+    w->have[ki] = 1;
+    w->mark[ki] = vn->start_mark;
     if (set_key(w, c, k, vn) != 0) return -1;
   }
   return 0;
@@ -494,10 +354,11 @@ static int walk_mapping(walk *w, cp_case *c, yaml_node_t *map, const char *secti
 
 static int need(walk *w, int g, const char *name, const char *form) {
   if (w->ps.have[g]) return 0;
-  return fail(w, w->params_mark, "missing key '%s' in 'parameters' (needed for the %s form)", name, form);
+  return fail(w, mark_of(w, "parameters", ""), "missing key '%s' in 'parameters' (needed for the %s form)", name, form);
 }
 
-static double pv(walk *w, int g, double dflt) { return w->ps.have[g] ? w->ps.v[g] : dflt; }
+/* a parameter as given, else its default from the table */
+static double pv(walk *w, int g) { return w->ps.have[g] ? w->ps.v[g] : param_default(g); }
 
 /* Work out the parameter form from the keys present and fill c->par/phys. */
 static int resolve_params(walk *w, cp_case *c) {
@@ -517,7 +378,7 @@ static int resolve_params(walk *w, cp_case *c) {
   }
   cp_physical *P = &c->phys;
   memset(P, 0, sizeof *P);
-  P->g = pv(w, G_g, 9.81);
+  P->g = pv(w, G_g);
   if (dimless) {
     if (ps->have[G_M] || ps->have[G_m] || ps->have[G_Omega])
       return fail(w, ps->mark[ps->have[G_M] ? G_M : ps->have[G_m] ? G_m : G_Omega],
@@ -530,10 +391,10 @@ static int resolve_params(walk *w, cp_case *c) {
     c->par.mu = ps->v[G_mu];
     c->par.alpha = ps->v[G_alpha];
     c->par.K = ps->v[G_K];
-    c->par.c1 = pv(w, G_c1, 0.0);
-    c->par.c2 = pv(w, G_c2, 0.0);
-    c->par.f = pv(w, G_f, 0.0);
-    c->par.p = pv(w, G_p, 1.0);
+    c->par.c1 = pv(w, G_c1);
+    c->par.c2 = pv(w, G_c2);
+    c->par.f = pv(w, G_f);
+    c->par.p = pv(w, G_p);
     if (c->par.mu * c->par.mu * c->par.alpha >= 1.0)
       return fail(w, ps->mark[G_mu], "singular mass matrix: mu^2 alpha = %g >= 1 (the accelerations cannot be solved)",
                   c->par.mu * c->par.mu * c->par.alpha);
@@ -554,11 +415,11 @@ static int resolve_params(walk *w, cp_case *c) {
     P->l = 3.0 * P->g / (2.0 * P->omega2 * P->omega2);
     P->Ilink = P->m * P->l * P->l / 3.0;
     P->k = P->J * P->omega1 * P->omega1;
-    double c1 = pv(w, G_c1, 0.0), c2 = pv(w, G_c2, 0.0), f = pv(w, G_f, 0.0);
+    double c1 = pv(w, G_c1), c2 = pv(w, G_c2), f = pv(w, G_f);
     P->b1 = c1 * P->J * P->omega1;
     P->b2 = c2 * P->Ilink * P->omega1;
     P->F = f * P->J * P->l * P->omega1 * P->omega1;
-    P->Omega = ps->have[G_Omega] ? ps->v[G_Omega] : pv(w, G_p, 1.0) * P->omega1;
+    P->Omega = ps->have[G_Omega] ? ps->v[G_Omega] : pv(w, G_p) * P->omega1;
   } else {
     if (ps->have[G_c1] || ps->have[G_c2] || ps->have[G_f] || ps->have[G_p])
       return fail(w, ps->mark[ps->have[G_c1] ? G_c1 : ps->have[G_c2] ? G_c2 : ps->have[G_f] ? G_f : G_p],
@@ -567,13 +428,13 @@ static int resolve_params(walk *w, cp_case *c) {
     c->given = CP_GIVEN_PHYSICAL;
     P->l = ps->v[G_l];
     P->k = ps->v[G_k];
-    P->b1 = pv(w, G_b1, 0.0);
-    P->b2 = pv(w, G_b2, 0.0);
-    P->F = pv(w, G_F, 0.0);
+    P->b1 = pv(w, G_b1);
+    P->b2 = pv(w, G_b2);
+    P->F = pv(w, G_F);
     P->Ilink = P->m * P->l * P->l / 3.0;
     P->omega1 = sqrt(P->k / P->J);
     P->omega2 = sqrt(3.0 * P->g / (2.0 * P->l));
-    P->Omega = pv(w, G_Omega, P->omega1);
+    P->Omega = (ps->have[G_Omega] ? ps->v[G_Omega] : P->omega1);
   }
   c->physical = 1;
   return case_derive(c, w->err, w->errsz);
@@ -590,7 +451,7 @@ int case_derive(cp_case *c, char *err, size_t errsz) {
   P->Ilink = P->m * P->l * P->l / 3.0;
   P->omega1 = sqrt(P->k / P->J);
   P->omega2 = sqrt(3.0 * P->g / (2.0 * P->l));
-  /* eq. (5), with the misprints read as in NOTES.md s1: alpha = J l^2 / I = 3J/m */
+  /* eq. (5), with the misprints read as in docs/theory.md §1: alpha = J l^2 / I = 3J/m */
   c->par.mu = P->m / (2.0 * P->J);
   c->par.alpha = P->J * P->l * P->l / P->Ilink;
   c->par.K = P->omega2 / P->omega1;
@@ -617,15 +478,59 @@ void case_scalings(const cp_case *c, cp_scalings *s) {
   if (model_linear_freqs(P, s->w_lin) != 0) s->w_lin[0] = s->w_lin[1] = NAN;
 }
 
-/* ---- names and labels -------------------------------------------------- */
+
+
+/* ---- names and folders ------------------------------------------------- */
 
 static void sanitize(char *s) {
   for (; *s; s++)
     if (!(isalnum((unsigned char)*s) || *s == '-' || *s == '_' || *s == '=' || *s == '.')) *s = '_';
 }
 
+/* A name becomes a folder and a page (OUT/<name>.html): not hidden, not
+ * '.'/'..', not a name the report uses itself, not too long. */
+static int check_name(walk *w, const char *name, yaml_mark_t m, const char *from) {
+  static const char *reserved[] = {"index", "style", "data"};
+  size_t n = strlen(name);
+  if (n == 0) return fail(w, m, "empty case name%s", from);
+  if (n > CP_NAME_LEN_MAX) return fail(w, m, "case name of %zu bytes%s: at most %d", n, from, CP_NAME_LEN_MAX);
+  if (name[0] == '.') return fail(w, m, "case name '%s'%s starts with '.' (hidden, or outside OUT); set 'name'", name, from);
+  for (size_t i = 0; i < sizeof reserved / sizeof reserved[0]; i++)
+    if (!strcmp(name, reserved[i]))
+      return fail(w, m, "case name '%s'%s is reserved by the report (index, style, data); set 'name'", name, from);
+  return 0;
+}
+
+/* 'output': a relative folder inside OUT, normalised in place ('./a//b/' ->
+ * 'a/b'); no '..', no hidden component, not OUT itself. */
+static int check_output(walk *w, char *out, yaml_mark_t m) {
+  if (out[0] == '/' || strchr(out, '\\'))
+    return fail(w, m, "'output': '%s' lies outside the output folder (use a relative path without '..')", out);
+  cp_str norm = {0};
+  int rc = 0;
+  for (char *p = out; *p && rc == 0;) {
+    char *q = strchr(p, '/');
+    size_t len = q ? (size_t)(q - p) : strlen(p);
+    if (len == 2 && p[0] == '.' && p[1] == '.')
+      rc = fail(w, m, "'output': '%s' lies outside the output folder (use a relative path without '..')", out);
+    else if (len > 0 && !(len == 1 && p[0] == '.')) {
+      if (p[0] == '.') rc = fail(w, m, "'output': component '%.*s' is hidden (starts with '.')", (int)len, p);
+      else if (len > CP_NAME_LEN_MAX) rc = fail(w, m, "'output': a component longer than %d bytes", CP_NAME_LEN_MAX);
+      for (size_t i = 0; i < len && rc == 0; i++)
+        if ((unsigned char)p[i] < 0x20) rc = fail(w, m, "'output': control character in the path");
+      if (rc == 0 && ((norm.len && str_add(&norm, "/") != 0) || str_addn(&norm, p, len) != 0))
+        rc = fail(w, m, "'output': out of memory");
+    }
+    p += len + (q ? 1 : 0);
+  }
+  if (rc == 0 && norm.len == 0) rc = fail(w, m, "'output': '%s' names the output folder itself", out);
+  if (rc == 0) memcpy(out, norm.s, norm.len + 1);
+  str_free(&norm);
+  return rc;
+}
+
 /* A readable legend label for a swept key (Unicode for the figures). */
-static void sweep_label(char *out, size_t n, const char *key, double v) {
+static void sweep_label(char *out, size_t n, const char *key, const char *text) {
   static const struct { const char *key, *sym, *unit; } L[] = {
       {"omega1", "ω₁", " s⁻¹"}, {"omega2", "ω₂", " s⁻¹"}, {"c1", "c₁", ""}, {"c2", "c₂", ""},
       {"mu", "μ", ""},          {"alpha", "α", ""},      {"K", "K", ""},   {"f", "f", ""},
@@ -635,53 +540,32 @@ static void sweep_label(char *out, size_t n, const char *key, double v) {
   };
   for (size_t i = 0; i < sizeof L / sizeof L[0]; i++)
     if (!strcmp(L[i].key, key)) {
-      snprintf(out, n, "%s = %g%s", L[i].sym, v, L[i].unit);
+      snprintf(out, n, "%s = %s%s", L[i].sym, text, L[i].unit);
       return;
     }
-  snprintf(out, n, "%s = %g", key, v);
+  snprintf(out, n, "%s = %s", key, text);
 }
 
-/* ---- loading ----------------------------------------------------------- */
-
-static int check_animation(walk *w, const cp_case *c);
-
-static int build_case(walk *w, cp_case *c, const char *path, const char *base) {
-  case_defaults(c);
-  memset(&w->ps, 0, sizeof w->ps);
-  w->output[0] = '\0';
-  w->have_params = 0;
-  w->anim_mark = (yaml_mark_t){0, 0, 0};
-  snprintf(c->source, sizeof c->source, "%s", path);
-  yaml_node_t *root = yaml_document_get_root_node(w->doc);
-  if (!root) return fail(w, (yaml_mark_t){0, 0, 0}, "empty case file");
-  if (root->type != YAML_MAPPING_NODE) return fail(w, root->start_mark, "a case file is a mapping of keys");
-  if (walk_mapping(w, c, root, "") != 0) return -1;
-  if (resolve_params(w, c) != 0) return -1;
-  if (c->name[0] == '\0') snprintf(c->name, sizeof c->name, "%s", base);
-  sanitize(c->name);
-  snprintf(c->group, sizeof c->group, "%s", c->name);
-
-  /* the output folder must stay inside OUT */
-  if (w->output[0]) {
-    if (w->output[0] == '/' || strstr(w->output, "..") || strchr(w->output, '\\'))
-      return fail(w, w->output_mark, "'output': '%s' lies outside the output folder (use a relative path without '..')",
-                  w->output);
+/* The shortest %g that reads back as v: 2.5 stays "2.5", 2.500001 keeps
+ * its digits (so distinct values never share a case name). */
+static void shortest_g(char *out, size_t n, double v) {
+  for (int prec = 6; prec <= 17; prec++) {
+    snprintf(out, n, "%.*g", prec, v);
+    if (strtod(out, NULL) == v) return;
   }
+}
 
-  /* cross-key checks, each at a line */
-  if (c->tau1 <= c->tau0) return fail(w, root->start_mark, "'time': tau_end (%g) must exceed tau_start (%g)", c->tau1, c->tau0);
-  if (c->dtau > c->tau1 - c->tau0) return fail(w, root->start_mark, "'time': dtau (%g) exceeds the window", c->dtau);
-  if ((c->tau1 - c->tau0) / c->dtau > 5e7) return fail(w, root->start_mark, "'time': more than 5e7 output samples");
-  if (c->rtol < 1e-14) case_warn(c, "rtol = %g is below what double precision supports; results limited by round-off", c->rtol);
-  if (c->analysis.sweep_points < 2)
-    return fail(w, root->start_mark, "'analysis': sweep_points must be at least 2");
-  if (c->analysis.sigma1_max <= c->analysis.sigma1_min)
-    return fail(w, root->start_mark, "'analysis': sigma1_max must exceed sigma1_min");
-  if (c->anim.png_level > 9) return fail(w, root->start_mark, "'animation': png_level must be 0..9");
-  if (c->anim.png_filter > 5) return fail(w, root->start_mark, "'animation': png_filter must be 0..5");
-  if (check_animation(w, c) != 0) return -1;
-  if (model_mass_det(&c->par, c->model, c->y0[2]) <= 0.0)
-    return fail(w, root->start_mark, "singular mass matrix at the initial angle");
+/* ---- cross-key checks -------------------------------------------------- */
+
+static int check_time(walk *w, const cp_case *c) {
+  if (c->tau1 <= c->tau0)
+    return fail(w, mark_of(w, "time", "tau_end"), "'time': tau_end (%g) must exceed tau_start (%g)", c->tau1, c->tau0);
+  if (c->dtau > c->tau1 - c->tau0)
+    return fail(w, mark_of(w, "time", "dtau"), "'time': dtau (%g) exceeds the window", c->dtau);
+  double samples = floor((c->tau1 - c->tau0) / c->dtau + 1e-9) + 1;
+  if (samples > (double)c->max_samples)
+    return fail(w, mark_of(w, "time", "dtau"), "'time': %.0f output samples exceed max_samples = %ld (raise it, or dtau)",
+                samples, c->max_samples);
   return 0;
 }
 
@@ -689,28 +573,95 @@ static int build_case(walk *w, cp_case *c, const char *path, const char *base) {
  * the frame window against the simulated range, the frame count. */
 static int check_animation(walk *w, const cp_case *c) {
   const cp_anim_opts *a = &c->anim;
-  yaml_mark_t m = w->anim_mark;
+  yaml_mark_t m = mark_of(w, "animation", "");
+  if ((double)a->width * a->height > (double)CP_ANIM_MAX_PIXELS)
+    return fail(w, mark_of(w, "animation", "width"), "'animation': picture %dx%d has more than %ld pixels (8K UHD)",
+                a->width, a->height, (long)CP_ANIM_MAX_PIXELS);
   if (!a->enabled) return 0;
-  if (a->width < 16 || a->width > 8192 || a->height < 16 || a->height > 8192)
-    return fail(w, m, "'animation': picture %dx%d outside 16..8192 pixels per side", a->width, a->height);
-  if (a->msaa > 16) return fail(w, m, "'animation': msaa %d: at most 16 samples", a->msaa);
   if (!a->time_in_tau && !c->physical)
-    return fail(w, m, "'animation': time_unit 'seconds' needs physical parameters (use 'tau')");
+    return fail(w, mark_of(w, "animation", "time_unit"),
+                "'animation': time_unit 'seconds' needs physical parameters (use 'tau')");
   double unit = a->time_in_tau ? 1.0 : c->phys.omega1; /* tau per window unit */
   const char *u = a->time_in_tau ? "tau" : "s";
-  if (a->t_end < a->t_start) return fail(w, m, "'animation': end (%g) before start (%g)", a->t_end, a->t_start);
+  if (a->t_end < a->t_start)
+    return fail(w, mark_of(w, "animation", "end"), "'animation': end (%g) before start (%g)", a->t_end, a->t_start);
   double lo = c->tau0 / unit, hi = c->tau1 / unit;
   if (a->t_start < lo - 1e-9 || a->t_end > hi + 1e-9)
     return fail(w, m, "'animation': window [%g, %g] %s lies outside the simulated range [%g, %g] %s", a->t_start,
                 a->t_end, u, lo, hi, u);
   if (a->still_at >= 0 && (a->still_at < lo - 1e-9 || a->still_at > hi + 1e-9))
-    return fail(w, m, "'animation': still_at = %g %s lies outside the simulated range [%g, %g] %s", a->still_at, u, lo,
-                hi, u);
+    return fail(w, mark_of(w, "animation", "still_at"),
+                "'animation': still_at = %g %s lies outside the simulated range [%g, %g] %s", a->still_at, u, lo, hi, u);
   double frames = floor((a->t_end - a->t_start) * a->fps + 1e-9) + 1;
+  if (frames > (double)CP_ANIM_FRAMES_HARD_MAX)
+    return fail(w, mark_of(w, "animation", "fps"), "'animation': %.0f frames exceed the hard limit of %ld (even with force)",
+                frames, CP_ANIM_FRAMES_HARD_MAX);
   if (frames > (double)a->max_frames && !a->force)
     return fail(w, m, "'animation': %.0f frames exceed max_frames = %ld (set force: true to allow)", frames,
                 a->max_frames);
   return 0;
+}
+
+/* Figure PNG size: the tallest figure type is 0.75 of its width (x 1.35
+ * below 120 mm), unless height_mm is given. */
+static int check_figures(walk *w, const cp_case *c) {
+  const cp_plot_opts *p = &c->plot;
+  if (!p->enabled) return 0;
+  double wpx = p->width_mm / 25.4 * p->dpi;
+  double hmm = p->height_mm > 0 ? p->height_mm : p->width_mm * 0.75 * (p->width_mm < 120 ? 1.35 : 1.0);
+  double hpx = hmm / 25.4 * p->dpi;
+  if (wpx > CP_FIG_MAX_SIDE_PX || hpx > CP_FIG_MAX_SIDE_PX || wpx * hpx > CP_FIG_MAX_PIXELS)
+    return fail(w, mark_of(w, "figures", "dpi"),
+                "'figures': %.0f x %.0f mm at %g dpi is %.0f x %.0f pixels (at most %d a side, %.0f Mpixel)", p->width_mm,
+                hmm, p->dpi, wpx, hpx, CP_FIG_MAX_SIDE_PX, CP_FIG_MAX_PIXELS / 1e6);
+  return 0;
+}
+
+static int check_case(walk *w, const cp_case *c, yaml_node_t *root) {
+  if (check_time(w, c) != 0) return -1;
+  if (c->analysis.sigma1_max <= c->analysis.sigma1_min)
+    return fail(w, mark_of(w, "analysis", "sigma1_max"), "'analysis': sigma1_max must exceed sigma1_min");
+  if (check_animation(w, c) != 0 || check_figures(w, c) != 0) return -1;
+  if (model_mass_det(&c->par, c->model, c->y0[2]) <= 0.0)
+    return fail(w, root->start_mark, "singular mass matrix at the initial angle");
+  return 0;
+}
+
+/* ---- loading ----------------------------------------------------------- */
+
+/* cases held by loaded groups, all together (each ~15 kB) */
+static atomic_long run_cases;
+
+static int build_case(walk *w, cp_case *c, const char *path, const char *base) {
+  case_defaults(c);
+  memset(&w->ps, 0, sizeof w->ps);
+  memset(w->have, 0, sizeof w->have);
+  memset(w->smark, 0, sizeof w->smark);
+  w->have_params = 0;
+  snprintf(c->source, sizeof c->source, "%s", path);
+  yaml_node_t *root = yaml_document_get_root_node(w->doc);
+  if (!root) return fail(w, (yaml_mark_t){0, 0, 0}, "empty case file");
+  if (root->type != YAML_MAPPING_NODE) return fail(w, root->start_mark, "a case file is a mapping of keys");
+  if (walk_mapping(w, c, root, "") != 0) return -1;
+  if (resolve_params(w, c) != 0) return -1;
+  if (c->rtol < 1e-14) case_warn(c, "rtol = %g is below what double precision supports; results limited by round-off", c->rtol);
+
+  /* the name: given, else the file's; it becomes a folder and a page */
+  const cp_keydef *kn = key_find("", "name"), *ko = key_find("", "output");
+  yaml_mark_t nm = w->have[kn - KEYS] ? w->mark[kn - KEYS] : (yaml_mark_t){0, 0, 0};
+  if (c->name[0] == '\0') snprintf(c->name, sizeof c->name, "%s", base);
+  sanitize(c->name);
+  if (check_name(w, c->name, nm, w->have[kn - KEYS] ? "" : " (from the file name)") != 0) return -1;
+  snprintf(c->group, sizeof c->group, "%s", c->name);
+  c->name_line = (unsigned long)nm.line + 1;
+  c->name_col = (unsigned long)nm.column + 1;
+  if (c->outdir[0]) {
+    yaml_mark_t om = w->mark[ko - KEYS];
+    if (check_output(w, c->outdir, om) != 0) return -1;
+    c->name_line = (unsigned long)om.line + 1;
+    c->name_col = (unsigned long)om.column + 1;
+  }
+  return check_case(w, c, root);
 }
 
 static void base_name(const char *path, char *out, size_t n) {
@@ -721,24 +672,69 @@ static void base_name(const char *path, char *out, size_t n) {
   if (dot && dot != out) *dot = '\0';
 }
 
+static int cmp_name(const void *a, const void *b) {
+  return strcmp((*(const cp_case *const *)a)->name, (*(const cp_case *const *)b)->name);
+}
+
+/* Name and label of a swept case, from the chosen values. */
+static int name_swept(walk *w, cp_case *c) {
+  char label[CP_NAME_MAX] = "";
+  for (int i = 0; i < w->nsweep; i++) {
+    yaml_node_t *it = yaml_document_get_node(w->doc, w->sweeps[i].node->data.sequence.items.start[w->choice[i]]);
+    const cp_keydef *k = w->sweeps[i].k;
+    char text[64], lab[96];
+    double v = 0;
+    if (k->type == CP_KEY_ENUM) {
+      int e = 0;
+      for (int j = 0; k->words[j].word; j++)
+        if (!strcmp(k->words[j].word, scalar(it))) e = k->words[j].value;
+      v = e;
+      snprintf(text, sizeof text, "%.60s", scalar(it));
+    } else {
+      v = strtod(scalar(it), NULL);
+      shortest_g(text, sizeof text, v);
+    }
+    size_t nl = strlen(c->name);
+    int np = snprintf(c->name + nl, sizeof c->name - nl, "-%s=%s", k->key, text);
+    if (np < 0 || nl + (size_t)np > CP_NAME_LEN_MAX)
+      return fail(w, w->sweeps[i].node->start_mark, "case name '%s-%s=%s...' longer than %d bytes; shorten 'name'",
+                  c->group, k->key, text, CP_NAME_LEN_MAX);
+    sweep_label(lab, sizeof lab, k->key, text);
+    size_t ll = strlen(label);
+    snprintf(label + ll, sizeof label - ll, "%s%s", ll ? ", " : "", lab);
+    if (i == 0) {
+      snprintf(c->sweep_key, sizeof c->sweep_key, "%s", w->sweeps[i].key);
+      c->sweep_value = v;
+      if (k->type == CP_KEY_ENUM) snprintf(c->sweep_text, sizeof c->sweep_text, "%s", text);
+    }
+  }
+  sanitize(c->name);
+  if (c->label[0] == '\0') snprintf(c->label, sizeof c->label, "%s", label[0] ? label : c->name);
+  return 0;
+}
+
 int case_load(const char *path, cp_group *g, char *err, size_t errsz) {
   memset(g, 0, sizeof *g);
   char *text = NULL;
   size_t len = 0;
-  if (fs_read_all(path, &text, &len, err, errsz) != 0) return -1;
+  if (NKEYS > NKEYS_MAX || NSECTIONS > NSECTIONS_MAX) {
+    cp_errf(err, errsz, "%s: internal: key table larger than NKEYS_MAX", path);
+    return -1;
+  }
+  if (case_read_checked(path, &text, &len, err, errsz) != 0) return -1;
 
   yaml_parser_t parser;
   yaml_document_t doc;
   int rc = -1, have_doc = 0;
+  cp_case probe, **order = NULL;
   if (!yaml_parser_initialize(&parser)) {
-    snprintf(err, errsz, "%s: yaml_parser_initialize failed", path);
+    cp_errf(err, errsz, "%s: yaml_parser_initialize failed", path);
     free(text);
     return -1;
   }
   yaml_parser_set_input_string(&parser, (const unsigned char *)text, len);
   if (!yaml_parser_load(&parser, &doc)) {
-    snprintf(err, errsz, "%s:%lu:%lu: YAML syntax error: %s", path, (unsigned long)parser.problem_mark.line + 1,
-             (unsigned long)parser.problem_mark.column + 1, parser.problem ? parser.problem : "unknown");
+    case_yaml_error(&parser, path, text, len, err, errsz);
     goto done;
   }
   have_doc = 1;
@@ -753,67 +749,72 @@ int case_load(const char *path, cp_group *g, char *err, size_t errsz) {
   base_name(path, base, sizeof base);
 
   /* first walk: validate and discover sweeps */
-  cp_case probe;
   w.discovering = 1;
   if (build_case(&w, &probe, path, base) != 0) goto done;
   w.discovering = 0;
 
-  int total = 1;
-  for (int i = 0; i < w.nsweep; i++) total *= w.sweeps[i].count;
-  if (total > MAX_GROUP_CASES) {
-    snprintf(err, errsz, "%s: sweep expands to %d cases (limit %d)", path, total, MAX_GROUP_CASES);
+  /* the product of the sweep lengths, capped before anything is allocated */
+  long total = 1;
+  for (int i = 0; i < w.nsweep; i++) {
+    total *= w.sweeps[i].count; /* both <= CP_CASE_MAX_NODES: no overflow in a long */
+    if (total > CP_GROUP_MAX_CASES) {
+      fail(&w, w.sweeps[i].node->start_mark, "'%s': the sweep expands to more than %d cases (limit per file)",
+           w.sweeps[i].k->key, CP_GROUP_MAX_CASES);
+      goto done;
+    }
+  }
+  if (atomic_fetch_add(&run_cases, total) + total > CP_RUN_MAX_CASES) {
+    atomic_fetch_sub(&run_cases, total);
+    fail(&w, w.nsweep ? w.sweeps[0].node->start_mark : (yaml_mark_t){0, 0, 0},
+         "more than %d cases loaded at once (all case files together)", CP_RUN_MAX_CASES);
     goto done;
   }
+  g->counted = total;
   g->cases = calloc((size_t)total, sizeof(cp_case));
-  if (!g->cases) {
-    snprintf(err, errsz, "%s: out of memory", path);
+  order = calloc((size_t)total, sizeof *order);
+  if (!g->cases || !order) {
+    fail(&w, (yaml_mark_t){0, 0, 0}, "out of memory for %ld cases", total);
     goto done;
   }
   snprintf(g->name, sizeof g->name, "%s", probe.name);
   snprintf(g->path, sizeof g->path, "%s", path);
   fs_sha256_hex(text, len, g->sha256);
 
-  for (int idx = 0; idx < total; idx++) {
-    int r = idx;
+  for (long idx = 0; idx < total; idx++) {
+    long r = idx;
     for (int i = w.nsweep - 1; i >= 0; i--) {
-      w.choice[i] = r % w.sweeps[i].count;
+      w.choice[i] = (int)(r % w.sweeps[i].count);
       r /= w.sweeps[i].count;
     }
     cp_case *c = &g->cases[idx];
-    if (build_case(&w, c, path, base) != 0) goto done;
+    if (build_case(&w, c, path, base) != 0 || name_swept(&w, c) != 0) goto done;
     snprintf(c->group, sizeof c->group, "%s", probe.name);
-    /* name and label from the swept values */
-    char label[CP_NAME_MAX] = "";
-    for (int i = 0; i < w.nsweep; i++) {
-      yaml_node_t *it = yaml_document_get_node(&doc, w.sweeps[i].node->data.sequence.items.start[w.choice[i]]);
-      double v = strtod(scalar(it), NULL);
-      char part[96], lab[96];
-      snprintf(part, sizeof part, "-%s=%g", w.sweeps[i].shortkey, v);
-      size_t nl = strlen(c->name);
-      snprintf(c->name + nl, sizeof c->name - nl, "%s", part);
-      sweep_label(lab, sizeof lab, w.sweeps[i].shortkey, v);
-      size_t ll = strlen(label);
-      snprintf(label + ll, sizeof label - ll, "%s%s", ll ? ", " : "", lab);
-      if (i == 0) {
-        memcpy(c->sweep_key, w.sweeps[i].key, sizeof c->sweep_key);
-        c->sweep_value = v;
+    /* the folder: output (a sweep: one sub-folder per case), else the name */
+    if (c->outdir[0] && total > 1) {
+      size_t ol = strlen(c->outdir);
+      if (ol + 1 + strlen(c->name) >= sizeof c->outdir) {
+        fail(&w, w.mark[key_find("", "output") - KEYS], "'output': path too long");
+        goto done;
       }
-    }
-    sanitize(c->name);
-    if (w.output[0] && total == 1)
-      memcpy(c->outdir, w.output, sizeof c->outdir);
-    else if (w.output[0] && fs_join(c->outdir, sizeof c->outdir, w.output, c->name) != 0) {
-      snprintf(err, errsz, "%s: 'output' path too long", path);
-      goto done;
-    }
-    else if (!w.output[0])
+      snprintf(c->outdir + ol, sizeof c->outdir - ol, "/%s", c->name);
+    } else if (!c->outdir[0]) {
       memcpy(c->outdir, c->name, sizeof c->name);
-    if (c->label[0] == '\0') snprintf(c->label, sizeof c->label, "%s", label[0] ? label : c->name);
+    }
+    order[idx] = c;
     g->ncase++;
   }
+
+  /* two sweep values, one name (e.g. a value listed twice) */
+  qsort(order, (size_t)total, sizeof *order, cmp_name);
+  for (long i = 1; i < total; i++)
+    if (!strcmp(order[i]->name, order[i - 1]->name)) {
+      fail(&w, w.sweeps[0].node->start_mark, "two sweep values give the same case '%s'", order[i]->name);
+      goto done;
+    }
   rc = 0;
 
 done:
+  free(order);
   if (rc != 0) group_free(g);
   if (have_doc) yaml_document_delete(&doc);
   yaml_parser_delete(&parser);
@@ -823,6 +824,7 @@ done:
 
 void group_free(cp_group *g) {
   if (!g) return;
+  if (g->counted > 0) atomic_fetch_sub(&run_cases, g->counted);
   free(g->cases);
   memset(g, 0, sizeof *g);
 }

@@ -19,6 +19,18 @@
 #define CP_PATH_MAX 1024
 #define CP_MAX_WARN 16
 
+/* Load-time caps (README "Case files: limits"); each refusal names file:line:col. */
+#define CP_CASE_MAX_BYTES (1L << 20)  /* a case file's size */
+#define CP_CASE_MAX_DEPTH 16          /* nesting of mappings and lists */
+#define CP_CASE_MAX_NODES 100000      /* YAML events in one file */
+#define CP_GROUP_MAX_CASES 256        /* cases one file expands to */
+#define CP_RUN_MAX_CASES 4096         /* cases loaded at one time, all files together */
+#define CP_NAME_LEN_MAX 120           /* a case or page name, in bytes */
+#define CP_ANIM_FRAMES_HARD_MAX 10000000L /* frames of one animation, even with force */
+#define CP_ANIM_MAX_PIXELS (7680L * 4320L) /* one picture (8K UHD) */
+#define CP_FIG_MAX_SIDE_PX 32767      /* a figure PNG's side */
+#define CP_FIG_MAX_PIXELS 1.2e8       /* a figure PNG's area */
+
 typedef enum { CP_GIVEN_PHYSICAL = 0, CP_GIVEN_PAPER = 1, CP_GIVEN_DIMLESS = 2 } cp_given;
 typedef enum { CP_METHOD_ADAMS = 0, CP_METHOD_BDF = 1 } cp_method;
 
@@ -100,7 +112,9 @@ typedef struct {
   char pfig_time_history[64], pfig_modulation[64], pfig_frc[64], pfig_model[64];
   char outdir[CP_PATH_MAX];     /* folder under OUT for this case's files (relative) */
   char sweep_key[64];           /* key that varies in the group ("" if none) */
-  double sweep_value;
+  double sweep_value;           /* its value (enum keys: the enum's number) */
+  char sweep_text[64];          /* its value as a word, for enum sweeps ("" for numbers) */
+  unsigned long name_line, name_col; /* where the name or output that decides outdir was given (1-based; 1:1 if from the file name) */
 
   cp_given given;
   int physical;                 /* physical parameters known (given or derived) */
@@ -111,6 +125,7 @@ typedef struct {
   double y0[4];                 /* xi, xi', th, th' at tau0 */
   double tau0, tau1;            /* integration window */
   double dtau;                  /* output spacing */
+  long max_samples;             /* refuse more output samples than this */
   cp_method method;
   double rtol, atol;
   long max_steps;               /* CVODE mxstep */
@@ -130,7 +145,64 @@ typedef struct {
   char sha256[65];              /* of the file's bytes, for provenance and caching */
   int ncase;
   cp_case *cases;               /* owned */
+  long counted;                 /* cases held against CP_RUN_MAX_CASES (released by group_free) */
 } cp_group;
+
+/* ---- the key table ----------------------------------------------------
+ * Every case-file key is one row (like Redis's static_configs[]): where it
+ * lives in cp_case, its default, its bounds and its help text.  case_defaults,
+ * case_anim_defaults, the loader's checks and README's key reference
+ * (`cartpend keys --markdown`) all come from these rows. */
+typedef enum {
+  CP_KEY_NUM,   /* double */
+  CP_KEY_INT,   /* int or long (by the field's size) */
+  CP_KEY_BOOL,  /* int 0/1 */
+  CP_KEY_STR,   /* char[size]; optional word list (enums) it must be one of, or a comma list of (CP_KF_CSV) */
+  CP_KEY_ENUM,  /* int field set from a word (enums) */
+  CP_KEY_LIST   /* double[nmax]; nmin..nmax numbers; count in an int at cnt_off when nmin < nmax */
+} cp_keytype;
+
+typedef struct {
+  const char *word;
+  int value;
+} cp_keyword;
+
+enum {
+  CP_KF_SWEEP = 1u,   /* a list of values is a sweep */
+  CP_KF_PARAM = 2u,   /* a physical/paper/dimensionless parameter (form decided after reading) */
+  CP_KF_CSV = 4u,     /* CP_KEY_STR: a comma list of the words */
+  CP_KF_LO_OPEN = 8u, /* the lower bound itself is excluded (value > lo) */
+  CP_KF_ZERO_OK = 16u /* 0 is allowed besides [lo, hi] ("0: automatic") */
+};
+
+typedef struct {
+  const char *section;          /* "" for top level */
+  const char *key;
+  cp_keytype type;
+  size_t off;                   /* offsetof(cp_case, field) (unused for CP_KF_PARAM) */
+  size_t size;                  /* sizeof the field */
+  double dflt;                  /* NUM/INT/BOOL/ENUM default; NAN: no default (parameters) */
+  const char *sdflt;            /* STR default */
+  const double *vdflt;          /* LIST default (nmax values) */
+  double lo, hi;                /* bounds, inclusive unless CP_KF_LO_OPEN */
+  unsigned flags;               /* CP_KF_* */
+  const cp_keyword *words;      /* ENUM / STR word list, NULL-terminated */
+  int nmin, nmax;               /* LIST counts */
+  size_t cnt_off;               /* LIST with nmin < nmax: int count field */
+  int param;                    /* CP_KF_PARAM: index into the parameter scratch */
+  const char *unit;             /* for messages and the reference, e.g. "pixels" */
+  const char *help;
+} cp_keydef;
+
+/* The table: *n rows.  Read-only. */
+const cp_keydef *case_keys(size_t *n);
+
+/* The key reference as Markdown (one table per section), as README shows it.
+ * Caller owns *out (free()).  Returns 0 or -1 (out of memory). */
+int case_keys_markdown(char **out);
+
+/* `cartpend keys [--markdown]`: print the reference; returns the exit status. */
+int case_keys_main(int argc, char **argv);
 
 /* The animation options' defaults alone (1280x720, FXAA, automatic camera,
  * print-friendly colours, PNG level 1 unfiltered; not enabled, 30 fps over

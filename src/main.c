@@ -29,6 +29,7 @@ static void usage(FILE *fp) {
       "  render     + animation frames (PNG) and a still\n"
       "  run        the whole pipeline and the HTML report (OUT/index.html)\n"
       "  check      load the case files and report errors, write nothing\n"
+      "  keys       print the case-file key reference (Markdown)\n"
       "\n"
       "With no CASE argument, the shipped paper cases (cases/paper/*.yaml) are used.\n"
       "\n"
@@ -66,6 +67,7 @@ int main(int argc, char **argv) {
       {"force", no_argument, NULL, 'f'},       {NULL, 0, NULL, 0},
   };
   int ch;
+  if (argc >= 2 && !strcmp(argv[1], "keys")) return case_keys_main(argc - 1, argv + 1); /* the key reference (case.h) */
   /* '+': stop at the command word; options may also follow it (re-parsed below) */
   const char *command = NULL;
   char **cases = calloc((size_t)argc + 1, sizeof(char *));

@@ -27,6 +27,7 @@
 #include "fs.h"
 #include "log.h"
 #include "meta.h"
+#include "outpath.h"
 #include "plot.h"
 #include "report.h"
 #include "report_params.h"
@@ -947,21 +948,13 @@ int pipeline_main(pipe_opts *o, const char *const *paths, int npaths) {
     }
     nrun += groups[i].ncase;
   }
-  /* every case owns a folder, every group a page */
-  for (int i = 0; i < npaths && !bad; i++) {
-    for (int j = i + 1; j < npaths; j++)
-      if (!strcmp(groups[i].name, groups[j].name)) {
-        fprintf(stderr, "%s: case name '%s' is also used by %s\n", paths[j], groups[j].name, paths[i]);
-        bad = 1;
-      }
-    for (int a = 0; a < groups[i].ncase; a++)
-      for (int j = i; j < npaths; j++)
-        for (int b = (j == i ? a + 1 : 0); b < groups[j].ncase; b++)
-          if (!strcmp(groups[i].cases[a].outdir, groups[j].cases[b].outdir)) {
-            fprintf(stderr, "%s: case '%s' has the same output folder as a case in %s\n", paths[j],
-                    groups[j].cases[b].name, paths[i]);
-            bad = 1;
-          }
+  /* every case owns a folder, every group a page (outpath.c); OUT can take the output */
+  char oerr[1024];
+  if (!bad && outpath_check_groups(groups, npaths, oerr, sizeof oerr) != 0) fprintf(stderr, "%s\n", oerr), bad = 1;
+  if (!bad && outpath_check_out(o->outdir, o->upto == STAGE_RUN || (o->upto == STAGE_CHECK && o->outdir_given), oerr, sizeof oerr) != 0) {
+    fprintf(stderr, "cartpend: %s\n", oerr);
+    rc = 3;
+    goto done;
   }
   if (bad || o->upto == STAGE_CHECK) {
     if (!bad) log_info("check", "%d case file(s), %d case(s): ok", npaths, nrun);

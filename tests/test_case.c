@@ -7,6 +7,7 @@
 
 #include "case.h"
 #include "check.h"
+#include "fs.h"
 
 static char tmpdir[256];
 
@@ -131,6 +132,26 @@ static const bad_case BAD[] = {
     {"mixed", "parameters: {mu: 0.1, alpha: 15, K: 0.9, omega1: 2.5}\n", ":1:", "mix the"},
     {"syntax", "parameters: {mu: 0.1, alpha: [15\n", ":", "YAML syntax error"},
     {"badenum", "model: tiny\nparameters: {mu: 0.1, alpha: 15, K: 0.9}\n", ":1:8:", "expected 'full' or 'small-angle'"},
+    /* issue 10's classes, one each (the corpus in tests/hostile/ has more) */
+    {"dotname", "name: ..\nparameters: {mu: 0.1, alpha: 15, K: 0.9}\n", ":1:7:", "starts with '.'"},
+    {"reserved", "name: index\nparameters: {mu: 0.1, alpha: 15, K: 0.9}\n", ":1:7:", "reserved"},
+    {"outdot", "output: ./.\nparameters: {mu: 0.1, alpha: 15, K: 0.9}\n", ":1:9:", "names the output folder itself"},
+    {"sweepdup", "parameters: {mu: 0.1, alpha: 15, K: [0.9, 0.9]}\n", ":1:37:", "two sweep values give the same case"},
+    {"overflow", "parameters: {mu: 0.1, alpha: 15, K: 0.9, c1: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16],"
+                 " c2: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16]}\n", ":1:", "more than 256 cases"},
+    {"dupkey", "parameters:\n  mu: 0.1\n  alpha: 15\n  K: 0.9\n  mu: 0.2\n", ":5:3:", "key 'mu' given twice"},
+    {"dupsection", "parameters: {mu: 0.1, alpha: 15, K: 0.9}\nparameters: {mu: 0.1}\n", ":2:1:", "given twice"},
+    {"twodocs", "parameters: {mu: 0.1, alpha: 15, K: 0.9}\n---\nparameters: {mu: 0.2}\n", ":2:1:", "second YAML document"},
+    {"samples", "parameters: {mu: 0.1, alpha: 15, K: 0.9}\ntime: {tau_end: 200, dtau: 1e-5}\n", ":2:28:", "max_samples"},
+    {"sigmapts", "parameters: {mu: 0.1, alpha: 15, K: 0.9}\nanalysis: {sigma1_points: 1e9}\n", ":2:27:", "outside 2..100001"},
+    {"pixels", "parameters: {mu: 0.1, alpha: 15, K: 0.9}\nanimation: {width: 8192, height: 8192}\n", ":2:20:", "pixels (8K UHD)"},
+    {"dpi", "parameters: {mu: 0.1, alpha: 15, K: 0.9}\nfigures: {dpi: 5000}\n", ":2:16:", "outside 50..2400"},
+    {"formats", "parameters: {mu: 0.1, alpha: 15, K: 0.9}\nfigures: {formats: \"png,gif\"}\n", ":2:20:", "expected 'png', 'svg' or 'pdf', got 'gif'"},
+    {"backend", "parameters: {mu: 0.1, alpha: 15, K: 0.9}\nanimation: {backend: vulkan}\n", ":2:22:", "got 'vulkan'"},
+    {"hardmax", "parameters: {mu: 0.1, alpha: 15, K: 0.9}\nanimation: {fps: 1e6, force: true}\n", ":2:18:", "hard limit"},
+    {"deep", "parameters: {mu: 0.1, alpha: 15, K: [[[[[[[[[[[[[[[[[[[[0.9]]]]]]]]]]]]]]]]]]]]}\n", ":1:51:", "nesting deeper than 16"},
+    {"nul", "output: \"a\\0b\"\nparameters: {mu: 0.1, alpha: 15, K: 0.9}\n", ":1:9:", "NUL character inside a string"},
+    {"utf8", "title: ok\nparameters: {mu: 0.1, alpha: 15, K: 0.9}\ndescription: caf\xc3\x28\n", ":3:17:", "invalid UTF-8"},
 };
 
 /* Each bad input: case_load names file:line:col, and the CLI exits 2 with
@@ -167,12 +188,83 @@ static void test_bad(void) {
   }
 }
 
+/* README's key reference is the table's (every key documented, every
+ * documented key exists): the text between the markers is regenerated and
+ * compared. */
+static void test_readme_keys(void) {
+  char *md = NULL, *readme = NULL, err[512];
+  size_t n = 0;
+  CHECK(case_keys_markdown(&md) == 0);
+  CHECK_MSG(fs_read_all(CP_SOURCE_DIR "/README.md", &readme, &n, err, sizeof err) == 0, "%s", err);
+  if (md && readme) {
+    const char *a = strstr(readme, "<!-- keys:begin -->\n"), *b = strstr(readme, "<!-- keys:end -->");
+    CHECK_MSG(a && b && b > a, "README.md lacks the keys:begin/keys:end markers");
+    if (a && b && b > a) {
+      a += strlen("<!-- keys:begin -->\n");
+      int same = (size_t)(b - a) == strlen(md) && !strncmp(a, md, (size_t)(b - a));
+      CHECK_MSG(same, "README.md's key reference differs from the key table: paste `cartpend keys --markdown` "
+                      "between its markers");
+    }
+  }
+  /* every row is described and lies in a known section; bounds are ordered */
+  size_t nk = 0;
+  const cp_keydef *k = case_keys(&nk);
+  CHECK(nk > 80);
+  for (size_t i = 0; i < nk; i++) {
+    CHECK_MSG(k[i].help && k[i].help[0], "%s.%s has no help text", k[i].section, k[i].key);
+    CHECK_MSG(k[i].lo <= k[i].hi, "%s.%s: bounds reversed", k[i].section, k[i].key);
+    if (md) {
+      char cell[96];
+      snprintf(cell, sizeof cell, "| `%s` |", k[i].key);
+      CHECK_MSG(strstr(md, cell) != NULL, "%s missing from the reference", k[i].key);
+    }
+  }
+  free(md);
+  free(readme);
+}
+
+/* The defaults come from the table: case_defaults and case_anim_defaults
+ * agree with it, and the renderer's defaults differ only in the time base. */
+static void test_defaults(void) {
+  cp_case c;
+  cp_anim_opts a;
+  case_defaults(&c);
+  case_anim_defaults(&a);
+  CHECK(c.tau1 == 200 && c.dtau == 0.1 && c.rtol == 1e-10 && c.max_steps == 500000 && c.max_samples == 1000000);
+  CHECK(c.analysis.sigma1_points == 201 && c.analysis.sweep_points == 41 && c.analysis.a0 == -1);
+  CHECK(c.anim.width == 1280 && c.anim.height == 720 && c.anim.fps == 25 && c.anim.time_in_tau == 1);
+  CHECK(!strcmp(c.plot.formats, "png,svg,pdf") && c.plot.windows[1] == 200 && c.plot.dpi == 300);
+  CHECK(c.phys.g == 9.81 && c.par.p == 1.0 && c.model == CP_MODEL_FULL && c.method == CP_METHOD_ADAMS);
+  CHECK(a.width == c.anim.width && a.msaa == c.anim.msaa && a.bg[0] == c.anim.bg[0] && a.max_frames == c.anim.max_frames);
+  CHECK(!a.enabled && a.fps == 30 && a.time_in_tau == 0 && a.t_end == 10);
+}
+
+/* model and solver.method sweep like numbers */
+static void test_enum_sweep(void) {
+  char err[1024];
+  cp_group g;
+  const char *p = case_path("esweep", "model: [full, small-angle]\nsolver: {method: [adams, bdf]}\n"
+                                      "parameters: {mu: 0.1, alpha: 15, K: 0.9}\n");
+  CHECK_MSG(case_load(p, &g, err, sizeof err) == 0, "%s", err);
+  CHECK(g.ncase == 4);
+  if (g.ncase == 4) {
+    CHECK(!strcmp(g.cases[3].name, "esweep-model=small-angle-method=bdf"));
+    CHECK(g.cases[3].model == CP_MODEL_SMALL && g.cases[3].method == CP_METHOD_BDF);
+    CHECK(g.cases[0].model == CP_MODEL_FULL && g.cases[0].method == CP_METHOD_ADAMS);
+    CHECK(!strcmp(g.cases[2].sweep_key, "model") && !strcmp(g.cases[2].sweep_text, "small-angle"));
+  }
+  group_free(&g);
+}
+
 int main(void) {
   snprintf(tmpdir, sizeof tmpdir, "/tmp/cp_test_case.XXXXXX");
   if (!mkdtemp(tmpdir)) return 1;
   test_derived();
   test_sweep();
   test_bad();
+  test_readme_keys();
+  test_defaults();
+  test_enum_sweep();
   char cmd[300];
   snprintf(cmd, sizeof cmd, "rm -rf %s", tmpdir);
   if (system(cmd) != 0) return 1;
