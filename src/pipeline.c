@@ -277,14 +277,9 @@ static int load_all(const char *const *paths, int npaths, cp_group *groups, int 
     }
     *nrun += groups[i].ncase;
   }
-  /* every case owns a folder, every group a page (outpath.c); OUT can take the output */
+  /* every case owns a folder, every group a page (outpath.c: sorted, O(N log N)) */
   char oerr[1024];
   if (!bad && outpath_check_groups(groups, npaths, oerr, sizeof oerr) != 0) fprintf(stderr, "%s\n", oerr), bad = 1;
-  if (!bad && outpath_check_out(o->outdir, o->upto == STAGE_RUN || (o->upto == STAGE_CHECK && o->outdir_given), oerr, sizeof oerr) != 0) {
-    fprintf(stderr, "cartpend: %s\n", oerr);
-    rc = 3;
-    goto done;
-  }
   return bad ? 2 : 0;
 }
 
@@ -324,6 +319,7 @@ int pipeline_main(pipe_opts *o, const char *const *paths, int npaths) {
     goto done;
   }
   rc = load_all(paths, npaths, groups, &nrun);
+  if (rc == 0 && outpath_check_out(o->outdir, o->upto == STAGE_RUN || (o->upto == STAGE_CHECK && o->outdir_given), err, sizeof err) != 0) fprintf(stderr, "cartpend: %s\n", err), rc = 3; /* OUT can take the output */
   if (rc != 0 || o->upto == STAGE_CHECK) {
     if (rc == 0) log_info("check", "%d case file(s), %d case(s): ok", npaths, nrun);
     goto done;
