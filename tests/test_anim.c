@@ -5,7 +5,8 @@
  * LP_NUM_THREADS=1 and one encoder thread (child process); failures (bad
  * size, fps <= 0, too many frames, a frame that cannot be drawn) leave no
  * frames behind; stale frames of a longer run are removed; a still; the
- * optional video.  Exits 77 when no OpenGL back end is available. */
+ * optional video.  Exits 77 only when no OpenGL context can be made
+ * (render_gate.h); a renderer that fails after that fails the test. */
 #include <dirent.h>
 #include <math.h>
 #include <stdio.h>
@@ -18,6 +19,7 @@
 #include "fs.h"
 #include "log.h"
 #include "pngio.h"
+#include "render_gate.h"
 
 #define W 320
 #define H 180
@@ -114,14 +116,7 @@ int main(int argc, char **argv) {
     CHECK(anim_frame_name(tiny, sizeof tiny, 0) == -1);
     CHECK(anim_frame_name(nm, sizeof nm, -1) == -1);
   }
-  {
-    cp_render *r = render_create(NULL, &o, &s, err, sizeof err);
-    if (!r) {
-      printf("SKIP: no OpenGL back end: %s\n", err);
-      return 77;
-    }
-    render_destroy(r);
-  }
+  render_gate(NULL);
   CHECK(mkdtemp(dir) != NULL);
   snprintf(d1, sizeof d1, "%s/run1", dir);
   snprintf(d2, sizeof d2, "%s/run2", dir);

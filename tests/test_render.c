@@ -7,7 +7,8 @@
  * points along the sign of F with a length proportional to |F|.  Then the
  * overlay's place and switch, determinism (also with LP_NUM_THREADS=1 in a
  * child process), picture size, PNG validity, the broken-shader error, bad
- * inputs.  Exits 77 (skipped) when no OpenGL back end can be created. */
+ * inputs.  Exits 77 (skipped) only when no OpenGL context can be made
+ * (render_gate.h); any later failure, a broken shader included, fails. */
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -18,6 +19,7 @@
 #include "fs.h"
 #include "pngio.h"
 #include "render.h"
+#include "render_gate.h"
 
 #define W 640
 #define H 360
@@ -387,11 +389,10 @@ int main(int argc, char **argv) {
   if (argc == 3 && !strcmp(argv[1], "--dump")) return dump(argv[2]);
   render_scene_defaults(&s, L_M);
   test_opts(&o, NULL);
+  render_gate(NULL);
   probe = render_create(NULL, &o, &s, err, sizeof err);
-  if (!probe) {
-    printf("SKIP: no OpenGL back end: %s\n", err);
-    return 77;
-  }
+  CHECK_MSG(probe != NULL, "%s", err);
+  if (!probe) CHECK_DONE();
   printf("back end %s: %s\n", render_backend(probe), render_gl_renderer(probe));
   test_opts(&o, probe);
   render_destroy(probe);

@@ -3,15 +3,18 @@
  * Both run llvmpipe on Debian 12, so the pixels are expected to agree
  * exactly; the tolerance allowed is a channel difference of at most 2 on at
  * most 0.1 % of the bytes (a driver update could change rounding in one
- * back end first).  Exits 77 (skipped) when either back end is missing,
- * saying which and why. */
+ * back end first).  Exits 77 (skipped) when either back end cannot make a
+ * context on this machine, saying which and why (render_gate.h); a renderer
+ * that fails after that fails the test. */
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "check.h"
+#include "glctx.h"
 #include "render.h"
+#include "render_gate.h"
 
 #define W 480
 #define H 270
@@ -33,7 +36,7 @@ static int draw(const char *backend, uint8_t *out, char *err, size_t errsz) {
   f.force_max_N = 1;
   f.t_s = 1.25;
   f.label = "backends";
-  if (!(r = render_create(backend, &o, &s, err, errsz))) return 77;
+  if (!(r = render_create(backend, &o, &s, err, errsz))) return -1;
   printf("%s: %s\n", render_backend(r), render_gl_renderer(r));
   CHECK(!strcmp(render_backend(r), backend));
   rc = render_frame(r, &f, out, err, errsz);
@@ -45,14 +48,31 @@ int main(void) {
   uint8_t *a = malloc(W * H * 3), *b = malloc(W * H * 3);
   char err[2048];
   long ndiff = 0;
-  int maxd = 0, rc;
-  if ((rc = draw("osmesa", a, err, sizeof err)) != 0) {
-    printf("%s: osmesa: %s\n", rc == 77 ? "SKIP" : "FAIL", err);
-    return rc == 77 ? 77 : 1;
+  int maxd = 0;
+  /* a back end's library is opened when first used: a missing one is named,
+   * with the back end and the package to install (no GL needed for this) */
+  {
+    static const char *const libs[] = {"libcartpend-nonesuch.so.0", NULL};
+    static const char *const names[] = {"glClear"};
+    cp_glproc f[1];
+    glctx_lib l = {"osmesa", "libosmesa6", libs, names, 1, f, 0, ""};
+    CHECK(glctx_lib_open(&l, err, sizeof err) == -1);
+    CHECK_STR_CONTAINS(err, "osmesa back end: cannot load its library (libcartpend-nonesuch.so.0");
+    CHECK_STR_CONTAINS(err, "install libosmesa6");
+    /* the same reason again, without a second dlopen */
+    err[0] = '\0';
+    CHECK(glctx_lib_open(&l, err, sizeof err) == -1 && l.state == -1);
+    CHECK_STR_CONTAINS(err, "install libosmesa6");
   }
-  if ((rc = draw("egl", b, err, sizeof err)) != 0) {
-    printf("%s: egl: %s\n", rc == 77 ? "SKIP" : "FAIL", err);
-    return rc == 77 ? 77 : 1;
+  render_gate("osmesa");
+  render_gate("egl");
+  if (draw("osmesa", a, err, sizeof err) != 0) {
+    printf("FAIL: osmesa: %s\n", err);
+    return 1;
+  }
+  if (draw("egl", b, err, sizeof err) != 0) {
+    printf("FAIL: egl: %s\n", err);
+    return 1;
   }
   for (size_t i = 0; i < (size_t)W * H * 3; i++) {
     int d = abs((int)a[i] - (int)b[i]);

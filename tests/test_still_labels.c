@@ -1,7 +1,7 @@
 /* test_still_labels.c: the labelled still (the paper's Fig. 1): same picture
  * as the plain still except for the labels, which sit where the parts are
  * (M above the cart, F(t) beside the arrow's end), and it is reproducible.
- * Exits 77 (skipped) when no OpenGL back end is available. */
+ * Exits 77 (skipped) only when no OpenGL context can be made (render_gate.h). */
 #include <stdlib.h>
 #include <unistd.h>
 
@@ -9,6 +9,7 @@
 #include "check.h"
 #include "pngio.h"
 #include "render.h"
+#include "render_gate.h"
 
 /* changed pixels in the box [x0,x1) x [y0,y1) */
 static int changed(const uint8_t *a, const uint8_t *b, int w, int x0, int y0, int x1, int y1) {
@@ -29,11 +30,10 @@ int main(void) {
   render_scene_defaults(&s, 1.0);
   cp_frame f = {0.05, 0.4, 1.0, 1.0, 0, 0, 0.05, "test"};
   char err[512];
+  render_gate(NULL);
   cp_render *r = render_create(NULL, &o, &s, err, sizeof err);
-  if (!r) {
-    printf("SKIPPED: no OpenGL back end: %s\n", err);
-    return 77;
-  }
+  CHECK_MSG(r != NULL, "%s", err);
+  if (!r) CHECK_DONE();
   double c[3], px[2];
   render_cart_center(r, f.X_m, c);
   render_project(r, c, px);

@@ -1,6 +1,7 @@
 /* glctx.c: back-end choice by name or CARTPEND_GL. */
 #include "glctx.h"
 
+#include <dlfcn.h>
 #include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -13,6 +14,55 @@
  * 22.3).  One after the other is fine. */
 static pthread_mutex_t live_lock = PTHREAD_MUTEX_INITIALIZER;
 static int live_osmesa = 0, live_egl = 0;
+
+static pthread_mutex_t lib_lock = PTHREAD_MUTEX_INITIALIZER;
+
+static int lib_load(glctx_lib *l) {
+  void *h = NULL;
+  const char *used = NULL;
+  size_t len = 0;
+  for (size_t i = 0; l->libs[i]; i++) {
+    const char *e;
+    if ((h = dlopen(l->libs[i], RTLD_NOW | RTLD_LOCAL))) {
+      used = l->libs[i];
+      break;
+    }
+    e = dlerror();
+    /* keep each library's own reason: a wrong architecture reads differently from a missing file */
+    if (len < sizeof l->why) {
+      int k = snprintf(l->why + len, sizeof l->why - len, "%s%s", len ? "; " : "", e ? e : l->libs[i]);
+      if (k > 0) len += (size_t)k;
+    }
+  }
+  if (!h) {
+    char tried[sizeof l->why];
+    snprintf(tried, sizeof tried, "%s", l->why);
+    snprintf(l->why, sizeof l->why, "%s back end: cannot load its library (%.600s); install %s", l->backend, tried,
+             l->pkg);
+    return -1;
+  }
+  for (size_t i = 0; i < l->nfns; i++) {
+    void *sym = dlsym(h, l->names[i]);
+    if (!sym) {
+      snprintf(l->why, sizeof l->why, "%s back end: %s lacks %s", l->backend, used, l->names[i]);
+      return -1;
+    }
+    /* object pointer -> function pointer without the cast ISO C leaves undefined */
+    memcpy(&l->fns[i], &sym, sizeof l->fns[i]);
+  }
+  return 0;
+}
+
+int glctx_lib_open(glctx_lib *l, char *err, size_t errsz) {
+  int st;
+  pthread_mutex_lock(&lib_lock);
+  if (!l->state) l->state = lib_load(l) == 0 ? 1 : -1;
+  st = l->state;
+  pthread_mutex_unlock(&lib_lock);
+  if (st > 0) return 0;
+  snprintf(err, errsz, "%s", l->why);
+  return -1;
+}
 
 static int create_kind(cp_glctx *c, int egl, char *err, size_t errsz) {
   int rc;

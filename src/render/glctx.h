@@ -20,6 +20,27 @@ typedef struct {
   void (*destroy)(void *impl);
 } cp_glctx;
 
+/* A back end's library, opened with dlopen when its first context is made,
+ * not linked: libOSMesa pulls in libLLVM, whose start-up would cost every
+ * cartpend command (even --version) tens of milliseconds.  The first of
+ * libs[] that loads is used (RTLD_NOW | RTLD_LOCAL; never closed: Mesa does
+ * not unload cleanly) and names[i] resolved into fns[i]. */
+typedef struct {
+  const char *backend;        /* "osmesa" or "egl", for messages */
+  const char *pkg;            /* Debian package(s) that provide it */
+  const char *const *libs;    /* sonames to try, NULL-terminated */
+  const char *const *names;   /* symbols to resolve, nfns of them */
+  size_t nfns;
+  cp_glproc *fns;             /* filled when opened */
+  int state;                  /* 0 not tried, 1 open, -1 failed (reason in why) */
+  char why[768];
+} glctx_lib;
+
+/* Open l once per process (thread-safe; later calls give the first
+ * outcome).  Returns 0, or -1 with err naming the back end, every library
+ * tried with dlerror's reason, and the package to install. */
+int glctx_lib_open(glctx_lib *l, char *err, size_t errsz);
+
 /* Create and make current an OSMesa core-profile 3.3 context.  Returns 0, or
  * -1 with the cause in err (including "not built with OSMesa"). */
 int glctx_osmesa_create(cp_glctx *c, char *err, size_t errsz);

@@ -15,6 +15,20 @@
 #include <EGL/egl.h>
 #include <EGL/eglext.h>
 
+/* The EGL calls, from libEGL (glvnd) opened at first use; EGL(f) is the
+ * pointer typed from the header's declaration of f. */
+#define EGL_FUNCS(X)                                                                                  \
+  X(eglQueryString) X(eglGetProcAddress) X(eglGetError) X(eglInitialize) X(eglBindAPI) X(eglChooseConfig) \
+  X(eglCreateContext) X(eglMakeCurrent) X(eglDestroyContext)
+#define EGL_ENUM(n) EGLF_##n,
+#define EGL_NAME(n) #n,
+enum { EGL_FUNCS(EGL_ENUM) EGLF_N };
+static const char *const egl_names[] = {EGL_FUNCS(EGL_NAME)};
+static const char *const egl_libs[] = {"libEGL.so.1", "libEGL.so", NULL};
+static cp_glproc egl_fn[EGLF_N];
+static glctx_lib egl_lib = {"egl", "libegl1 and libegl-mesa0", egl_libs, egl_names, EGLF_N, egl_fn, 0, ""};
+#define EGL(n) ((__typeof__(&n))egl_fn[EGLF_##n])
+
 typedef struct {
   EGLDisplay dpy;
   EGLContext ctx;
@@ -28,7 +42,7 @@ typedef struct {
 static pthread_mutex_t egl_lock = PTHREAD_MUTEX_INITIALIZER;
 
 static cp_glproc egl_getproc(const char *name) {
-  return (cp_glproc)eglGetProcAddress(name);
+  return (cp_glproc)EGL(eglGetProcAddress)(name);
 }
 
 static const char *egl_error_name(EGLint e) {
@@ -59,15 +73,15 @@ static int has_ext(const char *list, const char *ext) {
 
 /* Find a display: surfaceless platform, else the first EGL device. */
 static EGLDisplay egl_open_display(char *err, size_t errsz) {
-  const char *cext = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
+  const char *cext = EGL(eglQueryString)(EGL_NO_DISPLAY, EGL_EXTENSIONS);
   PFNEGLGETPLATFORMDISPLAYEXTPROC get_dpy;
   if (!cext || !has_ext(cext, "EGL_EXT_platform_base")) {
     snprintf(err, errsz, "eglQueryString: EGL_EXT_platform_base not supported (no libEGL vendor?)");
     return EGL_NO_DISPLAY;
   }
-  get_dpy = (PFNEGLGETPLATFORMDISPLAYEXTPROC)eglGetProcAddress("eglGetPlatformDisplayEXT");
+  get_dpy = (PFNEGLGETPLATFORMDISPLAYEXTPROC)EGL(eglGetProcAddress)("eglGetPlatformDisplayEXT");
   if (!get_dpy) {
-    snprintf(err, errsz, "eglGetProcAddress(eglGetPlatformDisplayEXT) returned NULL");
+    snprintf(err, errsz, "EGL(eglGetProcAddress)(eglGetPlatformDisplayEXT) returned NULL");
     return EGL_NO_DISPLAY;
   }
   if (has_ext(cext, "EGL_MESA_platform_surfaceless")) {
@@ -75,7 +89,7 @@ static EGLDisplay egl_open_display(char *err, size_t errsz) {
     if (d != EGL_NO_DISPLAY) return d;
   }
   if (has_ext(cext, "EGL_EXT_platform_device") && has_ext(cext, "EGL_EXT_device_enumeration")) {
-    PFNEGLQUERYDEVICESEXTPROC qdev = (PFNEGLQUERYDEVICESEXTPROC)eglGetProcAddress("eglQueryDevicesEXT");
+    PFNEGLQUERYDEVICESEXTPROC qdev = (PFNEGLQUERYDEVICESEXTPROC)EGL(eglGetProcAddress)("eglQueryDevicesEXT");
     EGLDeviceEXT dev[8];
     EGLint ndev = 0;
     if (qdev && qdev(8, dev, &ndev) && ndev > 0) {
@@ -90,8 +104,8 @@ static EGLDisplay egl_open_display(char *err, size_t errsz) {
 
 static int egl_make_current(void *p, char *err, size_t errsz) {
   egl_impl *e = p;
-  if (!eglMakeCurrent(e->dpy, EGL_NO_SURFACE, EGL_NO_SURFACE, e->ctx)) {
-    snprintf(err, errsz, "eglMakeCurrent: %s", egl_error_name(eglGetError()));
+  if (!EGL(eglMakeCurrent)(e->dpy, EGL_NO_SURFACE, EGL_NO_SURFACE, e->ctx)) {
+    snprintf(err, errsz, "eglMakeCurrent: %s", egl_error_name(EGL(eglGetError)()));
     return -1;
   }
   return 0;
@@ -99,8 +113,8 @@ static int egl_make_current(void *p, char *err, size_t errsz) {
 
 static void egl_release(egl_impl *e) {
   if (e->ctx != EGL_NO_CONTEXT) {
-    eglMakeCurrent(e->dpy, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
-    eglDestroyContext(e->dpy, e->ctx);
+    EGL(eglMakeCurrent)(e->dpy, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+    EGL(eglDestroyContext)(e->dpy, e->ctx);
   }
 }
 
@@ -120,7 +134,9 @@ int glctx_egl_create(cp_glctx *c, char *err, size_t errsz) {
   EGLint major = 0, minor = 0, ncfg = 0;
   EGLConfig cfg = NULL;
   const char *dext;
-  egl_impl *e = calloc(1, sizeof *e);
+  egl_impl *e;
+  if (glctx_lib_open(&egl_lib, err, errsz) != 0) return -1;
+  e = calloc(1, sizeof *e);
   if (!e) {
     snprintf(err, errsz, "egl: out of memory");
     return -1;
@@ -132,34 +148,34 @@ int glctx_egl_create(cp_glctx *c, char *err, size_t errsz) {
     return -1;
   }
   pthread_mutex_lock(&egl_lock);
-  if (!eglInitialize(e->dpy, &major, &minor)) {
+  if (!EGL(eglInitialize)(e->dpy, &major, &minor)) {
     pthread_mutex_unlock(&egl_lock);
-    snprintf(err, errsz, "eglInitialize: %s", egl_error_name(eglGetError()));
+    snprintf(err, errsz, "eglInitialize: %s", egl_error_name(EGL(eglGetError)()));
     free(e);
     return -1;
   }
   pthread_mutex_unlock(&egl_lock);
   /* from here on egl_destroy undoes everything */
-  dext = eglQueryString(e->dpy, EGL_EXTENSIONS);
+  dext = EGL(eglQueryString)(e->dpy, EGL_EXTENSIONS);
   if (!dext || !has_ext(dext, "EGL_KHR_surfaceless_context")) {
     snprintf(err, errsz, "egl: display lacks EGL_KHR_surfaceless_context");
     goto fail;
   }
-  if (!eglBindAPI(EGL_OPENGL_API)) {
-    snprintf(err, errsz, "eglBindAPI(EGL_OPENGL_API): %s", egl_error_name(eglGetError()));
+  if (!EGL(eglBindAPI)(EGL_OPENGL_API)) {
+    snprintf(err, errsz, "EGL(eglBindAPI)(EGL_OPENGL_API): %s", egl_error_name(EGL(eglGetError)()));
     goto fail;
   }
-  if (!eglChooseConfig(e->dpy, cfg_attr, &cfg, 1, &ncfg) || ncfg < 1) {
+  if (!EGL(eglChooseConfig)(e->dpy, cfg_attr, &cfg, 1, &ncfg) || ncfg < 1) {
     /* a config-less context is the other route on drivers with no pbuffer configs */
     if (!has_ext(dext, "EGL_KHR_no_config_context")) {
-      snprintf(err, errsz, "eglChooseConfig: no RGB8 OpenGL config (%s)", egl_error_name(eglGetError()));
+      snprintf(err, errsz, "eglChooseConfig: no RGB8 OpenGL config (%s)", egl_error_name(EGL(eglGetError)()));
       goto fail;
     }
     cfg = (EGLConfig)0;
   }
-  e->ctx = eglCreateContext(e->dpy, cfg, EGL_NO_CONTEXT, ctx_attr);
+  e->ctx = EGL(eglCreateContext)(e->dpy, cfg, EGL_NO_CONTEXT, ctx_attr);
   if (e->ctx == EGL_NO_CONTEXT) {
-    snprintf(err, errsz, "eglCreateContext(OpenGL 3.3 core): %s", egl_error_name(eglGetError()));
+    snprintf(err, errsz, "EGL(eglCreateContext)(OpenGL 3.3 core): %s", egl_error_name(EGL(eglGetError)()));
     goto fail;
   }
   if (egl_make_current(e, err, errsz) != 0) goto fail;

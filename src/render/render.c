@@ -539,6 +539,15 @@ fail:
   return NULL;
 }
 
+int render_probe(const char *backend, char *err, size_t errsz) {
+  cp_glctx c;
+  int rc = glctx_create(&c, backend, err, errsz);
+  if (rc == 0) glctx_destroy(&c);
+  /* the probe's context was current: no renderer's is any more */
+  tl_current = NULL;
+  return rc;
+}
+
 void render_set_id_mode(cp_render *r, int on) { r->id_mode = on; }
 
 cp_render_times render_last_times(const cp_render *r) { return r->times; }

@@ -87,6 +87,13 @@ typedef struct cp_post cp_post;
 cp_render *render_create(const char *backend, const cp_anim_opts *opts, const cp_scene *scene,
                          char *err, size_t errsz);
 
+/* Can a context of this back end ("osmesa", "egl", "" / NULL automatic as
+ * in render_create) be made on this machine?  Only the context: library,
+ * driver, OpenGL 3.3 core; no shaders, no framebuffers.  So a test tells
+ * "no back end here" (probe fails) from "broken shader or renderer" (probe
+ * succeeds, render_create fails).  0, or -1 with the reason in err. */
+int render_probe(const char *backend, char *err, size_t errsz);
+
 /* Draw one frame into rgb_out (width*height*3 bytes, top row first),
  * post-processed (anti-aliasing, overlay).  Returns 0, or -1 with the
  * failing call in err. */
