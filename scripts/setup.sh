@@ -8,6 +8,7 @@ PKGS=(
   clang                    # CI builds with clang too: the code must stay warning-free under both compilers
   libsundials-dev          # CVODE/CVODES/KINSOL: ODE integration, sensitivities, Newton
   liblapack-dev libblas-dev # dense eigenvalues (dgeev/dhseqr) for Jacobians and companion matrices
+  libfftw3-dev             # harmonic balance: FFTs of the alternating frequency-time residual
   nettle-dev               # SHA-256 of case files (provenance, result cache)
   libyaml-dev              # case files (YAML, with line/column marks for errors)
   libcairo2-dev libpango1.0-dev   # figures (PNG/SVG/PDF) and text typesetting
