@@ -1,10 +1,16 @@
 # report: results -> static HTML report (templates/ rendered by src/report/tmpl.c).
 # cp_report depends on cp_util only (no SUNDIALS, no other stage).
-add_library(cp_report STATIC src/report/tmpl.c src/report/report.c)
+# libcmark renders docs/theory.md into every report (theory.html).
+pkg_check_modules(CMARK REQUIRED IMPORTED_TARGET libcmark)
+add_library(cp_report STATIC src/report/tmpl.c src/report/report.c src/report/report_folder.c
+  src/report/report_entry.c)
 target_include_directories(cp_report PUBLIC src/report)
-target_link_libraries(cp_report PUBLIC cp_util)
-target_compile_definitions(cp_report PRIVATE CP_TEMPLATE_INSTALL_DIR="${CMAKE_INSTALL_PREFIX}/share/cartpend/templates")
+target_link_libraries(cp_report PUBLIC cp_util PRIVATE PkgConfig::CMARK)
+target_compile_definitions(cp_report PRIVATE
+  CP_TEMPLATE_INSTALL_DIR="${CMAKE_INSTALL_PREFIX}/share/cartpend/templates"
+  CP_DOCS_INSTALL_DIR="${CMAKE_INSTALL_PREFIX}/share/cartpend/docs")
 install(DIRECTORY templates/ DESTINATION share/cartpend/templates)
+install(FILES docs/theory.md DESTINATION share/cartpend/docs)
 
 cp_add_test(test_tmpl cp_report)
 

@@ -14,6 +14,7 @@ PKGS=(
   libcairo2-dev libpango1.0-dev   # figures (PNG/SVG/PDF) and text typesetting
   libosmesa6-dev libegl-dev libegl-mesa0 libgl-dev libgles-dev  # off-screen GL back ends
   libpng-dev               # frame encoding
+  libcmark-dev             # the report's copy of docs/theory.md, Markdown rendered to HTML (CommonMark reference library)
   pngcheck poppler-utils tidy     # tests: PNG validity, PDF fonts, HTML validity
   libxml2-dev              # figure tests: parse the SVG output as XML
   chromium fonts-dejavu-core      # browser test of the report; deterministic fonts

@@ -381,36 +381,36 @@ const fig_type fig_types[] = {
     {.id = "model", .file = "still", .scope = FIG_CASE, .draw = NULL, .title = "The model, rendered",
      .caption = "Cart on spring and dashpot, uniform link hinged to it, the horizontal force F(t) at its lower end "
                 "(arrow), at t = {t} {unit} of the simulation; cart displacement drawn ×{x_scale}.",
-     .section = "The model", .paper = paper_model, .theory = "s1"},
+     .section = "The model", .paper = paper_model, .theory = 1},
     {.id = "time_history", .scope = FIG_GROUP, .draw = draw_time_history, .title = "Time histories ξ(τ), θ(τ)",
      .caption = "ξ(τ) and θ(τ) from CVODE's integration of the {model} equations, on τ ∈ [0, {w1}] (a, c) and "
                 "[0, {w2}] (b, d). {note}",
-     .section = "Time histories", .paper = paper_time_history, .theory = "s5"},
+     .section = "Time histories", .paper = paper_time_history, .theory = 5},
     {.id = "modulation_paper34", .scope = FIG_GROUP, .draw = draw_modulation_paper34,
      .title = "Amplitudes and phases: paper's eq. (34)",
      .caption = "Amplitudes a (of ξ), b (of θ) and phases δ, γ from the paper's modulation equations (34) as printed, "
                 "integrated with CVODE from the case's initial amplitudes (the paper's Figs 6–9). (34) has no "
                 "amplitude damping: compare with the corrected flow.",
-     .section = "Slow flows", .paper = paper_modulation, .theory = "s3"},
+     .section = "Slow flows", .paper = paper_modulation, .theory = 3},
     {.id = "modulation_corrected", .scope = FIG_GROUP, .draw = draw_modulation_corrected,
      .title = "Amplitudes and phases: corrected slow flow",
      .caption = "The same from the corrected first-order slow flow (damping, coupling and pendulum forcing restored; "
                 "theory §7), integrated with CVODE.",
-     .section = "Slow flows", .theory = "s7"},
+     .section = "Slow flows", .theory = 7},
     {.id = "frc_paper34", .scope = FIG_GROUP, .draw = draw_frc_paper34,
      .title = "Frequency response: paper's eq. (34)",
      .caption = "The paper's modulation equations (34): all steady states from the quintic in b (Figs 10–13)."
          FRC_CAPTION_TAIL,
-     .section = "Frequency response", .paper = paper_frc, .theory = "s3", .flags = FIG_THUMB},
+     .section = "Frequency response", .paper = paper_frc, .theory = 3, .flags = FIG_THUMB},
     {.id = "frc_corrected", .scope = FIG_GROUP, .draw = draw_frc_corrected,
      .title = "Frequency response: corrected slow flow",
      .caption = "The corrected slow flow (theory §7): branches by continuation." FRC_CAPTION_TAIL,
-     .section = "Frequency response", .theory = "s7"},
+     .section = "Frequency response", .theory = 7},
     {.id = "mms_vs_exact", .scope = FIG_CASE, .draw = draw_mms_vs_exact, .title = "MMS vs exact",
      .caption = "The paper's second-order multiple-scales solution (eqs. 13, 18–27, A and B by reconstitution) "
                 "against CVODE's integration of the {model} equations; lower panel: |difference| on a log scale. "
                 "max |ξ_MMS − ξ| = {err_xi}, max |θ_MMS − θ| = {err_th} rad.",
-     .section = "Multiple scales vs exact integration", .theory = "s2"},
+     .section = "Multiple scales vs exact integration", .theory = 2},
 };
 const size_t n_fig_types = sizeof fig_types / sizeof fig_types[0];
 const fig_type *const fig_type_model = &fig_types[0];

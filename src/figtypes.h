@@ -56,7 +56,7 @@ typedef struct fig_type {
   const char *caption;        /* template: {name} is replaced by the draw function's fig_var values */
   const char *section;        /* heading of the page section it is shown under */
   const char *(*paper)(const cp_case *c); /* the paper figure it reproduces per the case file ("" none), or NULL */
-  const char *theory;         /* anchor in theory.html it cites ("s7"), or NULL */
+  int theory;                 /* the section of docs/theory.md it rests on (linked on the page), 0 none */
   unsigned flags;             /* FIG_THUMB */
 } fig_type;
 

@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "buf.h"
 #include "fs.h"
 #include "log.h"
 
@@ -65,12 +66,14 @@ static int save_all(pl_figure *f, const fig_opts *o, const char *outbase, char *
   }
   for (int i = 0; i < 3; i++) {
     if (!(o->formats & (unsigned)fmts[i].f)) continue;
-    char path[1100];
-    if (snprintf(path, sizeof path, "%s.%s", outbase, fmts[i].ext) >= (int)sizeof path) {
-      cp_errf(err, errsz, "%s: output path too long", outbase);
+    cp_str path = {0};
+    if (str_addf(&path, "%s.%s", outbase, fmts[i].ext) != 0) {
+      cp_errf(err, errsz, "%s: out of memory", outbase);
       return -1;
     }
-    if (pl_figure_save(f, path, fmts[i].f, o->dpi > 0 ? o->dpi : 300.0, err, errsz)) return -1;
+    int bad = pl_figure_save(f, path.s, fmts[i].f, o->dpi > 0 ? o->dpi : 300.0, err, errsz) != 0;
+    str_free(&path);
+    if (bad) return -1;
   }
   return 0;
 }
@@ -108,12 +111,14 @@ static void csv_num(FILE *fp, double v) {
 }
 
 static int csv_open(cp_ofile *of, const char *outbase, char *err, size_t errsz) {
-  char path[1100];
-  if (snprintf(path, sizeof path, "%s.csv", outbase) >= (int)sizeof path) {
-    cp_errf(err, errsz, "%s: output path too long", outbase);
+  cp_str path = {0};
+  if (str_addf(&path, "%s.csv", outbase) != 0) {
+    cp_errf(err, errsz, "%s: out of memory", outbase);
     return -1;
   }
-  return ofile_open(of, path, err, errsz);
+  int rc = ofile_open(of, path.s, err, errsz);
+  str_free(&path);
+  return rc;
 }
 
 static int csv_close(cp_ofile *of, char *err, size_t errsz) {

@@ -332,7 +332,8 @@ int pipeline_main(pipe_opts *o, const char *const *paths, int npaths) {
   double t0 = cp_now();
   if (o->upto == STAGE_RUN) {
     rep = report_begin(o->outdir, NULL, err, sizeof err);
-    if (!rep) {
+    /* first the theory document every page cites: without it there is no report */
+    if (!rep || report_write_theory(rep, NULL, err, sizeof err) != 0) {
       fprintf(stderr, "cartpend: %s\n", err);
       rc = 3;
       goto done;

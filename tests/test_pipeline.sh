@@ -77,6 +77,13 @@ for page in "$out"/*.html; do
 done
 grep -rlE '(href|src)="(/|file:)' "$out"/*.html > /dev/null && bad "absolute links in the report" || ok
 
+# the theory document is in the report, and every cited section lands on its anchor
+[ -f "$out/theory.html" ] && ok || bad "missing $out/theory.html"
+grep -q 'href="theory.html#' "$out/small.html" && ok || bad "small.html cites no section of theory.html"
+for a in $(grep -ohE 'href="theory\.html#[^"]+"' "$out"/*.html | sed -E 's/.*#([^"]+)"/\1/' | sort -u); do
+  grep -q "id=\"$a\"" "$out/theory.html" && ok || bad "theory.html has no anchor '$a'"
+done
+
 # 3. in a real browser
 if command -v node > /dev/null && [ -x /usr/bin/chromium ] && [ -d "$src/tests/browser/node_modules/playwright-core" ]; then
   if node "$src/tests/browser/report_browser.mjs" --any "$out" "$t/shots" > "$t/browser.log" 2>&1; then ok
@@ -129,6 +136,15 @@ check_bad "zero width" "{width: 0}" "'width': must be positive"
 check_bad "huge picture" "{width: 100000, height: 100000}" "outside 16..8192 pixels"
 check_bad "window outside" "{time_unit: tau, start: 50, end: 500, fps: 1}" "outside"
 check_bad "too many frames" "{time_unit: tau, start: 0, end: 60, fps: 1000, max_frames: 100}" "frames"
+
+# 7. the theory document missing: exit 3 naming it, the previous report kept
+snap > "$t/before.txt"
+CARTPEND_DOCS=/nonexistent "$bin" -q run "$t/cases/small.yaml" -o "$out" 2> "$t/nodoc.log"
+rc=$?
+[ $rc -eq 3 ] && ok || bad "no theory document: exit status $rc, not 3"
+grep -q "theory" "$t/nodoc.log" && ok || bad "no theory document: message lacks it: $(cat "$t/nodoc.log")"
+snap > "$t/after.txt"
+cmp -s "$t/before.txt" "$t/after.txt" && ok || bad "no theory document: the previous report changed"
 
 echo "test_pipeline: $pass passed, $fails failed"
 [ $fails -eq 0 ]

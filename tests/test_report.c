@@ -257,7 +257,7 @@ int main(void) {
     c.name = "index";
     CHECK(report_write_case(r, &c, err, sizeof err) != 0);
     CHECK_STR_CONTAINS(err, "reserved");
-    report_figure f = {"missing", "", "/nonexistent/fig.png", NULL, NULL, NULL, NULL};
+    report_figure f = {"missing", "", "/nonexistent/fig.png", NULL, NULL, NULL, NULL, 0};
     c.name = "missing-figure";
     c.figures = &f;
     c.nfig = 1;
@@ -299,6 +299,65 @@ int main(void) {
       report_destroy(r);
     }
     CHECK(fs_exists(path));
+  }
+
+  {
+    /* the theory document: Markdown -> theory.html in the report's look, its
+     * raw section anchors kept; a page's figure links to a section of it */
+    char md[700], th[700];
+    snprintf(md, sizeof md, "%s/theory.md", root);
+    const char *doc = "# Theory\n\n<a id=\"s7\"></a>\n## 7. Slow flow\n\nA *corrected* flow & more.\n";
+    CHECK(fs_write_atomic(md, doc, strlen(doc), err, sizeof err) == 0);
+    cp_report *r = report_begin(out, CP_SOURCE_DIR "/templates", err, sizeof err);
+    CHECK_MSG(r != NULL, "%s", err);
+    if (r) {
+      CHECK_MSG(report_write_theory(r, md, err, sizeof err) == 0, "%s", err);
+      char png[700];
+      snprintf(png, sizeof png, "%s/fig2-time-v0.png", assets);
+      report_figure f = {"with theory", "caption", png, NULL, NULL, NULL, "Time histories", 7};
+      report_case c;
+      memset(&c, 0, sizeof c);
+      c.name = "cites";
+      c.figures = &f;
+      c.nfig = 1;
+      CHECK_MSG(report_write_case(r, &c, err, sizeof err) == 0, "%s", err);
+      CHECK_MSG(report_write_index(r, &(report_summary){0}, err, sizeof err) == 0, "%s", err);
+      CHECK_MSG(report_commit(r, err, sizeof err) == 0, "%s", err);
+      report_destroy(r);
+    }
+    snprintf(th, sizeof th, "%s/theory.html", out);
+    char *html = NULL;
+    size_t n = 0;
+    CHECK(fs_read_all(th, &html, &n, err, sizeof err) == 0);
+    if (html) {
+      CHECK_STR_CONTAINS(html, "<a id=\"s7\"></a>");
+      CHECK_STR_CONTAINS(html, "<h2>7. Slow flow</h2>");
+      CHECK_STR_CONTAINS(html, "<em>corrected</em> flow &amp; more");
+      CHECK_STR_CONTAINS(html, "href=\"style.css\"");
+      CHECK(strstr(html, "<!-- theory -->") == NULL);
+      char tout[4096];
+      CHECK_MSG(tidy(th, tout, sizeof tout) == 0, "tidy: %s", tout);
+    }
+    free(html);
+    snprintf(th, sizeof th, "%s/cites.html", out);
+    CHECK(fs_read_all(th, &html, &n, err, sizeof err) == 0);
+    if (html) {
+      CHECK_STR_CONTAINS(html, "href=\"theory.html#s7\">theory §7</a>");
+      CHECK_STR_CONTAINS(html, "<h3 class=\"fig-section\">Time histories</h3>");
+    }
+    free(html);
+    snprintf(th, sizeof th, "%s/index.html", out);
+    CHECK(fs_read_all(th, &html, &n, err, sizeof err) == 0);
+    if (html) CHECK_STR_CONTAINS(html, "href=\"theory.html\"");
+    free(html);
+    /* a missing document is an error naming it, never a silent skip */
+    r = report_begin(out, CP_SOURCE_DIR "/templates", err, sizeof err);
+    CHECK(r != NULL);
+    if (r) {
+      CHECK(report_write_theory(r, "/nonexistent/theory.md", err, sizeof err) != 0);
+      CHECK_STR_CONTAINS(err, "/nonexistent/theory.md");
+      report_destroy(r);
+    }
   }
 
   if (check_failures_ == 0) fs_remove_tree(root);

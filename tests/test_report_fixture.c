@@ -370,10 +370,10 @@ int fixture_pages(cp_report *r, const char *dir, int variant, char *err, size_t 
       {"Figure 2: ξ(τ) and θ(τ) for ω1 = 2.5, 2.7, 2.8 s⁻¹",
        "Paper Fig. 2. Assumed (the paper gives no value): M = 1 kg, m = 0.2 kg, f = 0.05, initial state at rest "
        "with θ(0) = 0.1 rad.",
-       png[v], svg[v], pdf[v], csv[v], "Time histories"},
+       png[v], svg[v], pdf[v], csv[v], "Time histories", 0},
       {"Figure 10: amplitude a against σ1",
        "Paper Fig. 10: c1 = 0.03, σ2 = 0.003. Solid: not unstable; dashed: unstable.", png[v + 1], svg[v + 1],
-       pdf[v + 1], csv[v + 1], "Frequency response"}};
+       pdf[v + 1], csv[v + 1], "Frequency response", 0}};
   report_timing tim[] = {{"simulate", 0.84, 0}, {"analyse", 2.31, 0}, {"frames", 1.05, 0}, {"figures", 0.42, 0}};
   report_kv prov[] = {{"tolerances", "rtol 1e-10, atol 1e-12"}, {"cache key", "3f9a…e1"}};
   report_kv keys[] = {{"ω1", "2.5, 2.7, 2.8 s⁻¹"}, {"ω2", "2.1 s⁻¹"}, {"c1, c2", "0.02, 0.03"}};
@@ -415,7 +415,7 @@ int fixture_pages(cp_report *r, const char *dir, int variant, char *err, size_t 
 
   /* page 2: markup in the title and text must show as text */
   report_figure fig3 = {"<b>bold?</b> Figure with markup", "Caption with <em>tags</em> & \"quotes\".", png[v + 1],
-                        NULL, NULL, csv[v + 1], NULL};
+                        NULL, NULL, csv[v + 1], NULL, 0};
   report_kv keys2[] = {{"<K>", "0.84 & more"}};
   memset(&c, 0, sizeof c);
   c.name = "script-title";

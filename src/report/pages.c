@@ -98,6 +98,7 @@ static void add_figure(cp_report *rep, report_figure *figs, int *nfig, const fig
   rf->pdf = with_ext(rep, f->base.s, "pdf");
   rf->csv = with_ext(rep, f->base.s, "csv");
   rf->section = f->type->section;
+  rf->theory = f->type->theory;
   if (rf->png) (*nfig)++; /* a page shows a figure inline only as PNG */
 }
 
@@ -228,13 +229,14 @@ static int page_accuracy(cp_report *rep, const group_run *gr, report_case *page)
 
 /* ------------------------------------------------------------ where the paper differs */
 
-/* "Where the paper differs", with this group's numbers. */
-static int differs_paragraphs(cp_report *rep, const group_run *gr, const char **out, int max) {
-  int n = 0;
+/* The values of templates/_differs.html ("where the paper differs"): this
+ * group's numbers; the prose is the template's.  Returns the paragraphs given. */
+static int differs_fill(tmpl_value *page, const void *arg) {
+  const group_run *gr = arg;
   const cp_case *c0 = &gr->g->cases[0];
   cp_scalings sc;
   case_scalings(c0, &sc);
-  int any_an = 0, any_mms = 0;
+  int any_an = 0, any_mms = 0, n = 0;
   double worst_xi = 0;
   for (int i = 0; i < gr->g->ncase; i++) {
     const case_run *r = &gr->runs[i];
@@ -245,60 +247,60 @@ static int differs_paragraphs(cp_report *rep, const group_run *gr, const char **
       worst_xi = fmax(worst_xi, r->an.mms_err_xi);
     }
   }
-  if (c0->paper_claim[0] && n < max) {
+  tmpl_value *p = tv_child(page, "paper");
+  tv_bool(p, "claim", 0);
+  if (c0->paper_claim[0]) {
     /* what (34) gives, case by case, beside the claim */
-    cp_str got = {0};
+    tmpl_value *claim = tv_child(p, "claim"), *cases = tv_list(claim, "cases");
+    tv_str(claim, "text", c0->paper_claim);
     for (int i = 0; i < gr->g->ncase; i++) {
       const case_run *r = &gr->runs[i];
       const analysis_out *m = &r->an.out[ANALYSIS_PAPER34];
       if (!r->have_an || !m->done) continue;
-      str_addf(&got, "%s%s:", got.len ? " — " : "", r->c->label);
-      for (int k = 0; k < m->ninterval; k++)
-        str_addf(&got, "%s branch %d: %s [%.6g, %.6g]", k ? ";" : "", m->iv[k].branch + 1,
-                 analysis_class_name(m->iv[k].cls), fmin(m->iv[k].from, m->iv[k].to), fmax(m->iv[k].from, m->iv[k].to));
-      for (int e = 0; e < m->nevent; e++)
-        str_addf(&got, "; %s at σ₁ = %.6g on branch %d", m->ev[e].kind, m->ev[e].sigma1, m->ev[e].branch + 1);
-      if (m->ninterval == 0) str_add(&got, " no steady state in range");
+      tmpl_value *it = tv_push(cases), *iv = tv_list(it, "intervals"), *ev = tv_list(it, "events");
+      tv_str(it, "label", r->c->label);
+      for (int k = 0; k < m->ninterval; k++) {
+        tmpl_value *o = tv_push(iv);
+        tv_strf(o, "branch", "%d", m->iv[k].branch + 1);
+        tv_str(o, "class", analysis_class_name(m->iv[k].cls));
+        tv_strf(o, "from", "%.6g", fmin(m->iv[k].from, m->iv[k].to));
+        tv_strf(o, "to", "%.6g", fmax(m->iv[k].from, m->iv[k].to));
+        tv_bool(o, "folded", m->iv[k].from > m->iv[k].to);
+        tv_bool(o, "last", k + 1 == m->ninterval);
+      }
+      for (int e = 0; e < m->nevent; e++) {
+        tmpl_value *o = tv_push(ev);
+        tv_str(o, "kind", m->ev[e].kind);
+        tv_strf(o, "sigma1", "%.6g", m->ev[e].sigma1);
+        tv_strf(o, "branch", "%d", m->ev[e].branch + 1);
+      }
     }
-    out[n++] = report_fmt(rep,
-                          "The paper states: %s What (34) actually gives at the same parameters (\"stable\" in the "
-                          "paper can only mean neutrally stable, see below): %s",
-                          c0->paper_claim, got.len ? got.s : "not computed");
-    str_free(&got);
+    n++;
   }
-  if (any_an && n < max)
-    out[n++] = report_fmt(rep,
-                          "The paper's modulation equations (34) have no amplitude damping, so their Jacobian has zero "
-                          "trace at every steady state: Γ₁ = Γ₃ = 0 and the eigenvalues come in ± pairs. The strict "
-                          "Routh–Hurwitz conditions (40) (Γ₁ > 0, …) can therefore never hold, and no steady state of "
-                          "(34) is asymptotically stable — at best neutrally stable. The paper's printed stability "
-                          "intervals cannot follow from (34) with its own criterion; the table shows the honest "
-                          "classification, and the corrected slow flow (damping restored) beside it.");
-  if (c0->physical && n < max)
-    out[n++] = report_fmt(rep,
-                          "For any physical cart-pendulum μα = 3/2, so the coupling term εμ̂α ξ̈ of (12) is of order one, "
-                          "not small: the ε-ordering (10) does not hold. The linear natural frequencies of (6)–(7) are "
-                          "%.4f and %.4f (units of ω₁), not 1 and K = %.4f.",
-                          sc.w_lin[0], sc.w_lin[1], c0->par.K);
-  if (any_an && sc.sigma2_mismatch > 1e-3 && n < max)
-    out[n++] = report_fmt(rep,
-                          "The internal-resonance relation (28), 1 ≈ K + σ₂, is violated by the paper's own numbers: "
-                          "1 − K = %.4f while σ₂ = %g (|1 − K − σ₂| = %.4f). σ₂ is treated as the free parameter the "
-                          "paper treats it as.",
-                          1.0 - c0->par.K, c0->analysis.sigma2, sc.sigma2_mismatch);
-  if (any_mms && n < max)
-    out[n++] = report_fmt(rep,
-                          "The multiple-scales expansion is of the small-angle equations (8)–(9) with the ordering (10); "
-                          "against the numerical solution its largest error in ξ here is %.3g.",
-                          worst_xi);
-  if (any_an && n < max)
-    out[n++] = report_fmt(rep,
-                          "Misprints corrected in the computation: (35) lacks the factor a on c₁²/4 and drops cos θ₁ = ±1; "
-                          "(36) holds only for sin θ₂ = +1; Γ₄ in (39) has a sign typo (c₂² − 8(σ₁+σ₂) should read "
-                          "c₂² + 8(σ₁+σ₂)); the characteristic polynomial is computed from the Jacobian instead. The "
-                          "steady states reduce to an odd quintic in b, so at most five states with b > 0 per σ₁ (the "
-                          "paper says one to seven).");
-  return n;
+  tv_bool(p, "zero_trace", any_an);
+  tv_bool(p, "physical", 0);
+  if (c0->physical) {
+    tmpl_value *ph = tv_child(p, "physical");
+    tv_strf(ph, "w1", "%.4f", sc.w_lin[0]);
+    tv_strf(ph, "w2", "%.4f", sc.w_lin[1]);
+    tv_strf(ph, "K", "%.4f", c0->par.K);
+    n++;
+  }
+  tv_bool(p, "mismatch", 0);
+  if (any_an && sc.sigma2_mismatch > 1e-3) {
+    tmpl_value *mm = tv_child(p, "mismatch");
+    tv_strf(mm, "one_minus_K", "%.4f", 1.0 - c0->par.K);
+    tv_strf(mm, "sigma2", "%g", c0->analysis.sigma2);
+    tv_strf(mm, "value", "%.4f", sc.sigma2_mismatch);
+    n++;
+  }
+  tv_bool(p, "mms", 0);
+  if (any_mms) {
+    tv_strf(tv_child(p, "mms"), "worst", "%.3g", worst_xi);
+    n++;
+  }
+  tv_bool(p, "misprints", any_an);
+  return n + 2 * any_an;
 }
 
 /* ------------------------------------------------------------ provenance */
@@ -339,15 +341,14 @@ int pages_write_group(const pipe_opts *o, cp_report *rep, group_run *gr, char *e
   page.name = g->name;
   page.title = c0->title[0] ? c0->title : g->name;
   page.description = c0->description;
-  const char **diffs = report_alloc(rep, sizeof(char *) * 8);
   if (page_warnings(rep, gr, &page) != 0 || page_figures(rep, gr, &page) != 0 || page_frames(rep, gr, &page) != 0 ||
-      page_stability(rep, gr, &page) != 0 || page_accuracy(rep, gr, &page) != 0 || !diffs ||
+      page_stability(rep, gr, &page) != 0 || page_accuracy(rep, gr, &page) != 0 ||
       page_provenance(o, rep, gr, &page) != 0) {
     cp_errf(err, errsz, "report: out of memory");
     return -1;
   }
   if (report_params_fill(rep, g->cases, g->ncase, &page, err, errsz) != 0) return -1;
-  page.differs = diffs;
-  page.ndiffers = differs_paragraphs(rep, gr, diffs, 8);
+  page.fill = differs_fill;
+  page.fill_arg = gr;
   return report_write_case(rep, &page, err, errsz);
 }

@@ -1,58 +1,24 @@
-/* report.c: page structs -> HTML pages in a temporary folder -> atomic swap. */
-#define _GNU_SOURCE /* renameat2(RENAME_EXCHANGE): the atomic swap of two folders */
+/* report.c: page structs -> HTML pages and the index in the staging folder
+ * (report_folder.c swaps it into place; report_entry.c keeps the index lines). */
 #include "report.h"
 
-
-#include <dirent.h>
+#include <cmark.h>
 #include <errno.h>
-#include <fcntl.h>
-#include <signal.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
-#include <sys/types.h>
 #include <time.h>
 #include <unistd.h>
 
-#include "buf.h"
-
 #include "fs.h"
 #include "log.h"
+#include "report_int.h"
 #include "tmpl.h"
 #include "version.h"
 
-#define MARKER ".cartpend-report" /* marks a folder as ours, so commit may replace it */
-
-/* One line of the index, copied from its page. */
-typedef struct {
-  char *name, *title, *message, *thumb; /* thumb: href relative to OUT, or NULL */
-  report_status status;
-  int nwarn, linked, reused;
-  int nkey;
-  char **keys, **values;
-} entry;
-
-/* Strings handed out by report_fmt. */
-typedef struct arena_str {
-  struct arena_str *next;
-  char s[];
-} arena_str;
-
-struct cp_report {
-  char out[1024];      /* final folder */
-  char tmp[1100];      /* folder being filled */
-  char tdir[1024];     /* templates */
-  entry *entries;
-  int nentry, capentry;
-  arena_str *strings;
-  int finished;        /* committed or aborted */
-};
-
 /* ------------------------------------------------------------ small helpers */
-
-static char *xstrdup(const char *s) { return strdup(s ? s : ""); }
 
 static void now_utc(char *buf, size_t n) {
   time_t t = time(NULL);
@@ -61,7 +27,7 @@ static void now_utc(char *buf, size_t n) {
     snprintf(buf, n, "unknown");
 }
 
-static const char *base_name(const char *path) {
+const char *report_base_name(const char *path) {
   const char *s = strrchr(path, '/');
   return s ? s + 1 : path;
 }
@@ -84,6 +50,13 @@ int report_url(char *out, size_t outsz, const char *path) {
   if (j >= outsz) return -1;
   out[j] = '\0';
   return 0;
+}
+
+/* href of a relative path as a report string (percent-encoded), or NULL. */
+static const char *href_of(cp_report *r, const char *rel) {
+  size_t n = 3 * strlen(rel) + 1; /* every byte encoded at worst */
+  char *h = report_alloc(r, n);
+  return h && report_url(h, n, rel) == 0 ? h : NULL;
 }
 
 /* Page names become file names and URLs: keep them to a safe alphabet. */
@@ -145,42 +118,41 @@ static int place_file(const char *src, const char *dir, int may_link, const char
                       size_t errsz) {
   struct stat ss, ds;
   if (stat(src, &ss) != 0) {
-    snprintf(err, errsz, "report: %s '%s': %s", what, src, strerror(errno));
+    cp_errf(err, errsz, "report: %s '%s': %s", what, src, strerror(errno));
     return -1;
   }
   if (!S_ISREG(ss.st_mode)) {
-    snprintf(err, errsz, "report: %s '%s' is not a regular file", what, src);
+    cp_errf(err, errsz, "report: %s '%s' is not a regular file", what, src);
     return -1;
   }
-  char dst[1400];
-  if (fs_join(dst, sizeof dst, dir, base_name(src)) != 0) {
-    snprintf(err, errsz, "report: %s '%s': path too long", what, src);
-    return -1;
-  }
-  if (stat(dst, &ds) == 0) {
+  cp_str dst = {0};
+  int rc = -1;
+  if (str_path(&dst, dir, report_base_name(src)) != 0) {
+    cp_errf(err, errsz, "report: out of memory");
+  } else if (stat(dst.s, &ds) == 0) {
     /* already there: a stage wrote straight into the staging folder */
-    if (ds.st_dev == ss.st_dev && ds.st_ino == ss.st_ino) return 0;
-    snprintf(err, errsz, "report: %s '%s': another file named '%s' is already on this page", what,
-             src, base_name(src));
-    return -1;
+    if (ds.st_dev == ss.st_dev && ds.st_ino == ss.st_ino)
+      rc = 0;
+    else
+      cp_errf(err, errsz, "report: %s '%s': another file named '%s' is already on this page", what, src,
+              report_base_name(src));
+  } else if (may_link && link(src, dst.s) == 0) {
+    rc = 0;
+  } else {
+    char cerr[512];
+    rc = copy_file(src, dst.s, cerr, sizeof cerr);
+    if (rc != 0) cp_errf(err, errsz, "report: %s: %s", what, cerr);
   }
-  if (may_link && link(src, dst) == 0) return 0;
-  char cerr[512];
-  if (copy_file(src, dst, cerr, sizeof cerr) != 0) {
-    snprintf(err, errsz, "report: %s: %s", what, cerr);
-    return -1;
-  }
-  return 0;
+  str_free(&dst);
+  return rc;
 }
 
-/* href of a placed file: "<page>/<base>" percent-encoded. */
-static void page_href(char *out, size_t n, const char *page, const char *sub, const char *path) {
-  /* no fixed size: a long page name and file name must not be cut */
-  cp_str rel = {0};
-  int rc = sub ? str_addf(&rel, "%s/%s/%s", page, sub, base_name(path))
-               : str_addf(&rel, "%s/%s", page, base_name(path));
-  if (rc != 0 || report_url(out, n, rel.s) != 0) out[0] = '\0';
-  str_free(&rel);
+/* href of a placed file: "<page>/[<sub>/]<base>" percent-encoded ("" when out of memory). */
+static const char *page_href(cp_report *r, const char *page, const char *sub, const char *path) {
+  const char *rel = sub ? report_fmt(r, "%s/%s/%s", page, sub, report_base_name(path))
+                        : report_fmt(r, "%s/%s", page, report_base_name(path));
+  const char *h = rel ? href_of(r, rel) : NULL;
+  return h ? h : "";
 }
 
 static const char *status_class(report_status s) {
@@ -189,234 +161,6 @@ static const char *status_class(report_status s) {
 
 static const char *status_label(report_status s) {
   return s == REPORT_FAILED ? "failed" : s == REPORT_WARNINGS ? "warnings" : "ok";
-}
-
-/* ---------------------------------------------------------- begin / commit */
-
-static int pid_alive(long pid) { return pid > 0 && (kill((pid_t)pid, 0) == 0 || errno == EPERM); }
-
-/* Remove <base>.tmp.<pid> and <base>.old.<pid> of dead processes; restore an
- * old report that a crash between the two renames of the fallback swap left aside. */
-static void clean_leftovers(const char *parent, const char *base, const char *out) {
-  DIR *d = opendir(parent);
-  if (!d) return;
-  size_t bl = strlen(base);
-  struct dirent *e;
-  while ((e = readdir(d)) != NULL) {
-    const char *n = e->d_name;
-    if (strncmp(n, base, bl) != 0) continue;
-    int is_old = strncmp(n + bl, ".old.", 5) == 0;
-    if (!is_old && strncmp(n + bl, ".tmp.", 5) != 0) continue;
-    char *endp;
-    long pid = strtol(n + bl + 5, &endp, 10);
-    if (*endp != '\0' || endp == n + bl + 5 || pid_alive(pid)) continue;
-    char path[1400];
-    if (fs_join(path, sizeof path, parent, n) != 0) continue;
-    if (is_old && !fs_exists(out)) {
-      if (rename(path, out) == 0) {
-        log_warn("report", "restored %s from %s (an earlier run was interrupted)", out, n);
-        continue;
-      }
-    }
-    log_info("report", "removing %s left by an interrupted run", path);
-    fs_remove_tree(path);
-  }
-  closedir(d);
-}
-
-cp_report *report_begin(const char *out_dir, const char *templates_dir, char *err, size_t errsz) {
-  cp_report *r = calloc(1, sizeof *r);
-  if (!r) {
-    snprintf(err, errsz, "report: out of memory");
-    return NULL;
-  }
-  size_t n = strlen(out_dir);
-  while (n > 1 && out_dir[n - 1] == '/') n--;
-  if (n == 0 || n >= sizeof r->out - 32) {
-    snprintf(err, errsz, "report: output folder '%s' is empty or too long", out_dir);
-    free(r);
-    return NULL;
-  }
-  memcpy(r->out, out_dir, n);
-  r->out[n] = '\0';
-  snprintf(r->tmp, sizeof r->tmp, "%s.tmp.%ld", r->out, (long)getpid());
-
-  /* templates: argument, environment, then the source tree */
-  const char *td = templates_dir;
-  if (!td || !*td) td = getenv("CARTPEND_TEMPLATES");
-  /* the source tree for build-tree runs, else the install prefix */
-  if ((!td || !*td) && fs_exists(CP_SOURCE_DIR "/templates/case.html")) td = CP_SOURCE_DIR "/templates";
-  if (!td || !*td) td = CP_TEMPLATE_INSTALL_DIR;
-  snprintf(r->tdir, sizeof r->tdir, "%s", td);
-  char probe[1200];
-  if (fs_join(probe, sizeof probe, r->tdir, "case.html") != 0 || !fs_exists(probe)) {
-    snprintf(err, errsz, "report: templates folder '%s' has no case.html (set CARTPEND_TEMPLATES)", r->tdir);
-    free(r);
-    return NULL;
-  }
-
-  /* the temporary folder lives beside OUT so the final rename stays on one file system */
-  char parent[1024];
-  const char *slash = strrchr(r->out, '/');
-  if (slash == r->out)
-    snprintf(parent, sizeof parent, "/");
-  else if (slash)
-    snprintf(parent, sizeof parent, "%.*s", (int)(slash - r->out), r->out);
-  else
-    snprintf(parent, sizeof parent, ".");
-  if (fs_mkdirs(parent, err, errsz) != 0) {
-    free(r);
-    return NULL;
-  }
-  clean_leftovers(parent, base_name(r->out), r->out);
-  fs_remove_tree(r->tmp);
-  if (mkdir(r->tmp, 0777) != 0) {
-    snprintf(err, errsz, "report: mkdir %s: %s", r->tmp, strerror(errno));
-    free(r);
-    return NULL;
-  }
-  char marker[1200];
-  const char *mtext = "cartpend report folder: replaced as a whole by the next run\n";
-  if (fs_join(marker, sizeof marker, r->tmp, MARKER) != 0 ||
-      fs_write_atomic(marker, mtext, strlen(mtext), err, errsz) != 0) {
-    fs_remove_tree(r->tmp);
-    free(r);
-    return NULL;
-  }
-  return r;
-}
-
-const char *report_staging_dir(const cp_report *r) { return r->tmp; }
-
-void *report_alloc(cp_report *r, size_t n) {
-  arena_str *s = calloc(1, sizeof *s + (n ? n : 1));
-  if (!s) return NULL;
-  s->next = r->strings;
-  r->strings = s;
-  return s->s;
-}
-
-const char *report_fmt(cp_report *r, const char *fmt, ...) {
-  va_list ap;
-  va_start(ap, fmt);
-  int n = vsnprintf(NULL, 0, fmt, ap);
-  va_end(ap);
-  if (n < 0) return NULL;
-  arena_str *s = malloc(sizeof *s + (size_t)n + 1);
-  if (!s) return NULL;
-  va_start(ap, fmt);
-  vsnprintf(s->s, (size_t)n + 1, fmt, ap);
-  va_end(ap);
-  s->next = r->strings;
-  r->strings = s;
-  return s->s;
-}
-
-/* Is path a folder we may replace: missing, empty, or holding our marker? */
-static int replaceable(const char *path, char *err, size_t errsz) {
-  struct stat st;
-  if (lstat(path, &st) != 0) return errno == ENOENT ? 0 : -1;
-  if (!S_ISDIR(st.st_mode)) {
-    snprintf(err, errsz, "report: %s exists and is not a folder; refusing to replace it", path);
-    return -1;
-  }
-  char marker[1200];
-  if (fs_join(marker, sizeof marker, path, MARKER) == 0 && fs_exists(marker)) return 1;
-  DIR *d = opendir(path);
-  if (!d) {
-    snprintf(err, errsz, "report: opendir %s: %s", path, strerror(errno));
-    return -1;
-  }
-  int empty = 1;
-  struct dirent *e;
-  while ((e = readdir(d)) != NULL)
-    if (strcmp(e->d_name, ".") != 0 && strcmp(e->d_name, "..") != 0) empty = 0;
-  closedir(d);
-  if (!empty) {
-    snprintf(err, errsz,
-             "report: %s is a non-empty folder that is not a cartpend report; refusing to replace it",
-             path);
-    return -1;
-  }
-  return 1;
-}
-
-int report_commit(cp_report *r, char *err, size_t errsz) {
-  if (r->finished) {
-    snprintf(err, errsz, "report: %s: already committed or aborted", r->out);
-    return -1;
-  }
-  int have = replaceable(r->out, err, errsz);
-  if (have < 0) return -1;
-  if (have == 0) {
-    if (rename(r->tmp, r->out) != 0) {
-      snprintf(err, errsz, "report: rename %s -> %s: %s", r->tmp, r->out, strerror(errno));
-      return -1;
-    }
-    r->finished = 1;
-    return 0;
-  }
-  /* one atomic exchange: OUT is the old or the new report at every instant */
-  if (renameat2(AT_FDCWD, r->tmp, AT_FDCWD, r->out, RENAME_EXCHANGE) == 0) {
-    r->finished = 1;
-    fs_remove_tree(r->tmp); /* now the previous report */
-    return 0;
-  }
-  if (errno != EINVAL && errno != ENOSYS && errno != EOPNOTSUPP) {
-    snprintf(err, errsz, "report: renameat2 %s <-> %s: %s", r->tmp, r->out, strerror(errno));
-    return -1;
-  }
-  /* file system without exchange: two renames; report_begin restores OUT.old
-   * if a crash falls between them */
-  char old[1100];
-  snprintf(old, sizeof old, "%s.old.%ld", r->out, (long)getpid());
-  fs_remove_tree(old);
-  if (rename(r->out, old) != 0) {
-    snprintf(err, errsz, "report: rename %s -> %s: %s", r->out, old, strerror(errno));
-    return -1;
-  }
-  if (rename(r->tmp, r->out) != 0) {
-    snprintf(err, errsz, "report: rename %s -> %s: %s", r->tmp, r->out, strerror(errno));
-    if (rename(old, r->out) != 0)
-      log_error("report", "rename %s -> %s: %s (the previous report is in %s)", old, r->out,
-                strerror(errno), old);
-    return -1;
-  }
-  r->finished = 1;
-  fs_remove_tree(old);
-  return 0;
-}
-
-void report_abort(cp_report *r) {
-  if (!r || r->finished) return;
-  fs_remove_tree(r->tmp);
-  r->finished = 1;
-}
-
-static void entry_free(entry *e) {
-  free(e->name);
-  free(e->title);
-  free(e->message);
-  free(e->thumb);
-  for (int i = 0; i < e->nkey; i++) {
-    free(e->keys[i]);
-    free(e->values[i]);
-  }
-  free(e->keys);
-  free(e->values);
-}
-
-void report_destroy(cp_report *r) {
-  if (!r) return;
-  report_abort(r);
-  for (int i = 0; i < r->nentry; i++) entry_free(&r->entries[i]);
-  free(r->entries);
-  while (r->strings) {
-    arena_str *next = r->strings->next;
-    free(r->strings);
-    r->strings = next;
-  }
-  free(r);
 }
 
 /* ----------------------------------------------------------- page contents */
@@ -472,30 +216,27 @@ static void put_timings(tmpl_value *o, const char *key, const report_timing *t, 
 }
 
 /* Common fields of every page: generator and stylesheet. */
-static void put_common(tmpl_value *ctx) {
+static void put_common(const cp_report *r, tmpl_value *ctx) {
+  tv_bool(ctx, "has_theory", r->have_theory);
   tv_str(ctx, "css", "style.css");
   tv_str(ctx, "version", CP_VERSION);
   tv_str(ctx, "commit", CP_GIT_COMMIT);
 }
 
 /* Place the page's files; fills the context with their hrefs. */
-static int place_assets(cp_report *r, const report_case *c, tmpl_value *page, char *thumb,
-                        size_t thumbsz, char *err, size_t errsz) {
-  char dir[1200], href[1400];
-  if (fs_join(dir, sizeof dir, r->tmp, c->name) != 0 || fs_mkdirs(dir, err, errsz) != 0) {
-    if (err[0] == '\0') snprintf(err, errsz, "report: %s: path too long", c->name);
-    return -1;
-  }
-  thumb[0] = '\0';
-
-  /* figures */
+/* The figures: each placed beside the page, with its links and its section heading. */
+static int place_figures(cp_report *r, const report_case *c, const char *dir, tmpl_value *page, const char **thumb,
+                         char *err, size_t errsz) {
   tmpl_value *figs = tv_list(page, "figures");
   for (int i = 0; i < c->nfig; i++) {
     const report_figure *f = &c->figures[i];
-    char what[200];
-    snprintf(what, sizeof what, "figure %d (%s)", i + 1, f->title ? f->title : "untitled");
+    const char *what = report_fmt(r, "figure %d (%s)", i + 1, f->title ? f->title : "untitled");
+    if (!what) {
+      cp_errf(err, errsz, "report: out of memory");
+      return -1;
+    }
     if (!f->png) {
-      snprintf(err, errsz, "report: %s has no PNG to show", what);
+      cp_errf(err, errsz, "report: %s has no PNG to show", what);
       return -1;
     }
     tmpl_value *o = tv_push(figs);
@@ -507,6 +248,10 @@ static int place_assets(cp_report *r, const report_case *c, tmpl_value *page, ch
     int head = f->section && f->section[0] && (!prev || strcmp(prev, f->section) != 0);
     tv_bool(o, "has_section", head);
     tv_str(o, "section", head ? f->section : "");
+    /* the theory section it rests on, in the report's copy of docs/theory.md */
+    tv_bool(o, "has_theory", f->theory > 0 && r->have_theory);
+    tv_strf(o, "theory", "%d", f->theory);
+    tv_strf(o, "theory_href", "theory.html#s%d", f->theory);
     const char *files[4] = {f->png, f->svg, f->pdf, f->csv};
     const char *keys[4] = {"png", "svg", "pdf", "csv"};
     for (int k = 0; k < 4; k++) {
@@ -515,64 +260,78 @@ static int place_assets(cp_report *r, const report_case *c, tmpl_value *page, ch
         continue;
       }
       if (place_file(files[k], dir, 1, what, err, errsz) != 0) return -1;
-      page_href(href, sizeof href, c->name, NULL, files[k]);
-      tv_str(o, keys[k], href);
+      tv_str(o, keys[k], page_href(r, c->name, NULL, files[k]));
     }
-    if (i == 0 && !c->thumbnail) page_href(thumb, thumbsz, c->name, NULL, f->png);
+    if (i == 0 && !c->thumbnail) *thumb = page_href(r, c->name, NULL, f->png);
   }
   if (c->thumbnail) {
     if (place_file(c->thumbnail, dir, 1, "thumbnail", err, errsz) != 0) return -1;
-    page_href(thumb, thumbsz, c->name, NULL, c->thumbnail);
+    *thumb = page_href(r, c->name, NULL, c->thumbnail);
   }
+  return 0;
+}
 
-  /* animation frames */
+/* The animation: its frames placed in dir/frames, the player's values. */
+static int place_frames(cp_report *r, const report_case *c, const char *dir, tmpl_value *page, const char **thumb,
+                        char *err, size_t errsz) {
   tmpl_value *player = tv_list(page, "player");
   const report_frames *fr = &c->frames;
-  if (fr->dir && fr->nfiles > 0) {
-    char fdir[1300], src[1400];
-    if (fs_join(fdir, sizeof fdir, dir, "frames") != 0 || fs_mkdirs(fdir, err, errsz) != 0) {
-      if (err[0] == '\0') snprintf(err, errsz, "report: %s/frames: path too long", dir);
+  if (!fr->dir || fr->nfiles <= 0) return 0;
+  const char *fdir = report_fmt(r, "%s/frames", dir);
+  if (!fdir) {
+    cp_errf(err, errsz, "report: out of memory");
+    return -1;
+  }
+  if (fs_mkdirs(fdir, err, errsz) != 0) return -1;
+  tmpl_value *o = tv_push(player);
+  tmpl_value *files = tv_list(o, "frames");
+  for (int i = 0; i < fr->nfiles; i++) {
+    const char *src = report_fmt(r, "%s/%s", fr->dir, fr->files[i]);
+    if (strchr(fr->files[i], '/') || !src) {
+      cp_errf(err, errsz, "report: frame '%s' must be a plain file name", fr->files[i]);
       return -1;
     }
-    tmpl_value *o = tv_push(player);
-    tmpl_value *files = tv_list(o, "frames");
-    for (int i = 0; i < fr->nfiles; i++) {
-      if (strchr(fr->files[i], '/') || fs_join(src, sizeof src, fr->dir, fr->files[i]) != 0) {
-        snprintf(err, errsz, "report: frame '%s' must be a plain file name", fr->files[i]);
-        return -1;
-      }
-      if (place_file(src, fdir, 1, "animation frame", err, errsz) != 0) return -1;
-      page_href(href, sizeof href, c->name, "frames", src);
-      tmpl_value *it = tv_push(files);
-      tv_str(it, "src", href);
-      if (i == 0) tv_str(o, "first", href);
-      if (i == 0 && !thumb[0]) snprintf(thumb, thumbsz, "%s", href);
-    }
-    tv_strf(o, "count", "%d", fr->nfiles);
-    tv_strf(o, "last", "%d", fr->nfiles - 1);
-    tv_strf(o, "fps", "%g", fr->fps > 0 ? fr->fps : 25.0);
-    tv_strf(o, "t0", "%.17g", fr->t0);
-    tv_strf(o, "dt", "%.17g", fr->dt);
-    tv_str(o, "unit", fr->time_unit ? fr->time_unit : "");
-    tv_strf(o, "width", "%d", fr->width > 0 ? fr->width : 640);
-    tv_strf(o, "height", "%d", fr->height > 0 ? fr->height : 360);
-    page_href(href, sizeof href, c->name, NULL, "frames");
-    tv_strf(o, "dir", "%s/", href);
-    if (fr->mp4) {
-      if (place_file(fr->mp4, dir, 1, "animation video", err, errsz) != 0) return -1;
-      page_href(href, sizeof href, c->name, NULL, fr->mp4);
-      tv_str(o, "mp4", href);
-    } else {
-      tv_str(o, "mp4", "");
-    }
+    if (place_file(src, fdir, 1, "animation frame", err, errsz) != 0) return -1;
+    const char *href = page_href(r, c->name, "frames", src);
+    tv_str(tv_push(files), "src", href);
+    if (i == 0) tv_str(o, "first", href);
+    if (i == 0 && !**thumb) *thumb = href;
   }
+  tv_strf(o, "count", "%d", fr->nfiles);
+  tv_strf(o, "last", "%d", fr->nfiles - 1);
+  tv_strf(o, "fps", "%g", fr->fps > 0 ? fr->fps : 25.0);
+  tv_strf(o, "t0", "%.17g", fr->t0);
+  tv_strf(o, "dt", "%.17g", fr->dt);
+  tv_str(o, "unit", fr->time_unit ? fr->time_unit : "");
+  tv_strf(o, "width", "%d", fr->width > 0 ? fr->width : 640);
+  tv_strf(o, "height", "%d", fr->height > 0 ? fr->height : 360);
+  tv_strf(o, "dir", "%s/", page_href(r, c->name, NULL, "frames"));
+  if (fr->mp4) {
+    if (place_file(fr->mp4, dir, 1, "animation video", err, errsz) != 0) return -1;
+    tv_str(o, "mp4", page_href(r, c->name, NULL, fr->mp4));
+  } else {
+    tv_str(o, "mp4", "");
+  }
+  return 0;
+}
 
+/* Place the page's files; fills the context with their hrefs. */
+static int place_assets(cp_report *r, const report_case *c, tmpl_value *page, const char **thumb, char *err,
+                        size_t errsz) {
+  const char *dir = report_fmt(r, "%s/%s", r->tmp.s, c->name);
+  *thumb = "";
+  if (!dir) {
+    cp_errf(err, errsz, "report: out of memory");
+    return -1;
+  }
+  if (fs_mkdirs(dir, err, errsz) != 0 || place_figures(r, c, dir, page, thumb, err, errsz) != 0 ||
+      place_frames(r, c, dir, page, thumb, err, errsz) != 0)
+    return -1;
   /* the case file itself, copied (it may be edited in place later) */
   if (c->case_file) {
     if (place_file(c->case_file, dir, 0, "case file", err, errsz) != 0) return -1;
-    page_href(href, sizeof href, c->name, NULL, c->case_file);
-    tv_str(page, "case_href", href);
-    tv_str(page, "case_file", base_name(c->case_file));
+    tv_str(page, "case_href", page_href(r, c->name, NULL, c->case_file));
+    tv_str(page, "case_file", report_base_name(c->case_file));
   } else {
     tv_str(page, "case_href", "");
     tv_str(page, "case_file", "");
@@ -580,160 +339,14 @@ static int place_assets(cp_report *r, const report_case *c, tmpl_value *page, ch
   return 0;
 }
 
-static int add_entry(cp_report *r, const char *name, const char *title, report_status st,
-                     const char *message, int nwarn, const char *thumb, int linked, int reused,
-                     const report_kv *keys, int nkey, char *err, size_t errsz) {
-  for (int i = 0; i < r->nentry; i++)
-    if (strcmp(r->entries[i].name, name) == 0) {
-      snprintf(err, errsz, "report: page '%s' written twice", name);
-      return -1;
-    }
-  if (r->nentry == r->capentry) {
-    int cap = r->capentry ? r->capentry * 2 : 16;
-    entry *ne = realloc(r->entries, (size_t)cap * sizeof *ne);
-    if (!ne) goto nomem;
-    r->entries = ne;
-    r->capentry = cap;
-  }
-  entry *e = &r->entries[r->nentry];
-  memset(e, 0, sizeof *e);
-  e->name = xstrdup(name);
-  e->title = xstrdup(title && *title ? title : name);
-  e->message = xstrdup(message);
-  e->thumb = (thumb && *thumb) ? xstrdup(thumb) : NULL;
-  e->status = st;
-  e->nwarn = nwarn;
-  e->linked = linked;
-  e->reused = reused;
-  if (nkey > 0 && keys) {
-    e->keys = calloc((size_t)nkey, sizeof *e->keys);
-    e->values = calloc((size_t)nkey, sizeof *e->values);
-    if (!e->keys || !e->values) {
-      entry_free(e);
-      goto nomem;
-    }
-    e->nkey = nkey;
-    for (int i = 0; i < nkey; i++) {
-      e->keys[i] = xstrdup(keys[i].key);
-      e->values[i] = xstrdup(keys[i].value);
-    }
-  }
-  int bad = !e->name || !e->title || !e->message || (thumb && *thumb && !e->thumb);
-  for (int i = 0; i < e->nkey; i++) bad |= !e->keys[i] || !e->values[i];
-  if (bad) {
-    entry_free(e);
-    goto nomem;
-  }
-  r->nentry++;
-  return 0;
-nomem:
-  snprintf(err, errsz, "report: out of memory");
-  return -1;
-}
-
-/* Entry files: one "field<TAB>value" per line; tabs, newlines and
- * backslashes in values escaped, so any title or message round-trips. */
-static void put_escaped(FILE *fp, const char *s) {
-  for (; s && *s; s++) {
-    if (*s == '\\') fputs("\\\\", fp);
-    else if (*s == '\n') fputs("\\n", fp);
-    else if (*s == '\t') fputs("\\t", fp);
-    else fputc(*s, fp);
-  }
-}
-
-static void unescape(char *s) {
-  char *w = s;
-  for (char *p = s; *p; p++) {
-    if (*p == '\\' && p[1]) {
-      p++;
-      *w++ = *p == 'n' ? '\n' : *p == 't' ? '\t' : *p;
-    } else {
-      *w++ = *p;
-    }
-  }
-  *w = '\0';
-}
-
-int report_save_entry(const cp_report *r, const char *name, const char *path, char *err, size_t errsz) {
-  const entry *e = NULL;
-  for (int i = 0; i < r->nentry; i++)
-    if (strcmp(r->entries[i].name, name) == 0) e = &r->entries[i];
-  if (!e) {
-    snprintf(err, errsz, "report: no page '%s' to save", name);
-    return -1;
-  }
-  cp_ofile o;
-  if (ofile_open(&o, path, err, errsz) != 0) return -1;
-  const char *f[] = {"name", "title", "message", "thumb"};
-  const char *v[] = {e->name, e->title, e->message, e->thumb ? e->thumb : ""};
-  for (int i = 0; i < 4; i++) {
-    fprintf(o.fp, "%s\t", f[i]);
-    put_escaped(o.fp, v[i]);
-    fputc('\n', o.fp);
-  }
-  fprintf(o.fp, "status\t%d\nnwarn\t%d\nlinked\t%d\n", (int)e->status, e->nwarn, e->linked);
-  for (int i = 0; i < e->nkey; i++) {
-    fputs("key\t", o.fp);
-    put_escaped(o.fp, e->keys[i]);
-    fputc('\t', o.fp);
-    put_escaped(o.fp, e->values[i]);
-    fputc('\n', o.fp);
-  }
-  return ofile_commit(&o, err, errsz);
-}
-
-int report_load_entry(cp_report *r, const char *path, char *err, size_t errsz) {
-  char *text = NULL;
-  size_t len = 0;
-  if (fs_read_all(path, &text, &len, err, errsz) != 0) return -1;
-  char *name = NULL, *title = NULL, *message = NULL, *thumb = NULL;
-  int status = -1, nwarn = 0, linked = 0, nkey = 0;
-  report_kv keys[32];
-  for (char *line = strtok(text, "\n"); line; line = strtok(NULL, "\n")) {
-    char *tab = strchr(line, '\t');
-    if (!tab) continue;
-    *tab = '\0';
-    char *val = tab + 1;
-    if (!strcmp(line, "key") && nkey < 32) {
-      char *t2 = strchr(val, '\t');
-      if (!t2) continue;
-      *t2 = '\0';
-      unescape(val);
-      unescape(t2 + 1);
-      keys[nkey].key = val;
-      keys[nkey].value = t2 + 1;
-      nkey++;
-      continue;
-    }
-    unescape(val);
-    if (!strcmp(line, "name")) name = val;
-    else if (!strcmp(line, "title")) title = val;
-    else if (!strcmp(line, "message")) message = val;
-    else if (!strcmp(line, "thumb")) thumb = val;
-    else if (!strcmp(line, "status")) status = atoi(val);
-    else if (!strcmp(line, "nwarn")) nwarn = atoi(val);
-    else if (!strcmp(line, "linked")) linked = atoi(val);
-  }
-  int rc;
-  if (!name || !title || !message || status < REPORT_OK || status > REPORT_FAILED) {
-    snprintf(err, errsz, "%s: not a saved report entry", path);
-    rc = -1;
-  } else {
-    rc = add_entry(r, name, title, (report_status)status, message, nwarn, thumb, linked, 1, keys, nkey, err, errsz);
-  }
-  free(text);
-  return rc;
-}
-
 int report_write_case(cp_report *r, const report_case *c, char *err, size_t errsz) {
   err[0] = '\0';
   if (r->finished) {
-    snprintf(err, errsz, "report: %s: already committed or aborted", r->out);
+    snprintf(err, errsz, "report: %s: already committed or aborted", r->out.s);
     return -1;
   }
   if (name_check(c->name, err, errsz) != 0) return -1;
-  for (int i = 0; i < r->nentry; i++)
+  for (size_t i = 0; i < r->nentry; i++)
     if (strcmp(r->entries[i].name, c->name) == 0) {
       snprintf(err, errsz, "report: page '%s' written twice", c->name);
       return -1;
@@ -746,7 +359,7 @@ int report_write_case(cp_report *r, const report_case *c, char *err, size_t errs
     snprintf(err, errsz, "report: out of memory");
     return -1;
   }
-  put_common(ctx);
+  put_common(r, ctx);
   tmpl_value *page = tv_child(ctx, "page");
   tv_str(page, "name", c->name);
   tv_str(page, "title", c->title && *c->title ? c->title : c->name);
@@ -764,7 +377,9 @@ int report_write_case(cp_report *r, const report_case *c, char *err, size_t errs
   put_text_list(page, "differs", c->differs, c->ndiffers);
   tv_str(ctx, "doc_title", c->title && *c->title ? c->title : c->name);
   tv_bool(page, "has_warnings", c->nwarn > 0);
-  tv_bool(page, "has_differs", c->ndiffers > 0);
+  tv_bool(page, "paper", 0); /* _differs.html's values, when fill gives them */
+  int nfilled = c->fill ? c->fill(page, c->fill_arg) : 0;
+  tv_bool(page, "has_differs", c->ndiffers > 0 || nfilled > 0);
   tv_bool(page, "has_params", c->params_physical.ncol > 0 || c->params_dimless.ncol > 0 ||
                                   c->derived.ncol > 0);
   tv_bool(page, "has_figures", c->nfig > 0);
@@ -789,33 +404,24 @@ int report_write_case(cp_report *r, const report_case *c, char *err, size_t errs
     tv_str(it, "value", c->provenance[i].value);
   }
 
-  char thumb[1400];
-  int rc = place_assets(r, c, page, thumb, sizeof thumb, err, errsz);
-  char path[1200];
-  if (rc == 0) {
-    snprintf(path, sizeof path, "%s/%s.html", r->tmp, c->name);
-    rc = tmpl_render_file(r->tdir, "case.html", ctx, path, err, errsz);
+  const char *thumb = "";
+  int rc = place_assets(r, c, page, &thumb, err, errsz);
+  const char *path = rc == 0 ? report_fmt(r, "%s/%s.html", r->tmp.s, c->name) : NULL;
+  if (rc == 0 && !path) {
+    cp_errf(err, errsz, "report: out of memory");
+    rc = -1;
   }
+  if (rc == 0) rc = tmpl_render_file(r->tdir.s, "case.html", ctx, path, err, errsz);
   tv_destroy(ctx);
   if (rc != 0) return -1;
-  return add_entry(r, c->name, c->title, st, st == REPORT_FAILED ? c->failure : "", c->nwarn, thumb, 1,
+  return report_entry_add(r, c->name, c->title, st, st == REPORT_FAILED ? c->failure : "", c->nwarn, thumb, 1,
                    c->reused, c->key_params, c->nkey, err, errsz);
-}
-
-int report_add_failed(cp_report *r, const char *name, const char *title, const char *message,
-                      char *err, size_t errsz) {
-  if (r->finished) {
-    snprintf(err, errsz, "report: %s: already committed or aborted", r->out);
-    return -1;
-  }
-  return add_entry(r, name ? name : "unnamed", title, REPORT_FAILED,
-                   message ? message : "failed (no message)", 0, NULL, 0, 0, NULL, 0, err, errsz);
 }
 
 int report_write_index(cp_report *r, const report_summary *s, char *err, size_t errsz) {
   err[0] = '\0';
   if (r->finished) {
-    snprintf(err, errsz, "report: %s: already committed or aborted", r->out);
+    snprintf(err, errsz, "report: %s: already committed or aborted", r->out.s);
     return -1;
   }
   tmpl_value *ctx = tv_object();
@@ -823,27 +429,23 @@ int report_write_index(cp_report *r, const report_summary *s, char *err, size_t 
     snprintf(err, errsz, "report: out of memory");
     return -1;
   }
-  put_common(ctx);
+  put_common(r, ctx);
   tv_str(ctx, "title", s->title ? s->title : "cartpend report");
   tv_str(ctx, "doc_title", s->title ? s->title : "cartpend report");
   put_paragraphs(ctx, "intro", s->intro);
   int nok = 0, nwarn = 0, nfail = 0;
   tmpl_value *list = tv_list(ctx, "entries");
-  char href[300];
-  for (int i = 0; i < r->nentry; i++) {
-    const entry *e = &r->entries[i];
+  for (size_t i = 0; i < r->nentry; i++) {
+    const report_entry *e = &r->entries[i];
     nok += e->status == REPORT_OK;
     nwarn += e->status == REPORT_WARNINGS;
     nfail += e->status == REPORT_FAILED;
     tmpl_value *o = tv_push(list);
     tv_str(o, "name", e->name);
     tv_str(o, "title", e->title);
-    char page[160];
-    snprintf(page, sizeof page, "%s.html", e->name);
-    if (e->linked && report_url(href, sizeof href, page) == 0)
-      tv_str(o, "href", href);
-    else
-      tv_str(o, "href", "");
+    const char *page = report_fmt(r, "%s.html", e->name);
+    const char *href = e->linked && page ? href_of(r, page) : NULL;
+    tv_str(o, "href", href ? href : "");
     tv_str(o, "status", status_class(e->status));
     tv_str(o, "status_label", status_label(e->status));
     tv_str(o, "message", e->message);
@@ -862,7 +464,7 @@ int report_write_index(cp_report *r, const report_summary *s, char *err, size_t 
   tmpl_value *sum = tv_child(ctx, "summary");
   char date[64];
   now_utc(date, sizeof date);
-  tv_strf(sum, "npages", "%d", r->nentry);
+  tv_strf(sum, "npages", "%zu", r->nentry);
   tv_strf(sum, "ncases", "%d", s->ncases);
   tv_strf(sum, "nreused", "%d", s->nreused);
   tv_strf(sum, "nok", "%d", nok);
@@ -874,21 +476,83 @@ int report_write_index(cp_report *r, const report_summary *s, char *err, size_t 
   tv_str(sum, "date", s->date ? s->date : date);
   put_timings(sum, "timings", s->timings, s->ntiming);
 
-  char path[1200], css[1200];
-  snprintf(path, sizeof path, "%s/index.html", r->tmp);
-  int rc = tmpl_render_file(r->tdir, "index.html", ctx, path, err, errsz);
+  const char *path = report_fmt(r, "%s/index.html", r->tmp.s), *css = report_fmt(r, "%s/style.css", r->tdir.s),
+             *dst = report_fmt(r, "%s/style.css", r->tmp.s);
+  if (!path || !css || !dst) {
+    cp_errf(err, errsz, "report: out of memory");
+    return -1;
+  }
+  int rc = tmpl_render_file(r->tdir.s, "index.html", ctx, path, err, errsz);
   tv_destroy(ctx);
   if (rc != 0) return -1;
-  if (fs_join(css, sizeof css, r->tdir, "style.css") != 0) {
-    snprintf(err, errsz, "report: %s/style.css: path too long", r->tdir);
-    return -1;
-  }
-  char cerr[512], dst[1200];
   /* a second index call replaces the stylesheet copy */
-  if (fs_join(dst, sizeof dst, r->tmp, "style.css") == 0) unlink(dst);
-  if (place_file(css, r->tmp, 0, "stylesheet", cerr, sizeof cerr) != 0) {
-    snprintf(err, errsz, "%s", cerr);
-    return -1;
+  unlink(dst);
+  return place_file(css, r->tmp.s, 0, "stylesheet", err, errsz);
+}
+
+/* ----------------------------------------------------------- the theory document */
+
+/* The page body of templates/theory.html is the line holding only this marker:
+ * the template engine inserts text, never markup, so the rendered document is
+ * spliced in there. */
+#define THEORY_MARK "<!-- theory -->\n"
+
+static const char *theory_default(void) {
+  const char *e = getenv("CARTPEND_DOCS");
+  if (e && *e) return e;
+  /* the source tree for build-tree runs, else the install prefix */
+  return fs_exists(CP_SOURCE_DIR "/docs/theory.md") ? CP_SOURCE_DIR "/docs" : CP_DOCS_INSTALL_DIR;
+}
+
+int report_write_theory(cp_report *r, const char *md, char *err, size_t errsz) {
+  const char *path = md ? md : report_fmt(r, "%s/theory.md", theory_default());
+  const char *out = report_fmt(r, "%s/theory.html", r->tmp.s), *tpath = report_fmt(r, "%s/theory.html", r->tdir.s);
+  char *text = NULL, *body = NULL, *page = NULL;
+  size_t len = 0, plen = 0;
+  tmpl *t = NULL;
+  tmpl_value *ctx = tv_object();
+  int rc = -1;
+  if (!path || !out || !tpath || !ctx) {
+    cp_errf(err, errsz, "report: out of memory");
+    goto done;
   }
-  return 0;
+  /* every page cites it: a report without it is an error, never a skip */
+  char rerr[512];
+  if (fs_read_all(path, &text, &len, rerr, sizeof rerr) != 0) {
+    cp_errf(err, errsz, "report: the theory document cannot be read (CARTPEND_DOCS names its folder): %s", rerr);
+    goto done;
+  }
+  /* our own document: its raw HTML (the <a id="sN"> section anchors) is kept */
+  body = cmark_markdown_to_html(text, len, CMARK_OPT_UNSAFE | CMARK_OPT_SMART);
+  if (!body) {
+    cp_errf(err, errsz, "report: %s: cmark failed", path);
+    goto done;
+  }
+  put_common(r, ctx);
+  tv_str(ctx, "doc_title", "cartpend — theory");
+  tv_str(ctx, "source", "docs/theory.md");
+  if (tmpl_load(tpath, &t, err, errsz) != 0 || tmpl_render(t, ctx, r->tdir.s, &page, &plen, err, errsz) != 0)
+    goto done;
+  const char *mark = strstr(page, THEORY_MARK);
+  if (!mark) {
+    cp_errf(err, errsz, "%s: no line '<!-- theory -->' where the document goes", tpath);
+    goto done;
+  }
+  cp_str all = {0};
+  size_t pre = (size_t)(mark - page);
+  if (str_addn(&all, page, pre) != 0 || str_add(&all, body) != 0 || str_add(&all, mark + strlen(THEORY_MARK)) != 0) {
+    str_free(&all);
+    cp_errf(err, errsz, "report: out of memory");
+    goto done;
+  }
+  rc = fs_write_atomic(out, all.s, all.len, err, errsz);
+  str_free(&all);
+  r->have_theory = rc == 0;
+done:
+  free(text);
+  free(body);
+  free(page);
+  tmpl_destroy(t);
+  tv_destroy(ctx);
+  return rc;
 }

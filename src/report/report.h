@@ -6,7 +6,7 @@
  * the end, the index.  Nothing here knows SUNDIALS or the other stages.
  *
  * Layout of OUT (all links relative, so the folder can be copied or zipped):
- *   OUT/index.html, OUT/style.css
+ *   OUT/index.html, OUT/style.css, OUT/theory.html (docs/theory.md)
  *   OUT/<name>.html                one page per case or group
  *   OUT/<name>/                    its figures (png, svg, pdf, csv), the case
  *   OUT/<name>/frames/             file copy, mp4, and the animation frames
@@ -24,6 +24,8 @@
 #define CP_REPORT_H
 
 #include <stddef.h>
+
+#include "tmpl.h"
 
 typedef enum { REPORT_OK = 0, REPORT_WARNINGS = 1, REPORT_FAILED = 2 } report_status;
 
@@ -50,6 +52,7 @@ typedef struct {
   const char *png;               /* shown inline (required) */
   const char *svg, *pdf, *csv;   /* linked (optional) */
   const char *section;           /* heading it is shown under (a run of equal ones: one heading); NULL none */
+  int theory;                    /* the section N of docs/theory.md it rests on (linked as theory.html#sN); 0 none */
 } report_figure;
 
 /* The animation: PNG frames played in the page. */
@@ -91,6 +94,11 @@ typedef struct {
   report_table mms_errors;       /* MMS reconstruction vs exact integration */
   const char *const *differs;    /* "where the paper differs": one paragraph each */
   int ndiffers;
+  /* page-specific values: called with the page's template object to add
+   * its own (templates/_differs.html reads "paper"); returns how many
+   * paragraphs of "where the paper differs" it provides.  NULL: none. */
+  int (*fill)(tmpl_value *page, const void *arg);
+  const void *fill_arg;
 
   /* provenance */
   const char *case_file;         /* the case file, copied beside the page */
@@ -162,6 +170,12 @@ int report_save_entry(const cp_report *r, const char *name, const char *path, ch
  * page's files must already be in the staging folder (the caller links them
  * in from the previous report).  Returns 0 or -1 with err. */
 int report_load_entry(cp_report *r, const char *path, char *err, size_t errsz);
+
+/* Render the Markdown document md (NULL: docs/theory.md from
+ * $CARTPEND_DOCS, the source tree or the install prefix) as OUT/theory.html
+ * in templates/theory.html; pages and captions link to its sections as
+ * theory.html#sN.  -1 + err when it cannot be read: every report carries it. */
+int report_write_theory(cp_report *r, const char *md, char *err, size_t errsz);
 
 /* Write OUT/index.html from the pages recorded so far, and style.css. */
 int report_write_index(cp_report *r, const report_summary *s, char *err, size_t errsz);

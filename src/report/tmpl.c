@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "buf.h"
 #include "fs.h"
 
 #define TMPL_MAX_DEPTH 64   /* context stack and partial nesting */
@@ -378,28 +379,14 @@ int tmpl_load(const char *path, tmpl **out, char *err, size_t errsz) {
 
 /* ------------------------------------------------------------------ render */
 
+/* The rendered text: a growing string that remembers running out of memory. */
 typedef struct {
-  char *buf;
-  size_t len, cap;
+  cp_str s;
   int nomem;
 } outbuf;
 
 static void out_put(outbuf *o, const char *s, size_t n) {
-  if (o->nomem) return;
-  if (o->len + n + 1 > o->cap) {
-    size_t cap = o->cap ? o->cap : 4096;
-    while (cap < o->len + n + 1) cap *= 2;
-    char *nb = realloc(o->buf, cap);
-    if (!nb) {
-      o->nomem = 1;
-      return;
-    }
-    o->buf = nb;
-    o->cap = cap;
-  }
-  memcpy(o->buf + o->len, s, n);
-  o->len += n;
-  o->buf[o->len] = '\0';
+  if (!o->nomem && str_addn(&o->s, s, n) != 0) o->nomem = 1;
 }
 
 static void out_escaped(outbuf *o, const char *s) {
@@ -499,20 +486,19 @@ static int render_partial(render_state *rs, const tmpl *t, const node *n) {
   loaded *l = rs->partials;
   while (l && strcmp(l->name, n->name) != 0) l = l->next;
   if (!l) {
-    char file[160], path[1200];
-    snprintf(file, sizeof file, "%s.html", n->name);
-    if (fs_join(path, sizeof path, rs->partial_dir, file) != 0) {
-      snprintf(rs->err, rs->errsz, "%s:%d: partial path too long", t->name, n->line);
-      return -1;
-    }
+    cp_str path = {0};
     l = calloc(1, sizeof *l);
-    if (!l) {
+    if (!l || str_addf(&path, "%s/%s.html", rs->partial_dir, n->name) != 0) {
+      free(l);
+      str_free(&path);
       snprintf(rs->err, rs->errsz, "%s:%d: out of memory", t->name, n->line);
       return -1;
     }
     memcpy(l->name, n->name, sizeof l->name);
     char perr[512];
-    if (tmpl_load(path, &l->t, perr, sizeof perr) != 0) {
+    int bad = tmpl_load(path.s, &l->t, perr, sizeof perr) != 0;
+    str_free(&path);
+    if (bad) {
       snprintf(rs->err, rs->errsz, "%s:%d: partial {{>%s}}: %s", t->name, n->line, n->name, perr);
       free(l);
       return -1;
@@ -612,30 +598,32 @@ int tmpl_render(const tmpl *t, const tmpl_value *ctx, const char *partial_dir, c
     rs.partials = next;
   }
   if (rc != 0) {
-    free(rs.out.buf);
+    str_free(&rs.out.s);
     return -1;
   }
-  if (!rs.out.buf) {
-    rs.out.buf = calloc(1, 1);
-    if (!rs.out.buf) {
+  if (!rs.out.s.s) {
+    rs.out.s.s = calloc(1, 1);
+    if (!rs.out.s.s) {
       snprintf(err, errsz, "%s: out of memory", t->name);
       return -1;
     }
   }
-  *out = rs.out.buf;
-  if (outlen) *outlen = rs.out.len;
+  *out = rs.out.s.s;
+  if (outlen) *outlen = rs.out.s.len;
   return 0;
 }
 
 int tmpl_render_file(const char *dir, const char *name, const tmpl_value *ctx, const char *path,
                      char *err, size_t errsz) {
-  char tpath[1200];
-  if (fs_join(tpath, sizeof tpath, dir, name) != 0) {
-    snprintf(err, errsz, "%s/%s: path too long", dir, name);
+  cp_str tpath = {0};
+  if (str_path(&tpath, dir, name) != 0) {
+    snprintf(err, errsz, "%s/%s: out of memory", dir, name);
     return -1;
   }
   tmpl *t;
-  if (tmpl_load(tpath, &t, err, errsz) != 0) return -1;
+  int bad = tmpl_load(tpath.s, &t, err, errsz) != 0;
+  str_free(&tpath);
+  if (bad) return -1;
   char *text;
   size_t n;
   int rc = tmpl_render(t, ctx, dir, &text, &n, err, errsz);
