@@ -1,6 +1,6 @@
 # app: the cartpend command (the pipeline over every stage library present).
 add_library(cp_pipeline STATIC src/pipeline.c)
-target_link_libraries(cp_pipeline PUBLIC cp_core cp_analysis cp_figures cp_report_params cp_anim)
+target_link_libraries(cp_pipeline PUBLIC cp_core cp_analysis cp_figures cp_report_params cp_anim cp_study)
 add_executable(cartpend src/main.c)
 target_link_libraries(cartpend PRIVATE cp_pipeline cp_figures cp_warnings)
 install(TARGETS cartpend RUNTIME DESTINATION bin)

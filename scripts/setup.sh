@@ -17,6 +17,7 @@ PKGS=(
   libxml2-dev              # figure tests: parse the SVG output as XML
   chromium fonts-dejavu-core      # browser test of the report; deterministic fonts
   nodejs                   # runs the browser test (tests/browser, Playwright driving chromium)
+  slurm-wlm munge          # Slurm test: a one-node cluster (slurmctld, slurmd, munged) on localhost
 
 )
 

@@ -12,6 +12,7 @@
 #include "case.h"
 #include "log.h"
 #include "pipeline.h"
+#include "shard.h"
 #include "plot.h"
 #include "version.h"
 
@@ -41,6 +42,9 @@ static void usage(FILE *fp) {
       "      --backend NAME   render back end: osmesa or egl (also CARTPEND_GL)\n"
       "      --no-frames      skip the animation frames (still only)\n"
       "      --force          recompute cases even when cached results are current\n"
+      "      --shard I/N      run: compute only part I of N of the cases into OUT/.results\n"
+      "                       (N shards may run at once, on machines sharing OUT); a plain\n"
+      "                       run afterwards reuses them and writes the report\n"
       "  -q, --quiet          errors only\n"
       "  -v, --verbose        more detail\n"
       "  -h, --help           this help\n"
@@ -63,7 +67,8 @@ int main(int argc, char **argv) {
       {"help", no_argument, NULL, 'h'},        {"version", no_argument, NULL, 'V'},
       {"formats", required_argument, NULL, 'F'}, {"dpi", required_argument, NULL, 'D'},
       {"backend", required_argument, NULL, 'B'}, {"width", required_argument, NULL, 'W'}, {"no-frames", no_argument, NULL, 'N'},
-      {"force", no_argument, NULL, 'f'},       {NULL, 0, NULL, 0},
+      {"force", no_argument, NULL, 'f'},       {"shard", required_argument, NULL, 'S'},
+      {NULL, 0, NULL, 0},
   };
   int ch;
   /* '+': stop at the command word; options may also follow it (re-parsed below) */
@@ -106,6 +111,14 @@ int main(int argc, char **argv) {
         case 'B': snprintf(o.backend, sizeof o.backend, "%s", optarg); break;
         case 'N': o.no_frames = 1; break;
         case 'f': o.force = 1; break;
+        case 'S': {
+          char serr[160];
+          if (shard_parse(optarg, &o.shard_i, &o.shard_n, serr, sizeof serr) != 0) {
+            fprintf(stderr, "cartpend: %s\n", serr);
+            return 2;
+          }
+          break;
+        }
         default: usage(stderr); return 2;
       }
       continue;
@@ -124,6 +137,11 @@ int main(int argc, char **argv) {
   }
   if (pipeline_set_command(&o, command) != 0) {
     fprintf(stderr, "cartpend: unknown command '%s' (try --help)\n", command);
+    free(cases);
+    return 2;
+  }
+  if (o.shard_n > 0 && o.upto != STAGE_RUN) {
+    fprintf(stderr, "cartpend: --shard goes with the run command only\n");
     free(cases);
     return 2;
   }

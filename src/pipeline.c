@@ -30,6 +30,8 @@
 #include "plot.h"
 #include "report.h"
 #include "report_params.h"
+#include "results.h"
+#include "shard.h"
 #include "sim.h"
 #include "version.h"
 
@@ -60,6 +62,9 @@ typedef struct {
   fig_made fig_cmp;       /* MMS vs exact, when made */
   int have_cmp;
   double t_sim, t_an, t_frames, t_figs; /* seconds per stage, < 0: not run */
+  char key[65];           /* result store key (results.h) */
+  const char *store_old;  /* root whose .results may hold this case (OUT), or NULL */
+  const char *store_new;  /* root whose .results receives it (the staging folder, or OUT for a shard) */
 } case_run;
 
 typedef struct {
@@ -283,11 +288,85 @@ static int stage_case_figures(const pipe_opts *o, case_run *r) {
   return 0;
 }
 
+/* The case's results from the store (a shard's or an earlier run's):
+ * its files linked into r->dir and into the new store, the arrays loaded.
+ * 1 when taken, 0 when it must be computed. */
+static int store_take(case_run *r) {
+  if (!r->store_old) return 0;
+  cp_str ent = {0}, bin = {0}, keep = {0};
+  int ok = 0;
+  if (res_entry_path(&ent, r->store_old, r->key) == 0 && str_path(&bin, str_cstr(&ent), RES_FILE) == 0 &&
+      res_load(str_cstr(&bin), &r->traj, &r->st, &r->an, &r->have_an) == 1) {
+    char err[512];
+    str_clear(&bin);
+    ok = fs_link_tree(str_cstr(&ent), r->dir, err, sizeof err) == 0 &&
+         str_path(&bin, r->dir, RES_FILE) == 0 && unlink(str_cstr(&bin)) == 0;
+    /* the store entry lives on in the new report */
+    if (ok && r->store_new && res_entry_path(&keep, r->store_new, r->key) == 0 &&
+        fs_link_tree(str_cstr(&ent), str_cstr(&keep), err, sizeof err) != 0)
+      log_warn("store", "%s: %s", r->c->name, err);
+    if (!ok) {
+      log_warn("store", "%s: stored result unusable (%s): recomputing", r->c->name, err);
+      traj_free(&r->traj);
+      analysis_result_free(&r->an);
+      r->have_an = 0;
+    }
+  }
+  str_free(&ent);
+  str_free(&bin);
+  str_free(&keep);
+  if (ok) log_info("store", "%s: taken from the result store", r->c->name);
+  return ok;
+}
+
+/* Put the freshly computed case into the new store: its files (linked)
+ * and result.bin in a private folder, published by one rename. */
+static int store_put(case_run *r, int in_place) {
+  cp_str tmp = {0}, fin = {0}, bin = {0};
+  int rc = -1;
+  if ((in_place ? str_add(&tmp, r->dir) : res_tmp_path(&tmp, r->store_new)) != 0 ||
+      res_entry_path(&fin, r->store_new, r->key) != 0 || str_path(&bin, str_cstr(&tmp), RES_FILE) != 0) {
+    cp_errf(r->err, sizeof r->err, "store: out of memory");
+    goto done;
+  }
+  if (!in_place && fs_link_tree(r->dir, str_cstr(&tmp), r->err, sizeof r->err) != 0) goto done;
+  if (res_save(str_cstr(&bin), &r->traj, &r->st, &r->an, r->have_an, r->err, sizeof r->err) != 0) goto done;
+  rc = res_publish(str_cstr(&tmp), str_cstr(&fin), r->err, sizeof r->err);
+done:
+  if (rc != 0 && !in_place) fs_remove_tree(str_cstr(&tmp));
+  str_free(&tmp);
+  str_free(&fin);
+  str_free(&bin);
+  return rc;
+}
+
 static void run_case(const pipe_opts *o, case_run *r) {
   r->t_sim = r->t_an = r->t_frames = r->t_figs = -1;
+  if (o->shard_n > 0) {
+    /* a shard: compute into a private folder of the store, publish, done */
+    cp_str tmp = {0};
+    if (res_tmp_path(&tmp, r->store_new) != 0 || snprintf(r->dir, sizeof r->dir, "%s", str_cstr(&tmp)) >= (int)sizeof r->dir) {
+      str_free(&tmp);
+      cp_errf(r->err, sizeof r->err, "store: path too long");
+      goto failed;
+    }
+    str_free(&tmp);
+    if (fs_mkdirs(r->dir, r->err, sizeof r->err) != 0 || stage_simulate(r) != 0 ||
+        (r->c->analysis.enabled && stage_analyse(r) != 0) || store_put(r, 1) != 0) {
+      fs_remove_tree(r->dir);
+      goto failed;
+    }
+    return;
+  }
   if (fs_mkdirs(r->dir, r->err, sizeof r->err) != 0) goto failed;
-  if (o->upto >= STAGE_SIMULATE && stage_simulate(r) != 0) goto failed;
-  if (o->upto >= STAGE_ANALYSE && r->c->analysis.enabled && stage_analyse(r) != 0) goto failed;
+  if (!store_take(r)) {
+    if (o->upto >= STAGE_SIMULATE && stage_simulate(r) != 0) goto failed;
+    if (o->upto >= STAGE_ANALYSE && r->c->analysis.enabled && stage_analyse(r) != 0) goto failed;
+    if (r->store_new && store_put(r, 0) != 0) {
+      log_warn("store", "%s: %s (the next run recomputes it)", r->c->name, r->err);
+      r->err[0] = '\0';
+    }
+  }
   if (o->upto >= STAGE_PLOT && r->c->plot.enabled && stage_case_figures(o, r) != 0) goto failed;
   if (o->upto >= STAGE_RENDER && r->c->anim.enabled && stage_frames(o, r) != 0) goto failed;
   return;
@@ -917,6 +996,72 @@ static int run_pool(const pipe_opts *o, case_run **runs, int nrun) {
   return 0;
 }
 
+/* cartpend run --shard I/N: this shard's part of the cases (shard.h),
+ * each computed and published into OUT/.results (results.h); no figures,
+ * no pages.  Cases already in the store are skipped, so a shard that was
+ * stopped can simply be run again.  Returns the exit status. */
+static int run_shard(const pipe_opts *o, cp_group *groups, int npaths, int nrun) {
+  char err[1024];
+  program_hash();
+  int rc = 0;
+  double *cost = calloc((size_t)nrun + 1, sizeof *cost);
+  int *owner = calloc((size_t)nrun + 1, sizeof *owner);
+  case_run *runs = calloc((size_t)nrun + 1, sizeof *runs);
+  case_run **queue = calloc((size_t)nrun + 1, sizeof *queue);
+  cp_str store = {0};
+  if (!cost || !owner || !runs || !queue || str_addf(&store, "%s/" RES_DIR, o->outdir) != 0) {
+    rc = 2;
+    goto done;
+  }
+  int n = 0;
+  for (int i = 0; i < npaths; i++)
+    for (int k = 0; k < groups[i].ncase; k++) cost[n++] = shard_cost(&groups[i].cases[k]);
+  if (shard_assign(cost, (size_t)nrun, o->shard_n, owner) != 0) {
+    rc = 2;
+    goto done;
+  }
+  /* OUT may not exist yet: claim it as a report folder so the report run may replace it */
+  if (report_claim_folder(o->outdir, err, sizeof err) != 0 || fs_mkdirs(str_cstr(&store), err, sizeof err) != 0) {
+    log_error("shard", "%s", err);
+    rc = 3;
+    goto done;
+  }
+  int mine = 0, nq = 0, have = 0;
+  n = 0;
+  for (int i = 0; i < npaths; i++)
+    for (int k = 0; k < groups[i].ncase; k++, n++) {
+      if (owner[n] != o->shard_i - 1) continue;
+      mine++;
+      case_run *r = &runs[n];
+      r->c = &groups[i].cases[k];
+      res_case_key(exe_sha, &groups[i], r->c, r->key);
+      r->store_new = o->outdir;
+      cp_str ent = {0};
+      int exists = res_entry_path(&ent, o->outdir, r->key) == 0 && fs_exists(str_cstr(&ent));
+      str_free(&ent);
+      if (exists) have++;
+      else queue[nq++] = r;
+    }
+  run_pool(o, queue, nq);
+  int nfail = 0;
+  for (int q = 0; q < nq; q++) nfail += queue[q]->failed;
+  log_info("shard", "%d/%d: %d of %d case(s) are this shard's: %d computed, %d already stored, %d failed",
+           o->shard_i, o->shard_n, mine, nrun, nq - nfail, have, nfail);
+  rc = nfail ? 1 : 0;
+done:
+  if (runs)
+    for (int i = 0; i < nrun; i++) {
+      traj_free(&runs[i].traj);
+      analysis_result_free(&runs[i].an);
+    }
+  free(runs);
+  free(queue);
+  free(cost);
+  free(owner);
+  str_free(&store);
+  return rc;
+}
+
 int pipeline_main(pipe_opts *o, const char *const *paths, int npaths) {
   glob_t gl;
   int used_glob = 0, rc = 0;
@@ -976,6 +1121,10 @@ int pipeline_main(pipe_opts *o, const char *const *paths, int npaths) {
   double t0 = cp_now();
   char err[1024];
   char base[1200];
+  if (o->shard_n > 0) {
+    rc = run_shard(o, groups, npaths, nrun);
+    goto done;
+  }
   if (o->upto == STAGE_RUN) {
     program_hash();
     rep = report_begin(o->outdir, NULL, err, sizeof err);
@@ -1013,6 +1162,12 @@ int pipeline_main(pipe_opts *o, const char *const *paths, int npaths) {
       r->c = &groups[i].cases[k];
       r->first_in_group = k == 0;
       toolong |= fs_join(r->dir, sizeof r->dir, base, r->c->outdir) != 0;
+      if (rep) {
+        /* per-case results: a shard's or the previous report's, when current */
+        res_case_key(exe_sha, &groups[i], r->c, r->key);
+        r->store_old = o->force ? NULL : o->outdir;
+        r->store_new = report_staging_dir(rep);
+      }
       if (!gr->reused) queue[nqueued++] = r;
     }
     if (toolong) {
@@ -1022,6 +1177,17 @@ int pipeline_main(pipe_opts *o, const char *const *paths, int npaths) {
       goto done;
     }
     if (gr->reused) {
+      /* the reused cases' stored results stay in the new report */
+      for (int k = 0; k < groups[i].ncase; k++) {
+        case_run *r = &gr->runs[k];
+        cp_str a = {0}, b = {0};
+        char lerr[256];
+        if (res_entry_path(&a, o->outdir, r->key) == 0 && res_entry_path(&b, r->store_new, r->key) == 0 &&
+            fs_exists(str_cstr(&a)) && fs_link_tree(str_cstr(&a), str_cstr(&b), lerr, sizeof lerr) != 0)
+          log_warn("store", "%s: %s", r->c->name, lerr);
+        str_free(&a);
+        str_free(&b);
+      }
       nreused += groups[i].ncase;
       log_info("cache", "%s: unchanged, reusing %d case(s)", groups[i].name, groups[i].ncase);
     }

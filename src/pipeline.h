@@ -19,6 +19,7 @@ typedef struct {
   char backend[16];
   int no_frames;
   int force;              /* ignore the result cache */
+  int shard_i, shard_n;   /* --shard I/N: compute and store only part I of N (0: all) */
 } pipe_opts;
 
 void pipeline_defaults(pipe_opts *o);

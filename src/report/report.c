@@ -341,6 +341,20 @@ static int replaceable(const char *path, char *err, size_t errsz) {
   return 1;
 }
 
+int report_claim_folder(const char *out, char *err, size_t errsz) {
+  int have = replaceable(out, err, errsz);
+  if (have < 0) return -1;
+  char marker[1200];
+  const char *mtext = "cartpend report folder: replaced as a whole by the next run\n";
+  if (fs_mkdirs(out, err, errsz) != 0) return -1;
+  if (fs_join(marker, sizeof marker, out, MARKER) != 0) {
+    snprintf(err, errsz, "report: %s: path too long", out);
+    return -1;
+  }
+  /* several shards may do this at once: same bytes, atomic rename */
+  return fs_exists(marker) ? 0 : fs_write_atomic(marker, mtext, strlen(mtext), err, errsz);
+}
+
 int report_commit(cp_report *r, char *err, size_t errsz) {
   if (r->finished) {
     snprintf(err, errsz, "report: %s: already committed or aborted", r->out);

@@ -165,6 +165,11 @@ int report_load_entry(cp_report *r, const char *path, char *err, size_t errsz);
 /* Write OUT/index.html from the pages recorded so far, and style.css. */
 int report_write_index(cp_report *r, const report_summary *s, char *err, size_t errsz);
 
+/* Make out a folder a report run may replace (create it and its marker)
+ * before anything else writes into it (cartpend run --shard); an existing
+ * folder that is not a report is refused.  0 or -1 + err. */
+int report_claim_folder(const char *out, char *err, size_t errsz);
+
 /* Swap the finished folder into out_dir and remove the previous report.
  * On failure the previous report stays in place.  r is then finished. */
 int report_commit(cp_report *r, char *err, size_t errsz);

@@ -1,0 +1,332 @@
+/* results.c: case results <-> result.bin, and the shared per-case store. */
+#include "results.h"
+
+#include <errno.h>
+#include <pthread.h>
+#include <stdatomic.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "fs.h"
+#include "log.h"
+
+#define MAGIC "cartpend-result 1\n"
+#define MAX_N 200000000ULL /* no array of a case is longer */
+
+/* ---- writing ------------------------------------------------------------ */
+
+static void w_u64(FILE *fp, uint64_t v) { fwrite(&v, sizeof v, 1, fp); }
+static void w_i64(FILE *fp, int64_t v) { fwrite(&v, sizeof v, 1, fp); }
+static void w_f64(FILE *fp, double v) { fwrite(&v, sizeof v, 1, fp); }
+
+static void w_arr(FILE *fp, const double *v, uint64_t n) {
+  w_u64(fp, v ? n : 0);
+  if (v && n) fwrite(v, sizeof *v, n, fp);
+}
+
+static void w_str(FILE *fp, const char *s) {
+  uint64_t n = s ? strlen(s) : 0;
+  w_u64(fp, n);
+  if (n) fwrite(s, 1, n, fp);
+}
+
+static void w_branch(FILE *fp, const an_branch *b) {
+  w_i64(fp, b->n);
+  w_arr(fp, b->sigma1, (uint64_t)b->n);
+  w_arr(fp, b->a, (uint64_t)b->n);
+  w_arr(fp, b->b, (uint64_t)b->n);
+  w_u64(fp, b->stable ? (uint64_t)b->n : 0);
+  for (int i = 0; b->stable && i < b->n; i++) w_i64(fp, b->stable[i]);
+}
+
+int res_save(const char *path, const cp_traj *t, const cp_sim_stats *st, const cp_analysis_result *an,
+             int have_an, char *err, size_t errsz) {
+  cp_ofile of;
+  if (ofile_open(&of, path, err, errsz)) return -1;
+  FILE *fp = of.fp;
+  fputs(MAGIC, fp);
+  /* byte order and sizes: a store read elsewhere must match */
+  w_u64(fp, 0x0102030405060708ULL);
+  w_u64(fp, sizeof(double) | sizeof(long) << 8 | sizeof(int) << 16);
+  w_arr(fp, t->tau, t->n);
+  w_arr(fp, t->y, 4 * (uint64_t)t->n);
+  const long sl[5] = {st->nsteps, st->nrhs, st->njac, st->netf, st->nncf};
+  for (int i = 0; i < 5; i++) w_i64(fp, sl[i]);
+  w_f64(fp, st->hlast);
+  w_f64(fp, st->seconds);
+  w_u64(fp, have_an ? 1 : 0);
+  if (have_an) {
+    fwrite(&an->sf, sizeof an->sf, 1, fp); /* plain doubles */
+    w_f64(fp, an->eps);
+    w_arr(fp, an->mms_tau, an->n_mms);
+    w_arr(fp, an->mms_xi, an->n_mms);
+    w_arr(fp, an->mms_th, an->n_mms);
+    w_f64(fp, an->mms_err_xi);
+    w_f64(fp, an->mms_err_th);
+    for (int k = 0; k < 2; k++) {
+      const an_history *h = &an->hist[k];
+      w_arr(fp, h->tau, h->n);
+      w_arr(fp, h->u, 4 * (uint64_t)h->n);
+      w_arr(fp, h->delta, h->n);
+      w_arr(fp, h->gamma, h->n);
+      w_i64(fp, h->ok);
+      w_str(fp, h->err);
+    }
+    for (int m = 0; m < AN_NMETHOD; m++) {
+      const an_method *me = &an->method[m];
+      w_str(fp, me->label);
+      w_i64(fp, me->nbranch);
+      for (int b = 0; b < me->nbranch; b++) w_branch(fp, &me->br[b]);
+      w_i64(fp, me->nfold);
+      w_i64(fp, me->nhopf);
+      w_f64(fp, me->peak_a);
+      w_f64(fp, me->peak_sigma1);
+      for (int i = 0; i < 4; i++) w_f64(fp, me->gamma_absmax[i]);
+      w_str(fp, me->intervals);
+    }
+    w_i64(fp, an->have_exact);
+    w_branch(fp, &an->sweep[0]);
+    w_branch(fp, &an->sweep[1]);
+    w_i64(fp, an->nwarn);
+    for (int i = 0; i < an->nwarn && i < AN_MAX_WARN; i++) w_str(fp, an->warn[i]);
+    w_f64(fp, an->seconds);
+  }
+  fputs(MAGIC, fp); /* the end mark: a short file is never taken */
+  if (ferror(fp)) {
+    cp_errf(err, errsz, "%s: write error", path);
+    ofile_abort(&of);
+    return -1;
+  }
+  return ofile_commit(&of, err, errsz);
+}
+
+/* ---- reading ------------------------------------------------------------- */
+
+typedef struct {
+  FILE *fp;
+  int bad; /* sticky: any short read or implausible count */
+} rd;
+
+static uint64_t r_u64(rd *r) {
+  uint64_t v = 0;
+  if (!r->bad && fread(&v, sizeof v, 1, r->fp) != 1) r->bad = 1;
+  return r->bad ? 0 : v;
+}
+
+static int64_t r_i64(rd *r) {
+  int64_t v = 0;
+  if (!r->bad && fread(&v, sizeof v, 1, r->fp) != 1) r->bad = 1;
+  return r->bad ? 0 : v;
+}
+
+static double r_f64(rd *r) {
+  double v = 0;
+  if (!r->bad && fread(&v, sizeof v, 1, r->fp) != 1) r->bad = 1;
+  return r->bad ? 0 : v;
+}
+
+/* An array written by w_arr; *n must be 0 or want (when want != 0). */
+static double *r_arr(rd *r, uint64_t *n) {
+  uint64_t k = r_u64(r);
+  *n = k;
+  if (r->bad || k == 0) return NULL;
+  if (k > MAX_N) {
+    r->bad = 1;
+    return NULL;
+  }
+  double *v = malloc(k * sizeof *v);
+  if (!v || fread(v, sizeof *v, k, r->fp) != k) {
+    free(v);
+    r->bad = 1;
+    return NULL;
+  }
+  return v;
+}
+
+static double *r_arr_n(rd *r, uint64_t want) {
+  uint64_t k;
+  double *v = r_arr(r, &k);
+  if (k != 0 && k != want) r->bad = 1;
+  return v;
+}
+
+static void r_str(rd *r, char *out, size_t outsz) {
+  uint64_t n = r_u64(r);
+  if (r->bad || n >= outsz) {
+    r->bad = 1;
+    if (outsz) out[0] = '\0';
+    return;
+  }
+  if (n && fread(out, 1, n, r->fp) != n) r->bad = 1;
+  out[r->bad ? 0 : n] = '\0';
+}
+
+static void r_branch(rd *r, an_branch *b) {
+  int64_t n = r_i64(r);
+  if (n < 0 || (uint64_t)n > MAX_N) {
+    r->bad = 1;
+    return;
+  }
+  b->n = (int)n;
+  b->sigma1 = r_arr_n(r, (uint64_t)n);
+  b->a = r_arr_n(r, (uint64_t)n);
+  b->b = r_arr_n(r, (uint64_t)n);
+  uint64_t ns = r_u64(r);
+  if (ns != 0 && ns != (uint64_t)n) r->bad = 1;
+  if (ns && !r->bad) {
+    b->stable = malloc(ns * sizeof *b->stable);
+    if (!b->stable) r->bad = 1;
+    for (uint64_t i = 0; i < ns && !r->bad; i++) b->stable[i] = (int)r_i64(r);
+  }
+}
+
+/* Method labels are static strings in the analysis; a loaded one is kept
+ * once per distinct text for the life of the process. */
+static const char *intern(const char *s) {
+  static pthread_mutex_t mu = PTHREAD_MUTEX_INITIALIZER;
+  static char pool[16][128];
+  static int n;
+  const char *hit = NULL;
+  pthread_mutex_lock(&mu);
+  for (int i = 0; i < n && !hit; i++)
+    if (strcmp(pool[i], s) == 0) hit = pool[i];
+  if (!hit && n < 16) {
+    snprintf(pool[n], sizeof pool[n], "%s", s);
+    hit = pool[n++];
+  }
+  pthread_mutex_unlock(&mu);
+  return hit;
+}
+
+int res_load(const char *path, cp_traj *t, cp_sim_stats *st, cp_analysis_result *an, int *have_an) {
+  memset(t, 0, sizeof *t);
+  memset(st, 0, sizeof *st);
+  memset(an, 0, sizeof *an);
+  *have_an = 0;
+  FILE *fp = fopen(path, "rb");
+  if (!fp) return 0;
+  rd r = {fp, 0};
+  char magic[sizeof MAGIC];
+  if (fread(magic, 1, sizeof MAGIC - 1, fp) != sizeof MAGIC - 1 || memcmp(magic, MAGIC, sizeof MAGIC - 1))
+    r.bad = 1;
+  if (r_u64(&r) != 0x0102030405060708ULL || r_u64(&r) != (sizeof(double) | sizeof(long) << 8 | sizeof(int) << 16))
+    r.bad = 1;
+  uint64_t n;
+  t->tau = r_arr(&r, &n);
+  t->n = (size_t)n;
+  t->y = r_arr_n(&r, 4 * n);
+  long *sl[5] = {&st->nsteps, &st->nrhs, &st->njac, &st->netf, &st->nncf};
+  for (int i = 0; i < 5; i++) *sl[i] = (long)r_i64(&r);
+  st->hlast = r_f64(&r);
+  st->seconds = r_f64(&r);
+  uint64_t ha = r_u64(&r);
+  if (ha == 1 && !r.bad) {
+    if (fread(&an->sf, sizeof an->sf, 1, fp) != 1) r.bad = 1;
+    an->eps = r_f64(&r);
+    an->mms_tau = r_arr(&r, &n);
+    an->n_mms = (size_t)n;
+    an->mms_xi = r_arr_n(&r, n);
+    an->mms_th = r_arr_n(&r, n);
+    an->mms_err_xi = r_f64(&r);
+    an->mms_err_th = r_f64(&r);
+    for (int k = 0; k < 2 && !r.bad; k++) {
+      an_history *h = &an->hist[k];
+      h->tau = r_arr(&r, &n);
+      h->n = (size_t)n;
+      h->u = r_arr_n(&r, 4 * n);
+      h->delta = r_arr_n(&r, n);
+      h->gamma = r_arr_n(&r, n);
+      h->ok = (int)r_i64(&r);
+      r_str(&r, h->err, sizeof h->err);
+    }
+    for (int m = 0; m < AN_NMETHOD && !r.bad; m++) {
+      an_method *me = &an->method[m];
+      char label[128];
+      r_str(&r, label, sizeof label);
+      me->label = label[0] ? intern(label) : NULL;
+      int64_t nb = r_i64(&r);
+      if (nb < 0 || nb > 100000) r.bad = 1;
+      if (nb > 0 && !r.bad) {
+        me->br = calloc((size_t)nb, sizeof *me->br);
+        if (!me->br) r.bad = 1;
+        else me->nbranch = (int)nb;
+      }
+      for (int b = 0; b < me->nbranch && !r.bad; b++) r_branch(&r, &me->br[b]);
+      me->nfold = (int)r_i64(&r);
+      me->nhopf = (int)r_i64(&r);
+      me->peak_a = r_f64(&r);
+      me->peak_sigma1 = r_f64(&r);
+      for (int i = 0; i < 4; i++) me->gamma_absmax[i] = r_f64(&r);
+      r_str(&r, me->intervals, sizeof me->intervals);
+    }
+    an->have_exact = (int)r_i64(&r);
+    r_branch(&r, &an->sweep[0]);
+    r_branch(&r, &an->sweep[1]);
+    int64_t nw = r_i64(&r);
+    if (nw < 0 || nw > AN_MAX_WARN) r.bad = 1;
+    else an->nwarn = (int)nw;
+    for (int i = 0; i < an->nwarn && !r.bad; i++) r_str(&r, an->warn[i], sizeof an->warn[i]);
+    an->seconds = r_f64(&r);
+    *have_an = 1;
+  } else if (ha != 0) {
+    r.bad = 1;
+  }
+  if (!r.bad && (fread(magic, 1, sizeof MAGIC - 1, fp) != sizeof MAGIC - 1 ||
+                 memcmp(magic, MAGIC, sizeof MAGIC - 1) || fgetc(fp) != EOF))
+    r.bad = 1;
+  fclose(fp);
+  if (r.bad) {
+    traj_free(t);
+    analysis_result_free(an);
+    *have_an = 0;
+    return 0;
+  }
+  return 1;
+}
+
+/* ---- the store ------------------------------------------------------------- */
+
+void res_case_key(const char *program_id, const cp_group *g, const cp_case *c, char out[65]) {
+  cp_str s = {0};
+  if (str_addf(&s, "%s\n%s\n%s\n", program_id ? program_id : "", g->sha256, c->name) != 0) {
+    /* out of memory: a key nothing matches, so the case is computed */
+    snprintf(out, 65, "%064d", 0);
+    return;
+  }
+  fs_sha256_hex(s.s, s.len, out);
+  str_free(&s);
+}
+
+int res_entry_path(cp_str *out, const char *root, const char *key) {
+  str_clear(out);
+  return str_addf(out, "%s/" RES_DIR "/%s", root, key);
+}
+
+int res_tmp_path(cp_str *out, const char *root) {
+  static atomic_int seq;
+  char host[256] = "host";
+  if (gethostname(host, sizeof host) != 0) snprintf(host, sizeof host, "host");
+  host[sizeof host - 1] = '\0';
+  for (char *p = host; *p; p++)
+    if (*p == '/' || *p == '.') *p = '_';
+  str_clear(out);
+  return str_addf(out, "%s/" RES_DIR "/.tmp.%s.%ld.%d", root, host, (long)getpid(),
+                  atomic_fetch_add(&seq, 1));
+}
+
+int res_publish(const char *tmp, const char *final, char *err, size_t errsz) {
+  if (rename(tmp, final) == 0) return 0;
+  int e = errno;
+  if ((e == EEXIST || e == ENOTEMPTY) && fs_exists(final)) {
+    /* another shard published the same case first: keep theirs */
+    fs_remove_tree(tmp);
+    return 0;
+  }
+  cp_errf(err, errsz, "rename %s -> %s: %s", tmp, final, strerror(e));
+  fs_remove_tree(tmp);
+  return -1;
+}
