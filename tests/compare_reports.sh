@@ -2,8 +2,9 @@
 # compare_reports.sh A B: exit 0 when the report folders A and B hold the
 # same files with the same bytes, apart from what is allowed to differ
 # between runs: the timing fields ("seconds" in the JSON files, the timing
-# tables and wall time of the pages), the date, and result.bin (which
-# carries the same timings in binary).  Prints the differences otherwise.
+# tables and wall time of the pages), the date, result.bin (which carries
+# the same timings in binary) and the cache manifests .cache (checksums of
+# files that hold timings).  Prints the differences otherwise.
 set -uo pipefail
 a=$1 b=$2
 norm() {
@@ -12,7 +13,7 @@ norm() {
     -e 's#<span class="stat-num">[0-9.]+ s</span>#<span class="stat-num">T</span>#g' \
     -e 's#<dt>date</dt><dd>[^<]*</dd>#<dt>date</dt><dd>D</dd>#g' "$1"
 }
-list() { (cd "$1" && find . -type f ! -name result.bin | LC_ALL=C sort); }
+list() { (cd "$1" && find . -type f ! -name result.bin ! -name .cache | LC_ALL=C sort); }
 rc=0
 if ! diff <(list "$a") <(list "$b") >/dev/null; then
   echo "compare: the file lists differ:"; diff <(list "$a") <(list "$b") | head -20; rc=1
