@@ -146,40 +146,6 @@ static double agreement(hb *h, shooter *s, const shoot_frc *fr, int nsample, int
   return da;
 }
 
-/* the event ev of a harmonic-balance branch located again by shooting: a
- * short continuation from the orbit a few points before it */
-static double shoot_event(shooter *s, hb *h, const cont_branch *br, const cont_event *ev) {
-  int i0 = ev->index - 3 > 0 ? ev->index - 3 : 0;
-  shoot_orbit o;
-  char err[256];
-  if (hb_describe(h, 1.0 + br->lam[i0], br->x + (size_t)i0 * (size_t)br->n, &o, err, sizeof err) != 0) return NAN;
-  double y[4];
-  memcpy(y, o.y0, sizeof y);
-  shoot_orbit so;
-  if (shoot_orbit_solve(s, 1.0 + br->lam[i0], y, &so, err, sizeof err) != 0) return NAN;
-  cont_problem pb;
-  cont_opts co;
-  shoot_problem(s, &pb);
-  cont_opts_default(&co);
-  co.tol = 1e-9;
-  co.stab_tol = 1e-7;
-  co.locate_tol = 1e-8;
-  co.ds0 = 2e-3;
-  co.ds_max = 1e-2;
-  co.max_points = 12;
-  co.detect_loop = 0;
-  /* along the branch's own direction at i0 */
-  co.dir = br->tlam[i0] >= 0.0 ? 1 : -1;
-  cont_branch *b = NULL;
-  double lam = NAN;
-  if (cont_trace(&pb, &co, y, br->lam[i0], &b, err, sizeof err) == 0) {
-    for (int e = 0; e < b->nev; e++)
-      if (b->ev[e].kind == ev->kind && isnan(lam)) lam = b->ev[e].lam;
-  }
-  cont_branch_destroy(b);
-  return lam;
-}
-
 static void check_case(const char *file, int want_events) {
   char path[512], err[512];
   snprintf(path, sizeof path, "%s/%s", CP_SOURCE_DIR, file);
@@ -215,7 +181,7 @@ static void check_case(const char *file, int want_events) {
     for (int b = 0; b < fr.nbranch; b++)
       for (int e = 0; e < fr.br[b]->nev; e++, nev++) {
         const cont_event *ev = &fr.br[b]->ev[e];
-        double ls = shoot_event(s, h, fr.br[b], ev);
+        double ls = hb_event_shoot(s, h, fr.br[b], ev);
         CHECK_MSG(fabs(ls - ev->lam) <= 1e-6, "%s: %s at sigma1 = %.10f, shooting %.10f", file,
                   cont_event_name(ev->kind), ev->lam, ls);
         printf("%s: %s at sigma1 = %.10f (shooting %.10f)\n", file, cont_event_name(ev->kind), ev->lam, ls);

@@ -126,4 +126,10 @@ typedef struct {
 int hb_choose_H(const cp_params *P, cp_model model, const hb_opts *base, const shoot_frc_opts *o, int Hmin,
                 int Hmax, double tol, hb_hchoice *res, char *err, size_t errsz);
 
+/* The event ev of the harmonic-balance branch br (traced with h) located
+ * again by shooting (s, same parameters): Newton from the orbit three points
+ * before it, then a short continuation (12 points) in the branch's
+ * direction.  Returns sigma1 of the first event of the same kind, or NaN. */
+double hb_event_shoot(shooter *s, hb *h, const cont_branch *br, const cont_event *ev);
+
 #endif
