@@ -26,6 +26,7 @@
 #include "figtypes.h"
 #include "fs.h"
 #include "log.h"
+#include "outpath.h"
 #include "pages.h"
 #include "plot.h"
 #include "run.h"
@@ -49,7 +50,7 @@ static int anim_on(const cp_case *c) { return c->anim.enabled; }
 /* row i fills the timing slot i of run.h (RUN_T_*) */
 static const case_stage case_stages[] = {
     {"simulate", STAGE_SIMULATE, always, stage_simulate},
-    {"analysis", STAGE_ANALYSE, analysis_on, stage_analysis},
+    {"analysis", STAGE_ANALYSIS, analysis_on, stage_analysis},
     {"figures", STAGE_PLOT, plot_on, stage_case_figures},
     {"frames", STAGE_RENDER, anim_on, stage_frames},
 };
@@ -95,7 +96,7 @@ void pipeline_defaults(pipe_opts *o) {
 
 int pipeline_set_command(pipe_opts *o, const char *w) {
   static const struct { const char *word; cp_stage s; } T[] = {
-      {"check", STAGE_CHECK}, {"simulate", STAGE_SIMULATE}, {"analyse", STAGE_ANALYSE}, {"analyze", STAGE_ANALYSE},
+      {"check", STAGE_CHECK}, {"simulate", STAGE_SIMULATE}, {"analyse", STAGE_ANALYSIS}, {"analyze", STAGE_ANALYSIS},
       {"plot", STAGE_PLOT},   {"render", STAGE_RENDER},     {"run", STAGE_RUN},
   };
   for (size_t i = 0; i < sizeof T / sizeof T[0]; i++)
@@ -276,22 +277,9 @@ static int load_all(const char *const *paths, int npaths, cp_group *groups, int 
     }
     *nrun += groups[i].ncase;
   }
-  /* every case owns a folder, every group a page */
-  for (int i = 0; i < npaths && !bad; i++) {
-    for (int j = i + 1; j < npaths; j++)
-      if (!strcmp(groups[i].name, groups[j].name)) {
-        fprintf(stderr, "%s: case name '%s' is also used by %s\n", paths[j], groups[j].name, paths[i]);
-        bad = 1;
-      }
-    for (int a = 0; a < groups[i].ncase; a++)
-      for (int j = i; j < npaths; j++)
-        for (int b = (j == i ? a + 1 : 0); b < groups[j].ncase; b++)
-          if (!strcmp(groups[i].cases[a].outdir, groups[j].cases[b].outdir)) {
-            fprintf(stderr, "%s: case '%s' has the same output folder as a case in %s\n", paths[j],
-                    groups[j].cases[b].name, paths[i]);
-            bad = 1;
-          }
-  }
+  /* every case owns a folder, every group a page (outpath.c: sorted, O(N log N)) */
+  char oerr[1024];
+  if (!bad && outpath_check_groups(groups, npaths, oerr, sizeof oerr) != 0) fprintf(stderr, "%s\n", oerr), bad = 1;
   return bad ? 2 : 0;
 }
 
@@ -331,6 +319,7 @@ int pipeline_main(pipe_opts *o, const char *const *paths, int npaths) {
     goto done;
   }
   rc = load_all(paths, npaths, groups, &nrun);
+  if (rc == 0 && outpath_check_out(o->outdir, o->upto == STAGE_RUN || (o->upto == STAGE_CHECK && o->outdir_given), err, sizeof err) != 0) fprintf(stderr, "cartpend: %s\n", err), rc = 3; /* OUT can take the output */
   if (rc != 0 || o->upto == STAGE_CHECK) {
     if (rc == 0) log_info("check", "%d case file(s), %d case(s): ok", npaths, nrun);
     goto done;
