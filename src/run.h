@@ -48,6 +48,9 @@ typedef struct {
   int have_still;           /* the still was written */
   double t[RUN_NT];         /* seconds per stage, < 0: not run */
   double t_wait;            /* part of the running stage spent waiting for a lock */
+  char key[65];             /* result store key (results.h) */
+  const char *store_old;    /* root whose .results may hold this case (OUT), or NULL */
+  const char *store_new;    /* root whose .results receives it (the staging folder; OUT for a shard) */
 } case_run;
 
 /* Mutable run state of one case group (one case file, one report page). */

@@ -169,6 +169,19 @@ static int replaceable(const char *path, char *err, size_t errsz) {
   return 1;
 }
 
+int report_claim_folder(const char *out, char *err, size_t errsz) {
+  if (replaceable(out, err, errsz) < 0 || fs_mkdirs(out, err, errsz) != 0) return -1;
+  cp_str marker = {0};
+  const char *mtext = "cartpend report folder: replaced as a whole by the next run\n";
+  int rc = -1;
+  if (str_path(&marker, out, REPORT_MARKER) != 0)
+    cp_errf(err, errsz, "report: out of memory");
+  else /* several shards may do this at once: same bytes, atomic rename */
+    rc = fs_exists(marker.s) ? 0 : fs_write_atomic(marker.s, mtext, strlen(mtext), err, errsz);
+  str_free(&marker);
+  return rc;
+}
+
 int report_commit(cp_report *r, char *err, size_t errsz) {
   if (r->finished) {
     snprintf(err, errsz, "report: %s: already committed or aborted", r->out.s);
