@@ -34,16 +34,50 @@ static void w_str(FILE *fp, const char *s) {
   if (n) fwrite(s, 1, n, fp);
 }
 
-static void w_branch(FILE *fp, const an_branch *b) {
+static void w_branch(FILE *fp, const analysis_branch *b) {
   w_i64(fp, b->n);
   w_arr(fp, b->sigma1, (uint64_t)b->n);
   w_arr(fp, b->a, (uint64_t)b->n);
   w_arr(fp, b->b, (uint64_t)b->n);
   w_u64(fp, b->stable ? (uint64_t)b->n : 0);
   for (int i = 0; b->stable && i < b->n; i++) w_i64(fp, b->stable[i]);
+  w_i64(fp, b->sign);
 }
 
-int res_save(const char *path, const cp_traj *t, const cp_sim_stats *st, const cp_analysis_result *an,
+static void w_out(FILE *fp, const analysis_out *m) {
+  w_i64(fp, m->done);
+  w_str(fp, m->label);
+  w_f64(fp, m->smin);
+  w_f64(fp, m->smax);
+  w_i64(fp, m->nbranch);
+  for (int b = 0; b < m->nbranch; b++) w_branch(fp, &m->br[b]);
+  w_i64(fp, m->ninterval);
+  for (int i = 0; i < m->ninterval; i++) {
+    w_i64(fp, m->iv[i].branch);
+    w_i64(fp, m->iv[i].cls);
+    w_f64(fp, m->iv[i].from);
+    w_f64(fp, m->iv[i].to);
+  }
+  w_i64(fp, m->nevent);
+  for (int i = 0; i < m->nevent; i++) {
+    const analysis_event *e = &m->ev[i];
+    w_str(fp, e->kind);
+    w_i64(fp, e->branch);
+    w_f64(fp, e->sigma1);
+    w_f64(fp, e->a);
+    w_f64(fp, e->b);
+    w_i64(fp, e->before);
+    w_i64(fp, e->after);
+  }
+  w_i64(fp, m->nfold);
+  w_i64(fp, m->nhopf);
+  w_f64(fp, m->peak_a);
+  w_f64(fp, m->peak_sigma1);
+  w_i64(fp, m->have_gamma);
+  for (int i = 0; i < 4; i++) w_f64(fp, m->gamma_absmax[i]);
+}
+
+int res_save(const char *path, const cp_traj *t, const cp_sim_stats *st, const analysis_result *an,
              int have_an, char *err, size_t errsz) {
   cp_ofile of;
   if (ofile_open(&of, path, err, errsz)) return -1;
@@ -68,7 +102,7 @@ int res_save(const char *path, const cp_traj *t, const cp_sim_stats *st, const c
     w_f64(fp, an->mms_err_xi);
     w_f64(fp, an->mms_err_th);
     for (int k = 0; k < 2; k++) {
-      const an_history *h = &an->hist[k];
+      const analysis_history *h = &an->hist[k];
       w_arr(fp, h->tau, h->n);
       w_arr(fp, h->u, 4 * (uint64_t)h->n);
       w_arr(fp, h->delta, h->n);
@@ -76,23 +110,10 @@ int res_save(const char *path, const cp_traj *t, const cp_sim_stats *st, const c
       w_i64(fp, h->ok);
       w_str(fp, h->err);
     }
-    for (int m = 0; m < AN_NMETHOD; m++) {
-      const an_method *me = &an->method[m];
-      w_str(fp, me->label);
-      w_i64(fp, me->nbranch);
-      for (int b = 0; b < me->nbranch; b++) w_branch(fp, &me->br[b]);
-      w_i64(fp, me->nfold);
-      w_i64(fp, me->nhopf);
-      w_f64(fp, me->peak_a);
-      w_f64(fp, me->peak_sigma1);
-      for (int i = 0; i < 4; i++) w_f64(fp, me->gamma_absmax[i]);
-      w_str(fp, me->intervals);
-    }
-    w_i64(fp, an->have_exact);
-    w_branch(fp, &an->sweep[0]);
-    w_branch(fp, &an->sweep[1]);
+    w_i64(fp, ANALYSIS_NMETHOD);
+    for (int m = 0; m < ANALYSIS_NMETHOD; m++) w_out(fp, &an->out[m]);
     w_i64(fp, an->nwarn);
-    for (int i = 0; i < an->nwarn && i < AN_MAX_WARN; i++) w_str(fp, an->warn[i]);
+    for (int i = 0; i < an->nwarn && i < ANALYSIS_MAX_WARN; i++) w_str(fp, an->warn[i]);
     w_f64(fp, an->seconds);
   }
   fputs(MAGIC, fp); /* the end mark: a short file is never taken */
@@ -165,7 +186,7 @@ static void r_str(rd *r, char *out, size_t outsz) {
   out[r->bad ? 0 : n] = '\0';
 }
 
-static void r_branch(rd *r, an_branch *b) {
+static void r_branch(rd *r, analysis_branch *b) {
   int64_t n = r_i64(r);
   if (n < 0 || (uint64_t)n > MAX_N) {
     r->bad = 1;
@@ -182,19 +203,28 @@ static void r_branch(rd *r, an_branch *b) {
     if (!b->stable) r->bad = 1;
     for (uint64_t i = 0; i < ns && !r->bad; i++) b->stable[i] = (int)r_i64(r);
   }
+  b->sign = (int)r_i64(r);
 }
 
-/* Method labels are static strings in the analysis; a loaded one is kept
+/* A count written by w_i64, 0..max. */
+static int r_count(rd *r, int64_t max) {
+  int64_t n = r_i64(r);
+  if (n < 0 || n > max) r->bad = 1;
+  return r->bad ? 0 : (int)n;
+}
+
+/* Method labels and event kinds are static strings in the analysis; a loaded one is kept
  * once per distinct text for the life of the process. */
 static const char *intern(const char *s) {
+  if (!s[0]) return NULL;
   static pthread_mutex_t mu = PTHREAD_MUTEX_INITIALIZER;
-  static char pool[16][128];
+  static char pool[64][128];
   static int n;
   const char *hit = NULL;
   pthread_mutex_lock(&mu);
   for (int i = 0; i < n && !hit; i++)
     if (strcmp(pool[i], s) == 0) hit = pool[i];
-  if (!hit && n < 16) {
+  if (!hit && n < 64) {
     snprintf(pool[n], sizeof pool[n], "%s", s);
     hit = pool[n++];
   }
@@ -202,7 +232,49 @@ static const char *intern(const char *s) {
   return hit;
 }
 
-int res_load(const char *path, cp_traj *t, cp_sim_stats *st, cp_analysis_result *an, int *have_an) {
+static void r_out(rd *r, analysis_out *m) {
+  char text[128];
+  m->done = (int)r_i64(r);
+  r_str(r, text, sizeof text);
+  m->label = intern(text);
+  m->smin = r_f64(r);
+  m->smax = r_f64(r);
+  int nb = r_count(r, 100000);
+  if (nb > 0 && !(m->br = calloc((size_t)nb, sizeof *m->br))) r->bad = 1;
+  if (m->br) m->nbranch = nb;
+  for (int b = 0; b < m->nbranch && !r->bad; b++) r_branch(r, &m->br[b]);
+  int ni = r_count(r, 1000000);
+  if (ni > 0 && !(m->iv = calloc((size_t)ni, sizeof *m->iv))) r->bad = 1;
+  if (m->iv) m->ninterval = ni;
+  for (int i = 0; i < m->ninterval && !r->bad; i++) {
+    m->iv[i].branch = (int)r_i64(r);
+    m->iv[i].cls = (int)r_i64(r);
+    m->iv[i].from = r_f64(r);
+    m->iv[i].to = r_f64(r);
+  }
+  int ne = r_count(r, 1000000);
+  if (ne > 0 && !(m->ev = calloc((size_t)ne, sizeof *m->ev))) r->bad = 1;
+  if (m->ev) m->nevent = ne;
+  for (int i = 0; i < m->nevent && !r->bad; i++) {
+    analysis_event *e = &m->ev[i];
+    r_str(r, text, sizeof text);
+    e->kind = intern(text);
+    e->branch = (int)r_i64(r);
+    e->sigma1 = r_f64(r);
+    e->a = r_f64(r);
+    e->b = r_f64(r);
+    e->before = (int)r_i64(r);
+    e->after = (int)r_i64(r);
+  }
+  m->nfold = (int)r_i64(r);
+  m->nhopf = (int)r_i64(r);
+  m->peak_a = r_f64(r);
+  m->peak_sigma1 = r_f64(r);
+  m->have_gamma = (int)r_i64(r);
+  for (int i = 0; i < 4; i++) m->gamma_absmax[i] = r_f64(r);
+}
+
+int res_load(const char *path, cp_traj *t, cp_sim_stats *st, analysis_result *an, int *have_an) {
   memset(t, 0, sizeof *t);
   memset(st, 0, sizeof *st);
   memset(an, 0, sizeof *an);
@@ -234,7 +306,7 @@ int res_load(const char *path, cp_traj *t, cp_sim_stats *st, cp_analysis_result 
     an->mms_err_xi = r_f64(&r);
     an->mms_err_th = r_f64(&r);
     for (int k = 0; k < 2 && !r.bad; k++) {
-      an_history *h = &an->hist[k];
+      analysis_history *h = &an->hist[k];
       h->tau = r_arr(&r, &n);
       h->n = (size_t)n;
       h->u = r_arr_n(&r, 4 * n);
@@ -243,32 +315,9 @@ int res_load(const char *path, cp_traj *t, cp_sim_stats *st, cp_analysis_result 
       h->ok = (int)r_i64(&r);
       r_str(&r, h->err, sizeof h->err);
     }
-    for (int m = 0; m < AN_NMETHOD && !r.bad; m++) {
-      an_method *me = &an->method[m];
-      char label[128];
-      r_str(&r, label, sizeof label);
-      me->label = label[0] ? intern(label) : NULL;
-      int64_t nb = r_i64(&r);
-      if (nb < 0 || nb > 100000) r.bad = 1;
-      if (nb > 0 && !r.bad) {
-        me->br = calloc((size_t)nb, sizeof *me->br);
-        if (!me->br) r.bad = 1;
-        else me->nbranch = (int)nb;
-      }
-      for (int b = 0; b < me->nbranch && !r.bad; b++) r_branch(&r, &me->br[b]);
-      me->nfold = (int)r_i64(&r);
-      me->nhopf = (int)r_i64(&r);
-      me->peak_a = r_f64(&r);
-      me->peak_sigma1 = r_f64(&r);
-      for (int i = 0; i < 4; i++) me->gamma_absmax[i] = r_f64(&r);
-      r_str(&r, me->intervals, sizeof me->intervals);
-    }
-    an->have_exact = (int)r_i64(&r);
-    r_branch(&r, &an->sweep[0]);
-    r_branch(&r, &an->sweep[1]);
-    int64_t nw = r_i64(&r);
-    if (nw < 0 || nw > AN_MAX_WARN) r.bad = 1;
-    else an->nwarn = (int)nw;
+    if (r_i64(&r) != ANALYSIS_NMETHOD) r.bad = 1; /* another program's method list */
+    for (int m = 0; m < ANALYSIS_NMETHOD && !r.bad; m++) r_out(&r, &an->out[m]);
+    an->nwarn = r_count(&r, ANALYSIS_MAX_WARN);
     for (int i = 0; i < an->nwarn && !r.bad; i++) r_str(&r, an->warn[i], sizeof an->warn[i]);
     an->seconds = r_f64(&r);
     *have_an = 1;

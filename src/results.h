@@ -19,7 +19,7 @@
 
 #include <stddef.h>
 
-#include "analyse.h"
+#include "analysis.h"
 #include "buf.h"
 #include "case.h"
 #include "sim.h"
@@ -28,14 +28,14 @@
 #define RES_DIR ".results"
 
 /* Write t, st and (when have_an) an to path atomically.  0 or -1 + err. */
-int res_save(const char *path, const cp_traj *t, const cp_sim_stats *st, const cp_analysis_result *an,
+int res_save(const char *path, const cp_traj *t, const cp_sim_stats *st, const analysis_result *an,
              int have_an, char *err, size_t errsz);
 
 /* Read path into t, st, an (zeroed first; free with traj_free and
  * analysis_result_free even after a failure).  Returns 1 loaded, 0 no
  * usable file (missing, other machine kind, truncated, corrupt: the
  * caller recomputes), never an error. */
-int res_load(const char *path, cp_traj *t, cp_sim_stats *st, cp_analysis_result *an, int *have_an);
+int res_load(const char *path, cp_traj *t, cp_sim_stats *st, analysis_result *an, int *have_an);
 
 /* The store key of a case: SHA-256 (hex) of the program's identity, the
  * case file's SHA-256 and the case's name (unique in its file). */

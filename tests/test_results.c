@@ -8,7 +8,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
-#include "analyse.h"
+#include "analysis.h"
 #include "case.h"
 #include "check.h"
 #include "fs.h"
@@ -68,7 +68,7 @@ static int same(const void *a, const void *b, size_t n) {
   return a && b && memcmp(a, b, n) == 0;
 }
 
-static int same_branch(const an_branch *a, const an_branch *b) {
+static int same_branch(const analysis_branch *a, const analysis_branch *b) {
   size_t n = (size_t)a->n;
   return a->n == b->n && same(a->sigma1, b->sigma1, n * 8) && same(a->a, b->a, n * 8) &&
          same(a->b, b->b, n * 8) && (!a->stable || same(a->stable, b->stable, n * sizeof(int)));
@@ -92,15 +92,15 @@ static void test_roundtrip(const char *dir) {
   const cp_case *c = &g.cases[0];
   cp_traj t = {0};
   cp_sim_stats st;
-  cp_analysis_result an;
+  analysis_result an;
   memset(&an, 0, sizeof an);
   CHECK_MSG(sim_trajectory(c, &t, &st, err, sizeof err) == 0, "%s", err);
-  CHECK_MSG(analyse_case(c, &t, NULL, &an, err, sizeof err) == 0, "%s", err);
+  CHECK_MSG(analysis_run(c, &t, NULL, &an, err, sizeof err) == 0, "%s", err);
   snprintf(path, sizeof path, "%s/result.bin", dir);
   CHECK_MSG(res_save(path, &t, &st, &an, 1, err, sizeof err) == 0, "%s", err);
   cp_traj t2;
   cp_sim_stats st2;
-  cp_analysis_result an2;
+  analysis_result an2;
   int have = 0;
   CHECK(res_load(path, &t2, &st2, &an2, &have) == 1 && have == 1);
   CHECK(t2.n == t.n && same(t2.tau, t.tau, t.n * 8) && same(t2.y, t.y, 4 * t.n * 8));
@@ -114,14 +114,17 @@ static void test_roundtrip(const char *dir) {
     CHECK(an2.hist[k].ok == an.hist[k].ok && strcmp(an2.hist[k].err, an.hist[k].err) == 0);
   }
   int branches = 0;
-  for (int m = 0; m < AN_NMETHOD; m++) {
-    CHECK(an2.method[m].nbranch == an.method[m].nbranch);
-    CHECK((!an.method[m].label && !an2.method[m].label) ||
-          (an.method[m].label && an2.method[m].label && !strcmp(an.method[m].label, an2.method[m].label)));
-    for (int b = 0; b < an.method[m].nbranch && b < an2.method[m].nbranch; b++, branches++)
-      CHECK(same_branch(&an.method[m].br[b], &an2.method[m].br[b]));
-    CHECK(strcmp(an2.method[m].intervals, an.method[m].intervals) == 0);
-    CHECK(an2.method[m].peak_a == an.method[m].peak_a || isnan(an.method[m].peak_a));
+  for (int m = 0; m < ANALYSIS_NMETHOD; m++) {
+    const analysis_out *x = &an.out[m], *y = &an2.out[m];
+    CHECK(x->done == y->done && x->nbranch == y->nbranch && x->ninterval == y->ninterval &&
+          x->nevent == y->nevent && x->nfold == y->nfold);
+    CHECK((!x->label && !y->label) || (x->label && y->label && !strcmp(x->label, y->label)));
+    for (int b = 0; b < x->nbranch && b < y->nbranch; b++, branches++)
+      CHECK(same_branch(&x->br[b], &y->br[b]) && x->br[b].sign == y->br[b].sign);
+    if (x->ninterval == y->ninterval) CHECK(same(x->iv, y->iv, (size_t)x->ninterval * sizeof *x->iv));
+    for (int e = 0; e < x->nevent && e < y->nevent; e++)
+      CHECK(!strcmp(x->ev[e].kind, y->ev[e].kind) && x->ev[e].sigma1 == y->ev[e].sigma1);
+    CHECK(x->peak_a == y->peak_a || isnan(x->peak_a));
   }
   CHECK(branches > 0); /* the test compared real branches */
   CHECK(an2.nwarn == an.nwarn);
