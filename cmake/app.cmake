@@ -26,3 +26,12 @@ add_test(NAME test_pipeline COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_pipeline
   $<TARGET_FILE:cartpend> ${CMAKE_SOURCE_DIR})
 set_tests_properties(test_pipeline PROPERTIES TIMEOUT 600
   ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_SOURCE_DIR}/tests/test_render_lsan.supp")
+
+# hostile case files: exit status, file:line:col, nothing written, time and memory bounds
+add_test(NAME test_hostile COMMAND bash ${CMAKE_SOURCE_DIR}/tests/hostile/run.sh
+  $<TARGET_FILE:cartpend> ${CMAKE_SOURCE_DIR})
+set_tests_properties(test_hostile PROPERTIES TIMEOUT 300)
+if(CARTPEND_SANITIZE)
+  set_tests_properties(test_hostile PROPERTIES ENVIRONMENT "CP_HOSTILE_SANITIZED=1")
+endif()
+include(${CMAKE_SOURCE_DIR}/tests/fuzz/fuzz.cmake)

@@ -5,7 +5,8 @@ set -euo pipefail
 
 PKGS=(
   build-essential cmake pkg-config git bc
-  clang                    # CI builds with clang too: the code must stay warning-free under both compilers
+  clang                    # CI builds with clang too: the code must stay warning-free under both compilers; libFuzzer harnesses (tests/fuzz)
+  time                     # tests/hostile: GNU time measures each hostile input's run time and peak memory
   libsundials-dev          # CVODES: ODE integration and sensitivities (src/ode.c)
   liblapack-dev libblas-dev # dense eigenvalues (dgeev/dhseqr) for Jacobians and companion matrices
   libfftw3-dev             # harmonic balance: FFTs of the alternating frequency-time residual

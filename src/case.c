@@ -147,8 +147,8 @@ static int parse_number(walk *w, yaml_node_t *n, const cp_keydef *k, double *out
   if ((k->flags & CP_KF_ZERO_OK) && v == 0.0) return *out = v, 0;
   int lo_ok = (k->flags & CP_KF_LO_OPEN) ? v > k->lo : v >= k->lo;
   if (!lo_ok && k->lo >= 0 && !(v > 0.0))
-    return fail(w, n->start_mark, "'%s': must be %s, got %g", key,
-                (k->lo > 0 || (k->flags & CP_KF_LO_OPEN)) ? "positive" : "non-negative", v);
+    return fail(w, n->start_mark, "'%s': must %s, got %g", key,
+                (k->lo > 0 || (k->flags & CP_KF_LO_OPEN)) ? "be positive" : "not be negative", v);
   if (!lo_ok || v > k->hi) {
     char lo[32], hi[32];
     num_text(lo, sizeof lo, k->lo);
@@ -717,11 +717,23 @@ int case_load(const char *path, cp_group *g, char *err, size_t errsz) {
   memset(g, 0, sizeof *g);
   char *text = NULL;
   size_t len = 0;
+  if (case_read_file(path, &text, &len, err, errsz) != 0) return -1;
+  int rc = case_load_buffer(path, text, len, g, err, errsz);
+  free(text);
+  return rc;
+}
+
+int case_load_buffer(const char *path, const char *text, size_t len, cp_group *g, char *err, size_t errsz) {
+  memset(g, 0, sizeof *g);
   if (NKEYS > NKEYS_MAX || NSECTIONS > NSECTIONS_MAX) {
     cp_errf(err, errsz, "%s: internal: key table larger than NKEYS_MAX", path);
     return -1;
   }
-  if (case_read_checked(path, &text, &len, err, errsz) != 0) return -1;
+  if (len > (size_t)CP_CASE_MAX_BYTES) {
+    cp_errf(err, errsz, "%s:1:1: %zu bytes exceed the limit of %ld bytes", path, len, (long)CP_CASE_MAX_BYTES);
+    return -1;
+  }
+  if (case_check_text(path, text, len, err, errsz) != 0) return -1;
 
   yaml_parser_t parser;
   yaml_document_t doc;
@@ -729,7 +741,6 @@ int case_load(const char *path, cp_group *g, char *err, size_t errsz) {
   cp_case probe, **order = NULL;
   if (!yaml_parser_initialize(&parser)) {
     cp_errf(err, errsz, "%s: yaml_parser_initialize failed", path);
-    free(text);
     return -1;
   }
   yaml_parser_set_input_string(&parser, (const unsigned char *)text, len);
@@ -818,7 +829,6 @@ done:
   if (rc != 0) group_free(g);
   if (have_doc) yaml_document_delete(&doc);
   yaml_parser_delete(&parser);
-  free(text);
   return rc;
 }
 

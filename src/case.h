@@ -221,6 +221,10 @@ int case_derive(cp_case *c, char *err, size_t errsz);
  * Caller owns g; free with group_free. */
 int case_load(const char *path, cp_group *g, char *err, size_t errsz);
 
+/* The same from len bytes of text in memory (need not be NUL-terminated);
+ * path names it in messages. */
+int case_load_buffer(const char *path, const char *text, size_t len, cp_group *g, char *err, size_t errsz);
+
 /* Release a group's cases (accepts an empty group). */
 void group_free(cp_group *g);
 

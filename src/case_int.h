@@ -46,11 +46,14 @@ void num_text(char *out, size_t n, double v);
 /* "a, b or c" of a word list (for enum keys, aliases left out). */
 void words_text(cp_str *s, const cp_keyword *w, int is_enum, const char *quote);
 
-/* case_read.c: read path (a regular file under CP_CASE_MAX_BYTES), check it
- * is UTF-8 without control characters and that its YAML event stream has
- * one document, bounded depth and node count, no NUL in a scalar.  Caller
- * frees *text.  0, or -1 with "path:line:col: message". */
-int case_read_checked(const char *path, char **text, size_t *len, char *err, size_t errsz);
+/* case_read.c: read path, a regular file of at most CP_CASE_MAX_BYTES
+ * (FIFOs and devices refused unread).  Caller frees *text (NUL-terminated).
+ * 0, or -1 with "path:line:col: message". */
+int case_read_file(const char *path, char **text, size_t *len, char *err, size_t errsz);
+
+/* Check text: UTF-8 without control characters, and a YAML event stream of
+ * one document with bounded depth and node count and no NUL in a scalar. */
+int case_check_text(const char *path, const char *text, size_t len, char *err, size_t errsz);
 
 /* "path:line:col: message" of a libyaml parser error (reader errors carry
  * a byte offset, converted here). */

@@ -177,11 +177,11 @@ static int check_shape(const char *path, const char *text, size_t len, char *err
 }
 
 
-int case_read_checked(const char *path, char **text, size_t *len, char *err, size_t errsz) {
-  if (read_case_file(path, text, len, err, errsz) != 0) return -1;
-  if (check_text(path, *text, *len, err, errsz) == 0 && check_shape(path, *text, *len, err, errsz) == 0) return 0;
-  free(*text);
-  *text = NULL;
-  *len = 0;
-  return -1;
+int case_read_file(const char *path, char **text, size_t *len, char *err, size_t errsz) {
+  return read_case_file(path, text, len, err, errsz);
+}
+
+int case_check_text(const char *path, const char *text, size_t len, char *err, size_t errsz) {
+  if (check_text(path, text, len, err, errsz) != 0) return -1;
+  return check_shape(path, text, len, err, errsz);
 }

@@ -8,6 +8,8 @@
 #include "case.h"
 #include "check.h"
 #include "fs.h"
+#include "log.h"
+#include "outpath.h"
 
 static char tmpdir[256];
 
@@ -256,6 +258,81 @@ static void test_enum_sweep(void) {
   group_free(&g);
 }
 
+/* outpath: equal and nested folders found, neighbours that only share a
+ * prefix ("a", "a-b") not; the most cases one run may load
+ * (CP_RUN_MAX_CASES) checked in a few milliseconds. */
+static void test_outpath(void) {
+  enum { NG = 16, NC = CP_RUN_MAX_CASES / 16 };
+  cp_group *g = calloc(NG, sizeof *g);
+  char err[1024];
+  CHECK(g != NULL);
+  if (!g) return;
+  for (int i = 0; i < NG; i++) {
+    g[i].ncase = NC;
+    g[i].cases = calloc(NC, sizeof(cp_case));
+    snprintf(g[i].name, sizeof g[i].name, "g%03d", i);
+    for (int k = 0; k < NC && g[i].cases; k++) {
+      cp_case *c = &g[i].cases[k];
+      snprintf(c->name, sizeof c->name, "g%03d-c=%d", i, k);
+      snprintf(c->outdir, sizeof c->outdir, "%s", c->name);
+      snprintf(c->source, sizeof c->source, "g%03d.yaml", i);
+      c->name_line = 2, c->name_col = 7;
+    }
+  }
+  double t0 = cp_now();
+  CHECK_MSG(outpath_check_groups(g, NG, err, sizeof err) == 0, "%s", err);
+  double dt = cp_now() - t0;
+  CHECK_MSG(dt < 0.2, "%d folders took %.2f s", NG * NC, dt);
+  /* "g000-c=1" and "g000-c=10": a shared prefix, not nested */
+  snprintf(g[5].cases[7].outdir, sizeof g[5].cases[7].outdir, "g000-c=1");
+  CHECK(outpath_check_groups(g, NG, err, sizeof err) != 0);
+  CHECK_STR_CONTAINS(err, "as does case 'g000-c=1' (g000.yaml)");
+  CHECK_STR_CONTAINS(err, "g005.yaml:2:7: case 'g005-c=7'");
+  snprintf(g[5].cases[7].outdir, sizeof g[5].cases[7].outdir, "g000-c=1/sub");
+  CHECK(outpath_check_groups(g, NG, err, sizeof err) != 0);
+  CHECK_STR_CONTAINS(err, "inside the folder 'g000-c=1'");
+  snprintf(g[5].cases[7].outdir, sizeof g[5].cases[7].outdir, "g000-c=1-x");
+  CHECK_MSG(outpath_check_groups(g, NG, err, sizeof err) == 0, "%s", err);
+  snprintf(g[9].name, sizeof g[9].name, "g003");
+  CHECK(outpath_check_groups(g, NG, err, sizeof err) != 0);
+  CHECK_STR_CONTAINS(err, "case name 'g003' is also used by");
+  for (int i = 0; i < NG; i++) free(g[i].cases);
+  free(g);
+
+  /* OUT: missing or a folder for simulate; for run also empty or a report */
+  char out[300], file[400], cmd[400];
+  snprintf(out, sizeof out, "%s/outp", tmpdir);
+  CHECK(outpath_check_out(out, 1, err, sizeof err) == 0);
+  CHECK(mkdir(out, 0777) == 0);
+  CHECK(outpath_check_out(out, 1, err, sizeof err) == 0);
+  snprintf(file, sizeof file, "%s/mine.txt", out);
+  write_file(file, "mine");
+  CHECK(outpath_check_out(out, 0, err, sizeof err) == 0);
+  CHECK(outpath_check_out(out, 1, err, sizeof err) != 0);
+  CHECK_STR_CONTAINS(err, "not a cartpend report");
+  snprintf(file, sizeof file, "%s/" CP_REPORT_MARKER, out);
+  write_file(file, "");
+  CHECK(outpath_check_out(out, 1, err, sizeof err) == 0);
+  snprintf(file, sizeof file, "%s/mine.txt", out);
+  CHECK(outpath_check_out(file, 0, err, sizeof err) != 0);
+  CHECK_STR_CONTAINS(err, "exists and is not a folder");
+  snprintf(cmd, sizeof cmd, "rm -rf %s", out);
+  CHECK(system(cmd) == 0);
+}
+
+/* the loader from memory: the same answers as from a file, and a buffer
+ * need not end in NUL */
+static void test_buffer(void) {
+  char err[1024];
+  cp_group g;
+  const char text[] = "parameters: {mu: 0.1, alpha: 15, K: [0.8, 0.9]}XXXX";
+  CHECK_MSG(case_load_buffer("mem.yaml", text, sizeof text - 5, &g, err, sizeof err) == 0, "%s", err);
+  CHECK(g.ncase == 2 && !strcmp(g.cases[1].name, "mem-K=0.9"));
+  group_free(&g);
+  CHECK(case_load_buffer("mem.yaml", text, sizeof text - 1, &g, err, sizeof err) != 0);
+  CHECK_STR_CONTAINS(err, "mem.yaml:1:");
+}
+
 int main(void) {
   snprintf(tmpdir, sizeof tmpdir, "/tmp/cp_test_case.XXXXXX");
   if (!mkdtemp(tmpdir)) return 1;
@@ -265,6 +342,8 @@ int main(void) {
   test_readme_keys();
   test_defaults();
   test_enum_sweep();
+  test_outpath();
+  test_buffer();
   char cmd[300];
   snprintf(cmd, sizeof cmd, "rm -rf %s", tmpdir);
   if (system(cmd) != 0) return 1;

@@ -1,0 +1,2 @@
+# hostile: file ...yaml (name '..')
+parameters: {mu: 0.1, alpha: 15, K: 0.9}

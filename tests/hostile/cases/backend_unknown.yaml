@@ -1,0 +1,3 @@
+# hostile: unknown render back end
+parameters: {mu: 0.1, alpha: 15, K: 0.9}
+animation: {backend: vulkan}

@@ -1,0 +1,3 @@
+# hostile: tolerance above 1
+parameters: {mu: 0.1, alpha: 15, K: 0.9}
+solver: {rtol: 2}

@@ -1,0 +1,2 @@
+# hostile: only comments
+# nothing

@@ -1,0 +1,2 @@
+# hostile: flow lists 20 deep
+parameters: {mu: 0.1, alpha: 15, K: [[[[[[[[[[[[[[[[[[[[0.9]]]]]]]]]]]]]]]]]]]]}

@@ -1,0 +1,3 @@
+# hostile: font_pt 100
+parameters: {mu: 0.1, alpha: 15, K: 0.9}
+figures: {font_pt: 100}

@@ -1,0 +1,3 @@
+# hostile: formats empty
+parameters: {mu: 0.1, alpha: 15, K: 0.9}
+figures: {formats: ""}

@@ -1,0 +1,3 @@
+# hostile: height_mm 5
+parameters: {mu: 0.1, alpha: 15, K: 0.9}
+figures: {height_mm: 5}

@@ -1,0 +1,3 @@
+# hostile: width_mm 2000
+parameters: {mu: 0.1, alpha: 15, K: 0.9}
+figures: {width_mm: 2000}

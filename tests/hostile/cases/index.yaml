@@ -1,0 +1,2 @@
+# hostile: file index.yaml
+parameters: {mu: 0.1, alpha: 15, K: 0.9}

@@ -1,0 +1,2 @@
+# hostile: missing parameters section
+title: x

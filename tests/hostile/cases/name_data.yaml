@@ -1,0 +1,3 @@
+# hostile: name data
+name: data
+parameters: {mu: 0.1, alpha: 15, K: 0.9}

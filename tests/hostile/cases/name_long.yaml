@@ -1,0 +1,3 @@
+# hostile: name of 121 bytes
+name: nnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnn
+parameters: {mu: 0.1, alpha: 15, K: 0.9}

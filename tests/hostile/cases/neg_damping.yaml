@@ -1,0 +1,2 @@
+# hostile: negative damping
+parameters: {M: 1, m: 0.5, l: 0.3, k: 10, b1: -0.1}

@@ -1,0 +1,3 @@
+# hostile: -inf
+parameters: {mu: 0.1, alpha: 15, K: 0.9}
+initial: {xi: -.Inf}

@@ -1,0 +1,3 @@
+# hostile: absolute output
+output: /tmp/x
+parameters: {mu: 0.1, alpha: 15, K: 0.9}

@@ -1,0 +1,3 @@
+# hostile: output with a backslash
+output: 'a\..\b'
+parameters: {mu: 0.1, alpha: 15, K: 0.9}

@@ -1,0 +1,3 @@
+# hostile: root not a mapping
+- a
+- b

@@ -1,0 +1,2 @@
+# hostile: root a scalar
+hello

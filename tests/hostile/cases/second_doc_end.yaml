@@ -1,0 +1,6 @@
+# hostile: a second document after ...
+---
+parameters: {mu: 0.1, alpha: 15, K: 0.9}
+...
+---
+title: x

@@ -1,0 +1,3 @@
+# hostile: YAML: undefined alias
+parameters: {mu: 0.1, alpha: 15, K: 0.9}
+title: *nope

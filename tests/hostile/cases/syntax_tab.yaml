@@ -1,0 +1,3 @@
+# hostile: YAML syntax: tab indentation
+parameters:
+	mu: 0.1

@@ -1,0 +1,3 @@
+# hostile: wrong type: bool
+parameters: {mu: 0.1, alpha: 15, K: 0.9}
+analysis: {exact: maybe}

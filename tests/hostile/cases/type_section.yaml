@@ -1,0 +1,2 @@
+# hostile: section not a mapping
+parameters: [1, 2]

@@ -1,0 +1,2 @@
+# hostile: unknown section
+paramters: {mu: 0.1}

@@ -1,0 +1,2 @@
+# hostile: zero gravity
+parameters: {M: 1, m: 0.5, l: 0.3, k: 10, g: 0}

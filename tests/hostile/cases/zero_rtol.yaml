@@ -1,0 +1,3 @@
+# hostile: zero tolerance
+parameters: {mu: 0.1, alpha: 15, K: 0.9}
+solver: {rtol: 0}

@@ -1,0 +1,3 @@
+# hostile: zero picture width
+parameters: {mu: 0.1, alpha: 15, K: 0.9}
+animation: {width: 0}

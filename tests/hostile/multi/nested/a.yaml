@@ -1,0 +1,4 @@
+# hostile: one case's folder inside another's
+name: x
+output: y/sub
+parameters: {mu: 0.1, alpha: 15, K: 0.9}

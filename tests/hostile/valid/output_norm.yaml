@@ -1,0 +1,3 @@
+# odd but valid: an output path that normalises (./a//b/ is a/b)
+output: ./a//b/
+parameters: {mu: 0.1, alpha: 15, K: 0.9}
