@@ -20,6 +20,7 @@ typedef struct {
   const char *backend;    /* "" = from the case */
   int no_frames;
   int force;              /* ignore the result cache */
+  int shard_i, shard_n;   /* --shard I/N: compute and store only part I of N (0: all) */
 } pipe_opts;
 
 void pipeline_defaults(pipe_opts *o);
