@@ -1,7 +1,10 @@
 /* bench_render.c: frames per second of the animation path at 1280x720 ->
  * a table on stdout: render-only (draw, read-back), CPU post-processing
  * (FXAA + overlay), PNG encode-only and end-to-end (render -> read-back ->
- * post -> encode -> write, with the encoder threads) in one run.
+ * post -> encode -> write, with the encoder threads) in one run, each as
+ * wall time and as CPU time.  On a shared machine the wall figures move with
+ * the load; the CPU figures and the 2-core bound (the frames/s two free
+ * cores would give at that CPU cost per frame) do not.
  *
  * Usage: bench_render [-n frames] [-w width] [-h height] [-a msaa]
  *                     [-b osmesa|egl] [-l png_level] [-f png_filter]
@@ -52,9 +55,10 @@ int main(int argc, char **argv) {
   uint8_t *raw, *out;
   char err[2048], dir[] = "/tmp/cartpend-bench-XXXXXX", path[1200];
   long n = 300;
-  double draw = 0, read = 0, t0, post_s, enc_s, nd, c0, cpu_render, cpu_e2e;
+  double draw = 0, read = 0, t0, post_s, enc_s, nd, c0, cpu_render, cpu_post, cpu_enc, cpu_e2e;
   int c;
   cp_png_opts po;
+  cp_png_enc *enc;
   render_opts_defaults(&o);
   while ((c = getopt(argc, argv, "n:w:h:a:b:l:f:")) != -1) {
     switch (c) {
@@ -77,7 +81,7 @@ int main(int argc, char **argv) {
   render_scene_defaults(&s, 0.5);
   s.x_scale = 2.0;
   frames = calloc((size_t)n, sizeof *frames);
-  raw = malloc((size_t)o.width * (size_t)o.height * 3);
+  raw = malloc((size_t)o.width * (size_t)o.height * CP_RAW_BPP);
   out = malloc((size_t)o.width * (size_t)o.height * 3);
   if (!frames || !raw || !out) {
     fprintf(stderr, "bench_render: out of memory\n");
@@ -117,12 +121,14 @@ int main(int argc, char **argv) {
     return 1;
   }
   t0 = cp_now();
+  c0 = cpu_now();
   for (long i = 0; i < n; i++)
-    if (render_post_apply(post, &frames[n - 1], raw, out, err, sizeof err) != 0) {
+    if (render_post_apply(post, &frames[n - 1], raw, out, 0, err, sizeof err) != 0) {
       fprintf(stderr, "bench_render: %s\n", err);
       return 1;
     }
   post_s = cp_now() - t0;
+  cpu_post = cpu_now() - c0;
   render_post_destroy(post);
   /* 3: PNG encode + write of that frame, one thread */
   if (!mkdtemp(dir)) {
@@ -132,13 +138,20 @@ int main(int argc, char **argv) {
   po.level = o.png_level;
   po.filter = o.png_filter;
   snprintf(path, sizeof path, "%s/encode.png", dir);
+  if (!(enc = cp_png_enc_create(&po, err, sizeof err))) {
+    fprintf(stderr, "bench_render: %s\n", err);
+    return 1;
+  }
   t0 = cp_now();
+  c0 = cpu_now();
   for (long i = 0; i < n; i++)
-    if (cp_png_write_rgb(path, out, o.width, o.height, &po, err, sizeof err) != 0) {
+    if (cp_png_enc_write(enc, path, out, o.width, o.height, err, sizeof err) != 0) {
       fprintf(stderr, "bench_render: %s\n", err);
       return 1;
     }
   enc_s = cp_now() - t0;
+  cpu_enc = cpu_now() - c0;
+  cp_png_enc_destroy(enc);
   unlink(path);
   /* 4: end to end through the frame writer */
   cp_log_level = 0;
@@ -162,8 +175,10 @@ int main(int argc, char **argv) {
          nd / enc_s);
   printf("  %-34s %8.2f ms/frame %8.1f frames/s  (%d encoder threads, %.0f kB/frame)\n", "end to end", 1e3 / st.fps,
          st.fps, st.workers, st.bytes / 1e3 / (double)st.frames);
-  printf("  CPU time (all threads): render only %.2f ms/frame, end to end %.2f ms/frame\n", 1e3 * cpu_render / nd,
-         1e3 * cpu_e2e / nd);
+  /* CPU seconds do not depend on what else the machine runs; wall time does */
+  printf("  CPU time per frame (all threads): render %.2f ms, post %.2f ms, encode %.2f ms; end to end %.2f ms\n",
+         1e3 * cpu_render / nd, 1e3 * cpu_post / nd, 1e3 * cpu_enc / nd, 1e3 * cpu_e2e / nd);
+  printf("  2-core bound (2 CPU-s per s / end-to-end CPU per frame): %.1f frames/s\n", 2.0 * nd / cpu_e2e);
   free(frames);
   free(raw);
   free(out);

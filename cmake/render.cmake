@@ -1,20 +1,24 @@
 # render: frame states -> pixels (OpenGL 3.3 core via OSMesa or EGL) -> PNG
-# frames (libpng, encoded in worker threads).  Libraries: cp_png (libpng
+# frames (libdeflate, encoded in worker threads; libpng reads them back).  Libraries: cp_png (libpng
 # writer), cp_render (scene, back ends, overlay), cp_anim (frame sequences).
 pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
+pkg_check_modules(DEFLATE REQUIRED IMPORTED_TARGET libdeflate)
 pkg_check_modules(PANGOCAIRO REQUIRED IMPORTED_TARGET pangocairo cairo)
 
 add_library(cp_png STATIC src/pngio.c)
 target_include_directories(cp_png PUBLIC src)
-target_link_libraries(cp_png PUBLIC cp_util PkgConfig::PNG)
+# frames are compressed with libdeflate (faster than zlib, see pngio.h), read back with libpng
+target_link_libraries(cp_png PUBLIC cp_util PkgConfig::PNG PRIVATE PkgConfig::DEFLATE)
 
 set(CP_SHADER_INSTALL_DIR ${CMAKE_INSTALL_PREFIX}/share/cartpend/shaders)
 add_library(cp_render STATIC src/render/render.c src/render/glfn.c src/render/glctx.c
   src/render/glctx_osmesa.c src/render/glctx_egl.c src/render/mesh.c src/render/shader.c
   src/render/overlay.c src/render/aa.c)
 target_include_directories(cp_render PUBLIC src/render src)
-# the CPU anti-aliasing is the hot loop of every frame: let it vectorise
-set_source_files_properties(src/render/aa.c PROPERTIES COMPILE_OPTIONS -O3)
+# the CPU anti-aliasing is the hot loop of every frame: let it vectorise, and
+# let lrintf be the one rounding instruction (-fno-math-errno changes only
+# errno, which lrintf of a value in 0..255 never sets; same pixels)
+set_source_files_properties(src/render/aa.c PROPERTIES COMPILE_OPTIONS "-O3;-fno-math-errno")
 target_compile_definitions(cp_render PRIVATE CP_SHADER_INSTALL_DIR="${CP_SHADER_INSTALL_DIR}")
 target_link_libraries(cp_render PUBLIC cp_util PkgConfig::PANGOCAIRO Threads::Threads m ${CMAKE_DL_LIBS})
 

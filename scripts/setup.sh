@@ -13,7 +13,8 @@ PKGS=(
   libyaml-dev              # case files (YAML, with line/column marks for errors)
   libcairo2-dev libpango1.0-dev   # figures (PNG/SVG/PDF) and text typesetting
   libosmesa6-dev libegl-dev libegl-mesa0 libgl-dev libgles-dev  # off-screen GL back ends
-  libpng-dev               # frame encoding
+  libpng-dev               # PNG reading (tests and checks of the frames)
+  libdeflate-dev           # frame encoding: DEFLATE about twice as fast as zlib at level 1 (pngio.h)
   pngcheck poppler-utils tidy     # tests: PNG validity, PDF fonts, HTML validity
   libxml2-dev              # figure tests: parse the SVG output as XML
   chromium fonts-dejavu-core      # browser test of the report; deterministic fonts

@@ -21,7 +21,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 #include <sys/statvfs.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -126,7 +125,7 @@ int anim_check(const cp_anim_opts *o, long n, const char *outdir, char *err, siz
 /* ---- the pipeline ---------------------------------------------------------- */
 
 typedef struct {
-  uint8_t *raw;     /* read-back, w*h*3 */
+  uint8_t *raw;     /* read-back, w*h*CP_RAW_BPP */
   long index;       /* frame number, 0-based */
 } slot;
 
@@ -181,13 +180,16 @@ static void *worker_main(void *arg) {
   char err[1024];
   cp_png_opts po = {p->o->png_level, p->o->png_filter};
   cp_post *post = render_post_create(p->o, err, sizeof err);
-  uint8_t *out = malloc(p->npix * 3);
-  if (!post || !out) {
+  cp_png_enc *enc = post ? cp_png_enc_create(&po, err, sizeof err) : NULL;
+  size_t stride = 0;
+  /* the frame is post-processed straight into the PNG scanlines: no copy */
+  uint8_t *out = enc ? cp_png_enc_rows(enc, p->o->width, p->o->height, &stride) : NULL;
+  if (!post || !enc || !out) {
     pthread_mutex_lock(&p->mu);
-    fail_locked(p, post ? "animation: out of memory for an encoder buffer" : err);
+    fail_locked(p, post && enc ? "animation: out of memory for an encoder buffer" : err);
     pthread_mutex_unlock(&p->mu);
     render_post_destroy(post);
-    free(out);
+    cp_png_enc_destroy(enc);
     return NULL;
   }
   for (;;) {
@@ -195,7 +197,6 @@ static void *worker_main(void *arg) {
     long i;
     char path[1100];
     double t0, t1, t2;
-    struct stat st;
     /* take the oldest filled slot */
     pthread_mutex_lock(&p->mu);
     while (!p->nready && !p->done && !p->failed) pthread_cond_wait(&p->cv, &p->mu);
@@ -210,7 +211,7 @@ static void *worker_main(void *arg) {
     i = p->slots[s].index;
     /* post-process into our own buffer, then hand the slot back at once */
     t0 = cp_now();
-    if (render_post_apply(post, &p->frames[i], p->slots[s].raw, out, err, sizeof err) != 0) {
+    if (render_post_apply(post, &p->frames[i], p->slots[s].raw, out, stride, err, sizeof err) != 0) {
       pthread_mutex_lock(&p->mu);
       fail_locked(p, err);
       pthread_mutex_unlock(&p->mu);
@@ -228,7 +229,7 @@ static void *worker_main(void *arg) {
       pthread_mutex_unlock(&p->mu);
       break;
     }
-    if (cp_png_write_rgb(path, out, p->o->width, p->o->height, &po, err, sizeof err) != 0) {
+    if (cp_png_enc_write_rows(enc, path, p->o->width, p->o->height, err, sizeof err) != 0) {
       pthread_mutex_lock(&p->mu);
       fail_locked(p, err);
       pthread_mutex_unlock(&p->mu);
@@ -240,12 +241,12 @@ static void *worker_main(void *arg) {
     p->completed++;
     p->post_s += t1 - t0;
     p->encode_s += t2 - t1;
-    if (stat(path, &st) == 0) p->bytes += (double)st.st_size;
+    p->bytes += (double)cp_png_enc_bytes(enc);
     pthread_cond_broadcast(&p->cv);
     pthread_mutex_unlock(&p->mu);
   }
   render_post_destroy(post);
-  free(out);
+  cp_png_enc_destroy(enc);
   return NULL;
 }
 
@@ -304,7 +305,7 @@ int anim_write_frames(const cp_anim_opts *o, const cp_scene *s, const cp_frame *
     goto cleanup;
   }
   for (int i = 0; i < p.nslots; i++) {
-    if (!(p.slots[i].raw = malloc(p.npix * 3))) {
+    if (!(p.slots[i].raw = malloc(p.npix * CP_RAW_BPP))) {
       snprintf(err, errsz, "animation: out of memory for %d frame buffers", p.nslots);
       goto cleanup;
     }

@@ -56,6 +56,31 @@ int main(void) {
       free(back);
       back = NULL;
     }
+  /* one reusable encoder, filled in place (the frame writer's path), for
+   * every filter and two sizes in turn: the same pixels come back */
+  for (int filter = 0; filter <= CP_PNG_FILTER_ALL; filter++) {
+    cp_png_opts o = {1, filter};
+    cp_png_enc *e = cp_png_enc_create(&o, err, sizeof err);
+    CHECK_MSG(e != NULL, "%s", err);
+    for (int k = 0; e && k < 3; k++) {
+      int ww = k == 1 ? w / 2 : w, hh = k == 1 ? h / 3 : h;
+      size_t stride = 0;
+      uint8_t *rows = cp_png_enc_rows(e, ww, hh, &stride);
+      CHECK(rows != NULL && stride == (size_t)ww * 3 + 1);
+      if (!rows) break;
+      for (int y = 0; y < hh; y++) memcpy(rows + (size_t)y * stride, img + (size_t)y * (size_t)w * 3, (size_t)ww * 3);
+      CHECK_MSG(cp_png_enc_write_rows(e, path, ww, hh, err, sizeof err) == 0, "%s", err);
+      CHECK(cp_png_enc_bytes(e) > 0);
+      CHECK_MSG(cp_png_read_rgb(path, &back, &rw, &rh, err, sizeof err) == 0, "%s", err);
+      CHECK(rw == ww && rh == hh);
+      for (int y = 0; back && y < hh && rw == ww; y++)
+        CHECK_MSG(memcmp(back + (size_t)y * (size_t)ww * 3, img + (size_t)y * (size_t)w * 3, (size_t)ww * 3) == 0,
+                  "filter %d size %dx%d row %d differs", filter, ww, hh, y);
+      free(back);
+      back = NULL;
+    }
+    cp_png_enc_destroy(e);
+  }
   snprintf(cmd, sizeof cmd, "pngcheck -q '%s' >/dev/null", path);
   CHECK_MSG(system(cmd) == 0, "pngcheck rejected %s", path);
 

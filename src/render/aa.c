@@ -28,13 +28,39 @@ static void row_range(const uint8_t *restrict c, int w, uint8_t *restrict rng) {
   rng[0] = rng[w - 1] = 0;
 }
 
-void aa_fxaa_rgb(const uint8_t *src, uint8_t *dst, uint8_t *luma, int w, int h) {
+void aa_rgba_to_rgb(const uint8_t *restrict src, uint8_t *restrict dst, size_t n) {
+  size_t i = 0;
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+  /* eight pixels as three 64-bit words: byte shuffles the compiler does not
+   * find by itself without SSSE3; each word stored from a register (an
+   * array on the stack would stall store-to-load forwarding) */
+  for (; i + 8 <= n; i += 8) {
+    uint64_t q[4], o0, o1, o2;
+    memcpy(q, src + 4 * i, 32);
+    for (int k = 0; k < 4; k++) q[k] = (q[k] & 0xffffffu) | (q[k] >> 8 & 0xffffff000000u);
+    o0 = q[0] | q[1] << 48;
+    o1 = q[1] >> 16 | q[2] << 32;
+    o2 = q[2] >> 32 | q[3] << 16;
+    memcpy(dst + 3 * i, &o0, 8);
+    memcpy(dst + 3 * i + 8, &o1, 8);
+    memcpy(dst + 3 * i + 16, &o2, 8);
+  }
+#endif
+  for (; i < n; i++) {
+    dst[3 * i] = src[4 * i];
+    dst[3 * i + 1] = src[4 * i + 1];
+    dst[3 * i + 2] = src[4 * i + 2];
+  }
+}
+
+void aa_fxaa_rgba(const uint8_t *restrict src, uint8_t *restrict dst, size_t dst_stride, uint8_t *restrict luma, int w,
+                  int h) {
   size_t n = (size_t)w * (size_t)h;
-  memcpy(dst, src, n * 3);
+  for (int y = 0; y < h; y++) aa_rgba_to_rgb(src + (size_t)y * (size_t)w * 4, dst + (size_t)y * dst_stride, (size_t)w);
   if (w < 3 || h < 3 || w > CP_AA_MAX_W) return;
   /* luma once per pixel (Rec. 601 weights) */
   for (size_t i = 0; i < n; i++)
-    luma[i] = (uint8_t)((77u * src[3 * i] + 150u * src[3 * i + 1] + 29u * src[3 * i + 2]) >> 8);
+    luma[i] = (uint8_t)((77u * src[4 * i] + 150u * src[4 * i + 1] + 29u * src[4 * i + 2]) >> 8);
   for (int y = 1; y < h - 1; y++) {
     const uint8_t *L = luma + (size_t)y * (size_t)w;
     uint8_t rng[CP_AA_MAX_W];
@@ -67,7 +93,10 @@ void aa_fxaa_rgb(const uint8_t *src, uint8_t *dst, uint8_t *luma, int w, int h) 
       float l1 = horz ? N : W, l2 = horz ? S : E;
       float g1 = l1 - M, g2 = l2 - M;
       int steep1 = fabsf(g1) >= fabsf(g2);
-      float gscaled = 0.25f * fmaxf(fabsf(g1), fabsf(g2));
+      /* plain comparisons for fmaxf/fminf: no NaN can occur here, and the
+       * library calls were a tenth of the pass */
+      float ag1 = fabsf(g1), ag2 = fabsf(g2);
+      float gscaled = 0.25f * (ag1 > ag2 ? ag1 : ag2);
       float lside = steep1 ? l1 : l2;
       float lavg = 0.5f * (lside + M);
       /* offsets: across the edge to the side pixel, along the edge */
@@ -103,15 +132,16 @@ void aa_fxaa_rgb(const uint8_t *src, uint8_t *dst, uint8_t *luma, int w, int h) 
       if (((dir1 ? end1 : end2) < 0) == center_smaller) off = 0;
       /* sub-pixel aliasing: a lone bright or dark pixel */
       float lall = (2 * (N + S + W + E) + NW + NE + SW + SE) / 12.0f;
-      float s1 = fminf(fabsf(lall - M) / (float)range, 1.0f);
+      float s1 = fabsf(lall - M) / (float)range;
+      s1 = s1 < 1.0f ? s1 : 1.0f;
       float s2 = (-2 * s1 + 3) * s1 * s1;
       float sub = s2 * s2 * SUBPIX;
       if (sub > off) off = sub;
       if (off <= 0) continue;
       {
         size_t i = (size_t)y * (size_t)w + (size_t)x;
-        const uint8_t *p = src + 3 * i, *q = src + 3 * (size_t)((long)i + across);
-        uint8_t *d = dst + 3 * i;
+        const uint8_t *p = src + 4 * i, *q = src + 4 * (size_t)((long)i + across);
+        uint8_t *d = dst + (size_t)y * dst_stride + 3 * (size_t)x;
         for (int ch = 0; ch < 3; ch++) d[ch] = (uint8_t)lrintf((float)p[ch] + off * ((float)q[ch] - (float)p[ch]));
       }
     }

@@ -1,4 +1,4 @@
-/* aa.h: aliased RGB frame -> anti-aliased RGB frame (FXAA on the CPU).
+/* aa.h: aliased RGBA frame (as read back) -> anti-aliased RGB frame (FXAA on the CPU).
  *
  * Why on the CPU: on llvmpipe (2 cores) a 4x multisampled 1280x720 frame
  * takes 13.4 ms to draw and resolve instead of 4.6 ms, and 25 ms of CPU
@@ -13,14 +13,22 @@
 #ifndef CP_AA_H
 #define CP_AA_H
 
+#include <stddef.h>
 #include <stdint.h>
 
 /* Widest frame handled (the renderer's limit). */
 #define CP_AA_MAX_W 8192
 
-/* Anti-alias src into dst (both w*h*3, top row first; must not overlap).
- * luma: scratch of w*h bytes.  Border pixels are copied unchanged; w must
- * not exceed CP_AA_MAX_W (wider frames are copied unchanged). */
-void aa_fxaa_rgb(const uint8_t *src, uint8_t *dst, uint8_t *luma, int w, int h);
+/* Anti-alias src (w*h*4 RGBA, alpha ignored, top row first) into dst (RGB
+ * rows of w*3 bytes, dst_stride bytes apart, e.g. a PNG scanline buffer;
+ * must not overlap src).  luma: scratch of w*h bytes.  Border
+ * pixels are copied unchanged; w must not exceed CP_AA_MAX_W (wider frames
+ * are copied unchanged).  Reading RGBA keeps glReadPixels a plain copy (no
+ * conversion to 3-byte pixels in the driver): the conversion is this pass's
+ * copy, which it makes anyway. */
+void aa_fxaa_rgba(const uint8_t *src, uint8_t *dst, size_t dst_stride, uint8_t *luma, int w, int h);
+
+/* RGBA -> RGB copy (n pixels), the same copy without anti-aliasing. */
+void aa_rgba_to_rgb(const uint8_t *src, uint8_t *dst, size_t n);
 
 #endif

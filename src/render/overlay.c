@@ -74,7 +74,7 @@ fail:
   return NULL;
 }
 
-int overlay_draw(cp_overlay *o, uint8_t *rgb, const char *text, int box[4], char *err, size_t errsz) {
+int overlay_draw(cp_overlay *o, uint8_t *rgb, size_t rstride, const char *text, int box[4], char *err, size_t errsz) {
   int tw, th, bx, by, bw, bh, stride;
   PangoRectangle ink, logical;
   unsigned char *px;
@@ -98,7 +98,7 @@ int overlay_draw(cp_overlay *o, uint8_t *rgb, const char *text, int box[4], char
   px = cairo_image_surface_get_data(o->surf);
   stride = cairo_image_surface_get_stride(o->surf);
   for (int y = 0; y < bh; y++) {
-    const uint8_t *s = rgb + ((size_t)(by + y) * (size_t)o->width + (size_t)bx) * 3;
+    const uint8_t *s = rgb + (size_t)(by + y) * rstride + (size_t)bx * 3;
     uint32_t *d = (uint32_t *)(void *)(px + (size_t)y * (size_t)stride);
     for (int x = 0; x < bw; x++, s += 3) d[x] = ((uint32_t)s[0] << 16) | ((uint32_t)s[1] << 8) | s[2];
   }
@@ -112,7 +112,7 @@ int overlay_draw(cp_overlay *o, uint8_t *rgb, const char *text, int box[4], char
   }
   cairo_surface_flush(o->surf);
   for (int y = 0; y < bh; y++) {
-    uint8_t *d = rgb + ((size_t)(by + y) * (size_t)o->width + (size_t)bx) * 3;
+    uint8_t *d = rgb + (size_t)(by + y) * rstride + (size_t)bx * 3;
     const uint32_t *s = (const uint32_t *)(const void *)(px + (size_t)y * (size_t)stride);
     for (int x = 0; x < bw; x++, d += 3) {
       d[0] = (uint8_t)(s[x] >> 16);

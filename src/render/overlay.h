@@ -16,9 +16,10 @@ typedef struct cp_overlay cp_overlay;
 cp_overlay *overlay_create(int width, int height, char *err, size_t errsz);
 
 /* Draw text (UTF-8, lines separated by '\n', right-aligned) in dark grey
- * near the top-right corner of rgb (width*height*3, top row first).  The pixel box touched is
+ * near the top-right corner of rgb (height rows of width*3 bytes, stride
+ * bytes apart, top row first).  The pixel box touched is
  * returned in box (x, y, w, h) when box is not NULL.  Returns 0 or -1 + err. */
-int overlay_draw(cp_overlay *o, uint8_t *rgb, const char *text, int box[4], char *err, size_t errsz);
+int overlay_draw(cp_overlay *o, uint8_t *rgb, size_t stride, const char *text, int box[4], char *err, size_t errsz);
 
 /* Free (accepts NULL). */
 void overlay_destroy(cp_overlay *o);

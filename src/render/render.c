@@ -56,7 +56,7 @@ struct cp_render {
   int samples;                    /* MSAA samples actually used (1 = none) */
   GLuint fbo_draw, rb_color, rb_depth;  /* drawn into (multisampled with AA_MSAA) */
   GLuint fbo_res, rb_res;         /* single-sample result of the MSAA resolve */
-  uint8_t *raw;                   /* read-back before post-processing (w*h*3) */
+  uint8_t *raw;                   /* read-back before post-processing (w*h*4 RGBA) */
   cp_post *post;                  /* CPU anti-aliasing and overlay of render_frame */
   cp_prog lit, flat;              /* scene.frag, flat.frag */
   GLuint vao, vbo_static, vbo_dyn;
@@ -522,7 +522,7 @@ cp_render *render_create(const char *backend, const cp_anim_opts *opts, const cp
     goto fail;
   if (r->aa == AA_MSAA && make_fbo(r, &r->fbo_res, &r->rb_res, NULL, 1, err, errsz) != 0) goto fail;
   if (upload_static(r, err, errsz) != 0) goto fail;
-  if (!(r->raw = malloc((size_t)r->w * (size_t)r->h * 3)) || !(r->post = render_post_create(opts, err, errsz))) {
+  if (!(r->raw = malloc((size_t)r->w * (size_t)r->h * 4)) || !(r->post = render_post_create(opts, err, errsz))) {
     if (!r->raw) snprintf(err, errsz, "render: out of memory for a %dx%d frame", r->w, r->h);
     goto fail;
   }
@@ -677,7 +677,7 @@ static void draw_scene(cp_render *r, const item *it, int n) {
   }
 }
 
-int render_frame_raw(cp_render *r, const cp_frame *f, uint8_t *rgb_out, char *err, size_t errsz) {
+int render_frame_raw(cp_render *r, const cp_frame *f, uint8_t *rgba_out, char *err, size_t errsz) {
   const cp_gl *gl = &r->gl;
   item it[MAX_ITEMS];
   int n;
@@ -726,7 +726,7 @@ int render_frame_raw(cp_render *r, const cp_frame *f, uint8_t *rgb_out, char *er
   gl->BindFramebuffer(GL_READ_FRAMEBUFFER, r->aa == AA_MSAA ? r->fbo_res : r->fbo_draw);
   gl->ReadBuffer(GL_COLOR_ATTACHMENT0);
   gl->PixelStorei(GL_PACK_ALIGNMENT, 1);
-  gl->ReadPixels(0, 0, r->w, r->h, GL_RGB, GL_UNSIGNED_BYTE, rgb_out);
+  gl->ReadPixels(0, 0, r->w, r->h, GL_RGBA, GL_UNSIGNED_BYTE, rgba_out);
   if (gl_check(r, "glReadPixels", err, errsz) != 0) return -1;
   r->times.draw_s = t1 - t0;
   r->times.readback_s = cp_now() - t1;
@@ -736,11 +736,14 @@ int render_frame_raw(cp_render *r, const cp_frame *f, uint8_t *rgb_out, char *er
 
 int render_frame(cp_render *r, const cp_frame *f, uint8_t *rgb_out, char *err, size_t errsz) {
   double t0;
-  /* the test mode keeps its flat colours: no anti-aliasing, no text */
-  if (r->id_mode) return render_frame_raw(r, f, rgb_out, err, errsz);
   if (render_frame_raw(r, f, r->raw, err, errsz) != 0) return -1;
   t0 = cp_now();
-  if (render_post_apply(r->post, f, r->raw, rgb_out, err, errsz) != 0) return -1;
+  /* the test mode keeps its flat colours: no anti-aliasing, no text */
+  if (r->id_mode) {
+    aa_rgba_to_rgb(r->raw, rgb_out, (size_t)r->w * (size_t)r->h);
+    return 0;
+  }
+  if (render_post_apply(r->post, f, r->raw, rgb_out, 0, err, errsz) != 0) return -1;
   r->times.post_s = cp_now() - t0;
   return 0;
 }
@@ -815,16 +818,19 @@ static void overlay_text(const cp_post *p, const cp_frame *f, char *out, size_t 
            f->label && f->label[0] ? "\n" : "", f->label ? f->label : "");
 }
 
-int render_post_apply(cp_post *p, const cp_frame *f, const uint8_t *raw, uint8_t *rgb_out, char *err,
-                      size_t errsz) {
+int render_post_apply(cp_post *p, const cp_frame *f, const uint8_t *raw, uint8_t *rgb_out, size_t out_stride,
+                      char *err, size_t errsz) {
+  size_t row = (size_t)p->w * 3;
+  if (!out_stride) out_stride = row;
   if (p->luma)
-    aa_fxaa_rgb(raw, rgb_out, p->luma, p->w, p->h);
-  else if (raw != rgb_out)
-    memcpy(rgb_out, raw, (size_t)p->w * (size_t)p->h * 3);
+    aa_fxaa_rgba(raw, rgb_out, out_stride, p->luma, p->w, p->h);
+  else
+    for (int y = 0; y < p->h; y++)
+      aa_rgba_to_rgb(raw + (size_t)y * (size_t)p->w * 4, rgb_out + (size_t)y * out_stride, (size_t)p->w);
   if (p->ov) {
     char text[512];
     overlay_text(p, f, text, sizeof text);
-    if (overlay_draw(p->ov, rgb_out, text, NULL, err, errsz) != 0) return -1;
+    if (overlay_draw(p->ov, rgb_out, out_stride, text, NULL, err, errsz) != 0) return -1;
   }
   return 0;
 }

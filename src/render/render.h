@@ -100,17 +100,22 @@ int render_probe(const char *backend, char *err, size_t errsz);
 int render_frame(cp_render *r, const cp_frame *f, uint8_t *rgb_out, char *err, size_t errsz);
 
 /* As render_frame but without the CPU post-processing (GL work and the
- * read-back only); finish with render_post_apply. */
-int render_frame_raw(cp_render *r, const cp_frame *f, uint8_t *rgb_out, char *err, size_t errsz);
+ * read-back only) into rgba_out: width*height*CP_RAW_BPP bytes, RGBA (alpha
+ * unspecified), top row first; finish with render_post_apply. */
+#define CP_RAW_BPP 4
+int render_frame_raw(cp_render *r, const cp_frame *f, uint8_t *rgba_out, char *err, size_t errsz);
 
 /* Post-processing state for frames of opts' size.  NULL + err on failure.
  * Caller owns it; free with render_post_destroy.  Not shared between threads. */
 cp_post *render_post_create(const cp_anim_opts *opts, char *err, size_t errsz);
 
-/* raw (from render_frame_raw) -> rgb_out: anti-alias, then draw the overlay
- * text of f.  raw and rgb_out must be distinct when FXAA is on.  0 or -1 + err. */
-int render_post_apply(cp_post *p, const cp_frame *f, const uint8_t *raw, uint8_t *rgb_out, char *err,
-                      size_t errsz);
+/* raw (RGBA from render_frame_raw) -> rgb_out (height rows of width*3
+ * bytes, out_stride bytes apart; 0 for width*3): anti-alias, then draw the
+ * overlay text of f.  A stride lets the frame land straight in a PNG
+ * scanline buffer (cp_png_enc_rows).  raw and rgb_out must not overlap.
+ * 0 or -1 + err. */
+int render_post_apply(cp_post *p, const cp_frame *f, const uint8_t *raw, uint8_t *rgb_out, size_t out_stride,
+                      char *err, size_t errsz);
 
 /* Free (accepts NULL). */
 void render_post_destroy(cp_post *p);
