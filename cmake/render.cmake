@@ -20,7 +20,7 @@ target_include_directories(cp_render PUBLIC src/render src)
 # errno, which lrintf of a value in 0..255 never sets; same pixels)
 set_source_files_properties(src/render/aa.c PROPERTIES COMPILE_OPTIONS "-O3;-fno-math-errno")
 target_compile_definitions(cp_render PRIVATE CP_SHADER_INSTALL_DIR="${CP_SHADER_INSTALL_DIR}")
-target_link_libraries(cp_render PUBLIC cp_util PkgConfig::PANGOCAIRO Threads::Threads m ${CMAKE_DL_LIBS})
+target_link_libraries(cp_render PUBLIC cp_core cp_util PkgConfig::PANGOCAIRO Threads::Threads m ${CMAKE_DL_LIBS})
 
 # Back ends are optional: a build with neither still builds, and
 # render_create then says which one is missing.  The GL entry points come

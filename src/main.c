@@ -12,6 +12,7 @@
 #include "case.h"
 #include "log.h"
 #include "pipeline.h"
+#include "shard.h"
 #include "plot.h"
 #include "version.h"
 
@@ -29,6 +30,7 @@ static void usage(FILE *fp) {
       "  render     + animation frames (PNG) and a still\n"
       "  run        the whole pipeline and the HTML report (OUT/index.html)\n"
       "  check      load the case files and report errors, write nothing\n"
+      "  keys       print the case-file key reference (Markdown)\n"
       "\n"
       "With no CASE argument, the shipped paper cases (cases/paper/*.yaml) are used.\n"
       "\n"
@@ -41,6 +43,9 @@ static void usage(FILE *fp) {
       "      --backend NAME   render back end: osmesa or egl (also CARTPEND_GL)\n"
       "      --no-frames      skip the animation frames (still only)\n"
       "      --force          recompute cases even when cached results are current\n"
+      "      --shard I/N      run: compute only part I of N of the cases into OUT/.results\n"
+      "                       (N shards may run at once, on machines sharing OUT); a plain\n"
+      "                       run afterwards reuses them and writes the report\n"
       "  -q, --quiet          errors only\n"
       "  -v, --verbose        more detail\n"
       "  -h, --help           this help\n"
@@ -63,9 +68,11 @@ int main(int argc, char **argv) {
       {"help", no_argument, NULL, 'h'},        {"version", no_argument, NULL, 'V'},
       {"formats", required_argument, NULL, 'F'}, {"dpi", required_argument, NULL, 'D'},
       {"backend", required_argument, NULL, 'B'}, {"width", required_argument, NULL, 'W'}, {"no-frames", no_argument, NULL, 'N'},
-      {"force", no_argument, NULL, 'f'},       {NULL, 0, NULL, 0},
+      {"force", no_argument, NULL, 'f'},       {"shard", required_argument, NULL, 'S'},
+      {NULL, 0, NULL, 0},
   };
   int ch;
+  if (argc >= 2 && !strcmp(argv[1], "keys")) return case_keys_main(argc - 1, argv + 1); /* the key reference (case.h) */
   /* '+': stop at the command word; options may also follow it (re-parsed below) */
   const char *command = NULL;
   char **cases = calloc((size_t)argc + 1, sizeof(char *));
@@ -106,6 +113,14 @@ int main(int argc, char **argv) {
         case 'B': o.backend = optarg; break;
         case 'N': o.no_frames = 1; break;
         case 'f': o.force = 1; break;
+        case 'S': {
+          char serr[160];
+          if (shard_parse(optarg, &o.shard_i, &o.shard_n, serr, sizeof serr) != 0) {
+            fprintf(stderr, "cartpend: %s\n", serr);
+            return 2;
+          }
+          break;
+        }
         default: usage(stderr); return 2;
       }
       continue;
@@ -124,6 +139,11 @@ int main(int argc, char **argv) {
   }
   if (pipeline_set_command(&o, command) != 0) {
     fprintf(stderr, "cartpend: unknown command '%s' (try --help)\n", command);
+    free(cases);
+    return 2;
+  }
+  if (o.shard_n > 0 && o.upto != STAGE_RUN) {
+    fprintf(stderr, "cartpend: --shard goes with the run command only\n");
     free(cases);
     return 2;
   }

@@ -4,7 +4,7 @@
 #ifndef CP_RUN_H
 #define CP_RUN_H
 
-#include "analyse.h"
+#include "analysis.h"
 #include "anim.h"
 #include "buf.h"
 #include "case.h"
@@ -39,7 +39,7 @@ typedef struct {
   char err[1024];
   cp_traj traj;
   cp_sim_stats st;
-  cp_analysis_result an;
+  analysis_result an;
   int have_an;
   long nframes;             /* frames written (0: none) */
   int have_mp4;             /* animation.mp4 made (ffmpeg installed) */
@@ -48,6 +48,9 @@ typedef struct {
   int have_still;           /* the still was written */
   double t[RUN_NT];         /* seconds per stage, < 0: not run */
   double t_wait;            /* part of the running stage spent waiting for a lock */
+  char key[65];             /* result store key (results.h) */
+  const char *store_old;    /* root whose .results may hold this case (OUT), or NULL */
+  const char *store_new;    /* root whose .results receives it (the staging folder; OUT for a shard) */
 } case_run;
 
 /* Mutable run state of one case group (one case file, one report page). */
