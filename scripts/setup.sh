@@ -5,7 +5,8 @@ set -euo pipefail
 
 PKGS=(
   build-essential cmake pkg-config git bc
-  clang                    # CI builds with clang too: the code must stay warning-free under both compilers
+  clang                    # CI builds with clang too: the code must stay warning-free under both compilers; libFuzzer harnesses (tests/fuzz)
+  time                     # tests/hostile: GNU time measures each hostile input's run time and peak memory
   libsundials-dev          # CVODES: ODE integration and sensitivities (src/ode.c)
   liblapack-dev libblas-dev # dense eigenvalues (dgeev/dhseqr) for Jacobians and companion matrices
   libfftw3-dev             # harmonic balance: FFTs of the alternating frequency-time residual
@@ -13,7 +14,8 @@ PKGS=(
   libyaml-dev              # case files (YAML, with line/column marks for errors)
   libcairo2-dev libpango1.0-dev   # figures (PNG/SVG/PDF) and text typesetting
   libosmesa6-dev libegl-dev libegl-mesa0 libgl-dev libgles-dev  # off-screen GL back ends
-  libpng-dev               # frame encoding
+  libpng-dev               # PNG reading (tests and checks of the frames)
+  libdeflate-dev           # frame encoding: DEFLATE about twice as fast as zlib at level 1 (pngio.h)
   libcmark-dev             # the report's copy of docs/theory.md, Markdown rendered to HTML (CommonMark reference library)
   pngcheck poppler-utils tidy     # tests: PNG validity, PDF fonts, HTML validity
   libxml2-dev              # figure tests: parse the SVG output as XML
