@@ -101,7 +101,7 @@ static int markup_escape(cp_str *out, const char *s) {
     const char *rep = *s == '&' ? "&amp;" : *s == '<' ? "&lt;" : *s == '>' ? "&gt;" : NULL;
     if (rep ? str_add(out, rep) != 0 : str_addn(out, s, 1) != 0) return -1;
   }
-  return str_add(out, "") ;
+  return str_add(out, ""); /* a label may be empty: still a string */
 }
 
 /* Temporary arrays of one figure, freed together. */
@@ -294,7 +294,8 @@ static int draw_one(const fig_type *t, const fig_opts *fo, const group_run *gr, 
   cp_str base = {0};
   fig_vars v = {0};
   int rc = -1;
-  if (fig_file(&base, t, dir, r ? r->c : &gr->g->cases[0]) != 0) { /* case rows: the case; group rows: the group */
+  /* case rows are named after their case, group rows after nothing but the row */
+  if (fig_file(&base, t, dir, r ? r->c : &gr->g->cases[0]) != 0) {
     cp_errf(err, errsz, "figures: out of memory");
     goto done;
   }

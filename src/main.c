@@ -1,7 +1,8 @@
 /* main.c: command line -> pipeline.
  *
- *   case files -> case_load -> pipeline_run (simulate -> analyse -> frames ->
- *   figures, per case in parallel) -> report (per group, then the index)
+ *   case files -> case_load -> pipeline_main (the stage lists of pipeline.c:
+ *   simulate -> analysis -> figures -> frames per case, in parallel; group
+ *   figures -> page per group; then the index)
  */
 #include <getopt.h>
 #include <stdio.h>
@@ -76,7 +77,7 @@ int main(int argc, char **argv) {
   /* '+': stop at the command word; options may also follow it (re-parsed below) */
   const char *command = NULL;
   char **cases = calloc((size_t)argc + 1, sizeof(char *));
-  int ncases = 0;
+  int ncases = 0, rc = 2; /* 2 unless the run says otherwise: usage errors */
   if (!cases) return 2;
   while (optind < argc) {
     if ((ch = getopt_long(argc, argv, "+o:j:qvh", longopts, NULL)) != -1) {
@@ -87,26 +88,26 @@ int main(int argc, char **argv) {
           o.jobs = (int)strtol(optarg, &end, 10);
           if (!end || *end || o.jobs < 1 || o.jobs > 256) {
             fprintf(stderr, "cartpend: --jobs: expected a number 1..256, got '%s'\n", optarg);
-            return 2;
+            goto out;
           }
           break;
         case 'q': cp_log_level = 0; break;
         case 'v': cp_log_level = 2; break;
-        case 'h': usage(stdout); return 0;
-        case 'V': printf("cartpend %s (git %s)\n", CP_VERSION, CP_GIT_COMMIT); return 0;
+        case 'h': usage(stdout); rc = 0; goto out;
+        case 'V': printf("cartpend %s (git %s)\n", CP_VERSION, CP_GIT_COMMIT); rc = 0; goto out;
         case 'F': o.formats = optarg; break;
         case 'D':
           o.dpi = strtod(optarg, &end);
           if (!end || *end || !(o.dpi >= 10 && o.dpi <= 2400)) {
             fprintf(stderr, "cartpend: --dpi: expected a number 10..2400, got '%s'\n", optarg);
-            return 2;
+            goto out;
           }
           break;
         case 'W': {
           char werr[256];
           if (pl_parse_width(optarg, &o.width_mm, werr, sizeof werr) != 0) {
             fprintf(stderr, "cartpend: --width: %s\n", werr);
-            return 2;
+            goto out;
           }
           break;
         }
@@ -117,11 +118,11 @@ int main(int argc, char **argv) {
           char serr[160];
           if (shard_parse(optarg, &o.shard_i, &o.shard_n, serr, sizeof serr) != 0) {
             fprintf(stderr, "cartpend: %s\n", serr);
-            return 2;
+            goto out;
           }
           break;
         }
-        default: usage(stderr); return 2;
+        default: usage(stderr); goto out;
       }
       continue;
     }
@@ -134,20 +135,18 @@ int main(int argc, char **argv) {
   }
   if (!command) {
     usage(stderr);
-    free(cases);
-    return 2;
+    goto out;
   }
   if (pipeline_set_command(&o, command) != 0) {
     fprintf(stderr, "cartpend: unknown command '%s' (try --help)\n", command);
-    free(cases);
-    return 2;
+    goto out;
   }
   if (o.shard_n > 0 && o.upto != STAGE_RUN) {
     fprintf(stderr, "cartpend: --shard goes with the run command only\n");
-    free(cases);
-    return 2;
+    goto out;
   }
-  int rc = pipeline_main(&o, (const char *const *)cases, ncases);
+  rc = pipeline_main(&o, (const char *const *)cases, ncases);
+out:
   free(cases);
   return rc;
 }

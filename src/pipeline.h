@@ -1,4 +1,4 @@
-/* pipeline.h: case files -> outputs of every stage (simulate, analyse,
+/* pipeline.h: case files -> outputs of every stage (simulate, analysis,
  * frames, figures, report), cases in parallel. */
 #ifndef CP_PIPELINE_H
 #define CP_PIPELINE_H

@@ -16,7 +16,7 @@
 
 static void setup(cp_case *c) {
   case_defaults(c);
-  snprintf(c->name, sizeof c->name, "test-analyse");
+  snprintf(c->name, sizeof c->name, "test-analysis");
   c->given = CP_GIVEN_DIMLESS;
   c->model = CP_MODEL_SMALL;
   cp_params P = {0.02, 1.0, 0.97, 0.01, 0.01, 0.004, 1.02};
@@ -47,7 +47,7 @@ static char *slurp(const char *dir, const char *name) {
 
 int main(void) {
   char err[512] = "", dir[1024];
-  snprintf(dir, sizeof dir, "%s/test_analyse_out", CP_BINARY_DIR);
+  snprintf(dir, sizeof dir, "%s/test_analysis_out", CP_BINARY_DIR);
   fs_remove_tree(dir);
   cp_case c;
   setup(&c);
