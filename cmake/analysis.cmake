@@ -2,7 +2,7 @@
 # and their steady states (cp_slowflow), and the per-case analysis driver
 # (cp_analysis, which also uses the exact periodic responses of cp_exact).
 set(CP_SLOWFLOW_SRC src/analysis/slowflow.c)
-foreach(f mms steady)
+foreach(f mms steady modal)
   if(EXISTS ${CMAKE_SOURCE_DIR}/src/analysis/${f}.c)
     list(APPEND CP_SLOWFLOW_SRC src/analysis/${f}.c)
   endif()
@@ -25,4 +25,16 @@ if(TARGET cp_exact OR EXISTS ${CMAKE_SOURCE_DIR}/cmake/exact.cmake)
   add_library(cp_analysis STATIC src/analyse.c)
   target_link_libraries(cp_analysis PUBLIC cp_slowflow cp_exact cp_core)
   cp_add_test(test_analyse cp_analysis)
+endif()
+
+# modal asymptotics (docs/theory.md §8): coefficients against the model, states,
+# accuracy against the exact response (needs cp_exact's shooting)
+if(TARGET cp_exact OR EXISTS ${CMAKE_SOURCE_DIR}/cmake/exact.cmake)
+  # each method's frequency response beside the exact one, and the errors
+  add_library(cp_modal_cmp STATIC src/analysis/modal_cmp.c)
+  target_link_libraries(cp_modal_cmp PUBLIC cp_slowflow cp_exact)
+  cp_add_test(test_modal cp_modal_cmp)
+  # the accuracy table of docs/theory.md §8 (a study program, not a test)
+  add_executable(modal_accuracy bench/modal_accuracy.c)
+  target_link_libraries(modal_accuracy PRIVATE cp_modal_cmp cp_core cp_warnings)
 endif()

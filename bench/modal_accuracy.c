@@ -1,0 +1,153 @@
+/* modal_accuracy.c: case files -> the accuracy table of docs/theory.md §8.
+ *
+ * For every case of the given files (default: the paper's frequency-response
+ * cases and the hysteresis example) the exact frequency response of the case's
+ * model (shooting + continuation) over the case's sigma1 window against the
+ * steady states of the modal averaging, the paper's (34) and the corrected
+ * slow flow (modal_cmp.h): relative errors of the peak amplitudes of xi (a)
+ * and theta (b), the largest relative error of a over the window, the largest
+ * distance of an exact fold to the method's nearest fold.  Then the slopes in
+ * f: the case rescaled along q = 2^-k (f ~ q, dampings ~ q^(2/3), the window's
+ * offset from the resonant linear frequency ~ q^(2/3): the distinguished
+ * limit of first-order averaging, which keeps the folds), four values of k
+ * starting where the exact theta amplitude is below 0.3 rad, log-log
+ * least-squares slopes of the peak-a error and of the fold error against f.
+ *
+ *   modal_accuracy [--no-slopes] [-v] [case.yaml ...]      (-v: each rescaled set on stderr)
+ *
+ * Output: a Markdown table on stdout. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "case.h"
+#include "modal_cmp.h"
+
+static const char *mname[MC_NMETH] = {"modal", "paper (34)", "corrected"};
+
+/* least-squares slope of log y against log x over the finite positive pairs (NAN if < 3) */
+static double loglog_slope(const double *x, const double *y, int n) {
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  int k = 0;
+  for (int i = 0; i < n; i++) {
+    if (!(y[i] > 0.0) || !isfinite(y[i])) continue;
+    double lx = log(x[i]), ly = log(y[i]);
+    sx += lx, sy += ly, sxx += lx * lx, sxy += lx * ly;
+    k++;
+  }
+  if (k < 3) return NAN;
+  return (k * sxy - sx * sy) / (k * sxx - sx * sx);
+}
+
+static void pct(char *b, size_t n, double v) {
+  if (isnan(v))
+    snprintf(b, n, "—");
+  else if (isinf(v))
+    snprintf(b, n, "no fold");
+  else
+    snprintf(b, n, "%.3g %%", 100.0 * v);
+}
+
+static void num(char *b, size_t n, double v, const char *none) {
+  if (isnan(v))
+    snprintf(b, n, "%s", none);
+  else if (isinf(v))
+    snprintf(b, n, "no fold");
+  else
+    snprintf(b, n, "%.3g", v);
+}
+
+int main(int argc, char **argv) {
+  static const char *defaults[] = {"cases/paper/fig10.yaml", "cases/paper/fig12.yaml", "cases/examples/hysteresis.yaml"};
+  int slopes = 1, verbose = 0, nfiles = 0;
+  const char *files[32];
+  for (int i = 1; i < argc; i++) {
+    if (!strcmp(argv[i], "--no-slopes"))
+      slopes = 0;
+    else if (!strcmp(argv[i], "-v"))
+      verbose = 1;
+    else if (nfiles < 32)
+      files[nfiles++] = argv[i];
+  }
+  if (nfiles == 0)
+    for (int i = 0; i < 3; i++) files[nfiles++] = defaults[i];
+  char err[512];
+  printf("| case | method | peak a err | peak b err | max a err over window (at σ₁) | fold σ₁ err | slope: peak a | slope: fold | slopes over f |\n");
+  printf("| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
+  for (int fi = 0; fi < nfiles; fi++) {
+    cp_group g;
+    if (case_load(files[fi], &g, err, sizeof err) != 0) {
+      fprintf(stderr, "modal_accuracy: %s\n", err);
+      return 2;
+    }
+    for (int ci = 0; ci < g.ncase; ci++) {
+      const cp_case *c = &g.cases[ci];
+      double smin = c->analysis.sigma1_min, smax = c->analysis.sigma1_max, s2 = c->analysis.sigma2;
+      int npts = c->analysis.sigma1_points;
+      mc_metrics base[MC_NMETH];
+      int nfe = 0, k0 = 0;
+      double A0;
+      if (mc_run_all(&c->par, c->model, s2, smin, smax, npts, base, &nfe, &A0, err, sizeof err) != 0) {
+        fprintf(stderr, "modal_accuracy: %s: %s\n", c->name, err);
+        group_free(&g);
+        return 1;
+      }
+      double slope_a[MC_NMETH], slope_f[MC_NMETH], frange[2] = {NAN, NAN};
+      for (int k = 0; k < MC_NMETH; k++) slope_a[k] = slope_f[k] = NAN;
+      if (slopes) {
+        /* the distinguished limit about the resonant mode's linear frequency */
+        md_system s;
+        if (md_system_init(&s, &c->par, c->model, 0, err, sizeof err) != 0) return 1;
+        double sr = s.modes.w[md_nearest_mode(&s.modes, 1.0 + smin, 1.0 + smax)] - 1.0;
+        double fx[4], ea[MC_NMETH][4], ef[MC_NMETH][4];
+        /* start where the exact swings are small: theta amplitude ~ q^(1/3) along the family */
+        while (A0 * pow(0.5, k0 / 3.0) > 0.3 && k0 < 30) k0++;
+        for (int k = 0; k < 4; k++) {
+          double q = pow(0.5, k0 + k), q23 = pow(q, 2.0 / 3.0), A;
+          cp_params P = c->par;
+          P.f *= q;
+          P.c1 *= q23;
+          P.c2 *= q23;
+          mc_metrics mk[MC_NMETH];
+          int nf;
+          if (mc_run_all(&P, c->model, s2, sr + (smin - sr) * q23, sr + (smax - sr) * q23, npts, mk, &nf, &A, err,
+                      sizeof err) != 0) {
+            fprintf(stderr, "modal_accuracy: %s at f = %g: %s\n", c->name, P.f, err);
+            return 1;
+          }
+          fx[k] = P.f;
+          frange[k == 0 ? 0 : 1] = P.f;
+          if (verbose)
+            fprintf(stderr, "%s k=%d f=%g: exact theta peak %.3g, folds %d; modal peak err %.3g fold err %.3g\n", c->name,
+                    k0 + k, P.f, A, nf, mk[0].peak_a, mk[0].fold);
+          for (int m = 0; m < MC_NMETH; m++) {
+            ea[m][k] = mk[m].peak_a;
+            ef[m][k] = nf > 0 ? mk[m].fold : NAN;
+          }
+        }
+        for (int m = 0; m < MC_NMETH; m++) {
+          slope_a[m] = loglog_slope(fx, ea[m], 4);
+          slope_f[m] = loglog_slope(fx, ef[m], 4);
+        }
+      }
+      for (int m = 0; m < MC_NMETH; m++) {
+        char a[32], b[32], w[64], f[32], sa[32], sf[32], fr[64] = "—";
+        if (m == 0 && !isnan(frange[0])) snprintf(fr, sizeof fr, "%.3g … %.3g", frange[0], frange[1]);
+        if (m > 0) fr[0] = '\0';
+        pct(a, sizeof a, base[m].peak_a);
+        pct(b, sizeof b, base[m].peak_b);
+        pct(w, sizeof w, base[m].max_a);
+        if (!isnan(base[m].max_a_at)) snprintf(w + strlen(w), sizeof w - strlen(w), " (%.3g)", base[m].max_a_at);
+        num(f, sizeof f, nfe > 0 ? base[m].fold : NAN, "(exact: none)");
+        num(sa, sizeof sa, slope_a[m], "—");
+        num(sf, sizeof sf, slope_f[m], "—");
+        printf("| %s | %s | %s | %s | %s | %s | %s | %s | %s |\n", m == 0 ? c->name : "", mname[m], a, b, w, f, sa, sf,
+               fr);
+      }
+      fflush(stdout);
+    }
+    group_free(&g);
+  }
+  return 0;
+}
