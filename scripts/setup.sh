@@ -6,8 +6,9 @@ set -euo pipefail
 PKGS=(
   build-essential cmake pkg-config git bc
   clang                    # CI builds with clang too: the code must stay warning-free under both compilers
-  libsundials-dev          # CVODE/CVODES/KINSOL: ODE integration, sensitivities, Newton
+  libsundials-dev          # CVODES: ODE integration and sensitivities (src/ode.c)
   liblapack-dev libblas-dev # dense eigenvalues (dgeev/dhseqr) for Jacobians and companion matrices
+  libfftw3-dev             # harmonic balance: FFTs of the alternating frequency-time residual
   nettle-dev               # SHA-256 of case files (provenance, result cache)
   libyaml-dev              # case files (YAML, with line/column marks for errors)
   libcairo2-dev libpango1.0-dev   # figures (PNG/SVG/PDF) and text typesetting
@@ -17,6 +18,8 @@ PKGS=(
   libxml2-dev              # figure tests: parse the SVG output as XML
   chromium fonts-dejavu-core      # browser test of the report; deterministic fonts
   nodejs                   # runs the browser test (tests/browser, Playwright driving chromium)
+  slurm-wlm munge          # Slurm test: a one-node cluster (slurmctld, slurmd, munged) on localhost
+  python3                  # bench/compare.sh only (timings and old/new comparison, standard library)
 
 )
 

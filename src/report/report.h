@@ -49,6 +49,7 @@ typedef struct {
   const char *caption;           /* what is shown and what was assumed */
   const char *png;               /* shown inline (required) */
   const char *svg, *pdf, *csv;   /* linked (optional) */
+  const char *section;           /* heading it is shown under (a run of equal ones: one heading); NULL none */
 } report_figure;
 
 /* The animation: PNG frames played in the page. */
@@ -164,6 +165,11 @@ int report_load_entry(cp_report *r, const char *path, char *err, size_t errsz);
 
 /* Write OUT/index.html from the pages recorded so far, and style.css. */
 int report_write_index(cp_report *r, const report_summary *s, char *err, size_t errsz);
+
+/* Make out a folder a report run may replace (create it and its marker)
+ * before anything else writes into it (cartpend run --shard); an existing
+ * folder that is not a report is refused.  0 or -1 + err. */
+int report_claim_folder(const char *out, char *err, size_t errsz);
 
 /* Swap the finished folder into out_dir and remove the previous report.
  * On failure the previous report stays in place.  r is then finished. */
