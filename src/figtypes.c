@@ -239,7 +239,9 @@ static int draw_frc(const fig_job *j, int m, char *err, size_t errsz) {
   }
   rc = 1;
   if (k > 0 && any > 0) {
-    rc = fig_frc(fc, k, m == ANALYSIS_PAPER34 ? "paper eq. (34)" : "corrected slow flow", j->fo, j->base, err, errsz);
+    rc = fig_frc(fc, k,
+                 m == ANALYSIS_PAPER34 ? "paper eq. (34)" : m == ANALYSIS_MODAL ? "modal averaging" : "corrected slow flow",
+                 j->fo, j->base, err, errsz);
     if (rc == 0 && fig_var(j->vars, "sigma2", "%g", gr->g->cases[0].analysis.sigma2) != 0) goto nomem;
   }
   goto done;
@@ -256,6 +258,8 @@ static int draw_frc_paper34(const fig_job *j, char *err, size_t errsz) { return 
 static int draw_frc_corrected(const fig_job *j, char *err, size_t errsz) {
   return draw_frc(j, ANALYSIS_CORRECTED, err, errsz);
 }
+
+static int draw_frc_modal(const fig_job *j, char *err, size_t errsz) { return draw_frc(j, ANALYSIS_MODAL, err, errsz); }
 
 /* the MMS reconstruction of one case against its integration */
 static int draw_mms_vs_exact(const fig_job *j, char *err, size_t errsz) {
@@ -406,6 +410,15 @@ const fig_type fig_types[] = {
      .title = "Frequency response: corrected slow flow",
      .caption = "The corrected slow flow (theory §7): branches by continuation." FRC_CAPTION_TAIL,
      .section = "Frequency response", .theory = "s7"},
+    {.id = "frc_modal", .scope = FIG_GROUP, .draw = draw_frc_modal,
+     .title = "Frequency response: modal averaging",
+     .caption = "The modal averaging (theory §8): the resonant coupled mode's slow flow, all steady states from one "
+                "quintic, the other mode slaved; states with θ amplitude above 1 rad left out. Its errors against "
+                "the exact response are in the accuracy table. Steady amplitudes a (of ξ) and b (of θ) against σ₁ "
+                "(p = 1 + σ₁): solid = not unstable, dashed = unstable (eigenvalues of the slow flow's 2×2 "
+                "Jacobian). Open markers: the exact periodic responses, where computed. Vertical lines: the linear "
+                "natural frequencies of (6)–(7).",
+     .section = "Frequency response", .theory = "s8"},
     {.id = "mms_vs_exact", .scope = FIG_CASE, .draw = draw_mms_vs_exact, .title = "MMS vs exact",
      .caption = "The paper's second-order multiple-scales solution (eqs. 13, 18–27, A and B by reconstitution) "
                 "against CVODE's integration of the {model} equations; lower panel: |difference| on a log scale. "

@@ -41,10 +41,14 @@ const analysis_method analysis_methods[ANALYSIS_NMETHOD] = {
      "slowflow_paper34.csv, steady_paper34.csv"},
     {ANALYSIS_CORRECTED, "corrected", "corrected slow flow (theory §7)", "corrected", ANALYSIS_BRANCHES, always,
      analysis_run_corrected, "slowflow_corrected.csv, steady_corrected.csv"},
+    {ANALYSIS_MODAL, "modal", "modal averaging (theory §8)", "modal", ANALYSIS_BRANCHES, always, analysis_run_modal,
+     "steady_modal.csv"},
     {ANALYSIS_EXACT, "exact", "exact (shooting, full equations)", "exact", ANALYSIS_BRANCHES, exact_on,
      analysis_run_exact, "exact_frc.csv"},
     {ANALYSIS_SWEEPS, "sweeps", "up/down sweeps in time", "sweeps", 0, sweeps_on, analysis_run_sweeps,
      "sweep_up.csv, sweep_down.csv"},
+    {ANALYSIS_ACCURACY, "accuracy", "errors against the exact response", "accuracy", 0, exact_on,
+     analysis_run_accuracy, "summary.json (err_vs_exact of each method)"},
 };
 
 /* ------------------------------------------------------------ shared helpers */
@@ -257,6 +261,15 @@ static void json_out(FILE *fp, const analysis_out *m) {
   json_number(fp, m->peak_a);
   fprintf(fp, ", \"peak_sigma1\": ");
   json_number(fp, m->peak_sigma1);
+  if (m->have_err) {
+    fprintf(fp, ", \"err_vs_exact\": {\"peak_a\": ");
+    json_number(fp, m->err_peak_a);
+    fprintf(fp, ", \"window_a\": ");
+    json_number(fp, m->err_window_a);
+    fprintf(fp, ", \"fold_sigma1\": ");
+    json_number(fp, m->err_fold);
+    fputc('}', fp);
+  }
   fprintf(fp, ", \"intervals_text\": ");
   json_string(fp, str_cstr(&text));
   str_free(&text);

@@ -14,7 +14,10 @@
  *                                      slowflow_corrected.csv, steady_corrected.csv
  *   exact      periodic orbits of the integrated equations by shooting and
  *              continuation, Floquet stability (shoot.h);            exact_frc.csv
+ *   modal      the modal averaging (theory §8): the coupled modes, all steady
+ *              states of the resonant mode's slow flow (modal.h);    steady_modal.csv
  *   sweeps     up and down sweeps in time (sweep.h);   sweep_up.csv, sweep_down.csv
+ *   accuracy   every branch method's errors against the exact response
  * and summary.json of all of them.  Files are written to a temporary name and
  * renamed; every CSV starts with a '#' label line naming the method. */
 #ifndef CP_ANALYSIS_H
@@ -35,8 +38,10 @@ typedef enum {
   ANALYSIS_MMS = 0,
   ANALYSIS_PAPER34,
   ANALYSIS_CORRECTED,
+  ANALYSIS_MODAL,
   ANALYSIS_EXACT,
   ANALYSIS_SWEEPS,
+  ANALYSIS_ACCURACY,
   ANALYSIS_NMETHOD
 } analysis_id;
 
@@ -93,6 +98,10 @@ typedef struct {
   double peak_a, peak_sigma1; /* largest a on any branch and where */
   int have_gamma;
   double gamma_absmax[4];     /* max |Gamma_k| of (39) over all steady states (slow flows) */
+  int have_err;               /* against the exact response (the accuracy row): */
+  double err_peak_a;          /*   |peak a - exact peak a| / exact peak a */
+  double err_window_a;        /*   largest relative error of a over the window (md_lines_max_relerr) */
+  double err_fold;            /*   largest distance of an exact fold to the nearest fold (NaN: exact has none) */
 } analysis_out;
 
 /* Everything the figures and the report need.  Free with analysis_result_free. */

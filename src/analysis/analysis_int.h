@@ -54,5 +54,7 @@ int analysis_run_paper34(analysis_ctx *x, char *err, size_t errsz);
 int analysis_run_corrected(analysis_ctx *x, char *err, size_t errsz);
 int analysis_run_exact(analysis_ctx *x, char *err, size_t errsz);
 int analysis_run_sweeps(analysis_ctx *x, char *err, size_t errsz);
+int analysis_run_modal(analysis_ctx *x, char *err, size_t errsz);    /* modal_run.c */
+int analysis_run_accuracy(analysis_ctx *x, char *err, size_t errsz); /* modal_run.c */
 
 #endif

@@ -769,6 +769,14 @@ double md_fold_error(const double *fm, int nfm, const double *fref, int nfref) {
   return worst;
 }
 
+int md_next_run(const md_branch *B, size_t *i, size_t *j) {
+  while (*i < B->n && !B->pt[*i].valid) (*i)++;
+  if (*i >= B->n) return 0;
+  *j = *i;
+  while (*j < B->n && B->pt[*j].valid) (*j)++;
+  return 1;
+}
+
 int md_diagram_lines(const md_diagram *d, int which, md_line *L, int maxl, double **buf) {
   size_t tot = 0;
   for (size_t b = 0; b < d->nbranch; b++) tot += d->br[b].n;
@@ -778,13 +786,7 @@ int md_diagram_lines(const md_diagram *d, int which, md_line *L, int maxl, doubl
   int nl = 0;
   for (size_t b = 0; b < d->nbranch; b++) {
     const md_branch *B = &d->br[b];
-    for (size_t i = 0; i < B->n;) {
-      if (!B->pt[i].valid) {
-        i++;
-        continue;
-      }
-      size_t j = i;
-      while (j < B->n && B->pt[j].valid) j++;
+    for (size_t i = 0, j; md_next_run(B, &i, &j); i = j) {
       if (nl < maxl) {
         size_t n = j - i;
         for (size_t k = 0; k < n; k++) {
@@ -794,7 +796,6 @@ int md_diagram_lines(const md_diagram *d, int which, md_line *L, int maxl, doubl
         L[nl++] = (md_line){n, v, v + n};
         v += 2 * n;
       }
-      i = j;
     }
   }
   return nl;

@@ -190,6 +190,9 @@ double md_lines_max_relerr(const md_line *m, int nm, const md_line *ref, int nre
  * (INFINITY if the method has none while the reference has some, 0 if neither). */
 double md_fold_error(const double *fm, int nfm, const double *fref, int nfref);
 
+/* The next run of valid states of B at or after *i: [*i, *j), returns 1; 0 when none is left. */
+int md_next_run(const md_branch *B, size_t *i, size_t *j);
+
 /* The modal diagram's valid states as lines of amp_xi (which = 0) or amp_th (1),
  * one line per run of valid points: arrays allocated into *buf (free with
  * free()), at most maxl lines into L, count returned (-1: out of memory). */

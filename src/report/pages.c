@@ -214,14 +214,21 @@ static int page_accuracy(cp_report *rep, const group_run *gr, report_case *page)
     row[2] = a->n_mms ? report_fmt(rep, "%.3g", a->mms_err_th) : "not computed";
     for (int k = 0; k < nm; k++) {
       const analysis_out *am = &a->out[meth[k]];
-      row[3 + k] = !am->done || am->nbranch == 0 ? "—" : report_fmt(rep, "%.4g (%.4g)", am->peak_a, am->peak_sigma1);
+      row[3 + k] = !am->done || am->nbranch == 0 ? "—"
+                   : !am->have_err ? report_fmt(rep, "%.4g (%.4g)", am->peak_a, am->peak_sigma1)
+                                   : report_fmt(rep, "%.4g (%.4g); vs exact: peak %.3g\u00a0%%, window %.3g\u00a0%%%s", am->peak_a,
+                                                am->peak_sigma1, 100 * am->err_peak_a, 100 * am->err_window_a,
+                                                isnan(am->err_fold) ? "" : report_fmt(rep, ", fold Δσ₁ %.3g", am->err_fold));
     }
     nrow++;
   }
   if (nrow)
     page->mms_errors = (report_table){"Asymptotics against the exact answer",
                                       "MMS errors over the whole integration window; peak amplitude of ξ on any branch "
-                                      "in the σ₁ range, and where.",
+                                      "in the σ₁ range, and where; against the exact response (where computed): the "
+                                      "relative error of that peak, the largest relative error of a over the window, "
+                                      "and the largest distance of an exact fold to the method's nearest "
+                                      "(theory §8).",
                                       ncol, nrow, head, cells};
   return 0;
 }
