@@ -394,11 +394,11 @@ int analysis_run(const cp_case *c, const cp_traj *traj, const char *outdir, anal
     analysis_warn(res, "(28) assumes 1 = K + sigma2, but 1 - K = %.4g while sigma2 = %.4g (mismatch %.4g): sigma2 is "
                        "treated as free, as in the paper", 1.0 - c->par.K, c->analysis.sigma2, fs);
 
+  for (int m = 0; m < ANALYSIS_NMETHOD; m++) res->out[m].label = analysis_methods[m].label;
   for (int m = 0; m < ANALYSIS_NMETHOD; m++) {
     const analysis_method *am = &analysis_methods[m];
     if (!am->wanted(c)) continue;
     log_info("analysis", "%s: %s", c->name, am->label);
-    res->out[m].label = am->label;
     if (am->run(&x, err, errsz) != 0) goto done;
   }
   res->seconds = cp_now() - t0;
