@@ -9,7 +9,7 @@ target_link_libraries(cp_util PUBLIC cp_warnings PkgConfig::NETTLE ${LAPACK_LIBR
 add_library(cp_ode STATIC src/ode.c)
 target_link_libraries(cp_ode PUBLIC cp_util cp_sundials)
 
-add_library(cp_core STATIC src/case.c src/case_keys.c src/case_read.c src/anim_opts.c src/outpath.c src/sim.c src/meta.c)
+add_library(cp_core STATIC src/case.c src/case_keys.c src/case_read.c src/case_check.c src/anim_opts.c src/outpath.c src/sim.c src/meta.c)
 target_link_libraries(cp_core PUBLIC cp_util cp_ode PkgConfig::YAML)
 
 # test helper: tiny assertion macros shared by every test program

@@ -3,9 +3,8 @@
  * The libyaml document (its nodes keep line/column marks) is walked against
  * the key table (case_keys.c) once per sweep combination, so every case is
  * built from the defaults by the same code; the parameter form is resolved,
- * then the cross-key checks run (time window and samples, animation window
- * and frames, picture and figure sizes, names and folders).  case_read.c has
- * bounded the bytes and the YAML shape before this sees them. */
+ * then the cross-key checks of case_check.c run.  case_read.c has bounded
+ * the bytes and the YAML shape before this sees them. */
 #include "case.h"
 
 #include <ctype.h>
@@ -24,48 +23,14 @@
 #include "fs.h"
 #include "log.h"
 
-#define MAX_SWEEPS 4
 #define KEYS CP_KEYS
 #define NKEYS CP_NKEYS
 #define SECTIONS CP_SECTIONS
 #define NSECTIONS CP_NSECTIONS
 
+/* ---- the walk ---------------------------------------------------------- */
 
-/* ---- walking context --------------------------------------------------- */
-
-typedef struct {
-  yaml_node_t *node;   /* the sequence given for a scalar key */
-  const cp_keydef *k;
-  char key[64];        /* "section.key" */
-  int count;
-} sweep;
-
-/* Parameters are read into a scratch block first: the form (physical,
- * paper, dimensionless) is only known once all keys are seen. */
-typedef struct {
-  double v[G_COUNT];
-  int have[G_COUNT];
-  yaml_mark_t mark[G_COUNT];
-} pscratch;
-
-typedef struct {
-  const char *path;
-  yaml_document_t *doc;
-  char *err;
-  size_t errsz;
-  sweep sweeps[MAX_SWEEPS];
-  int nsweep;
-  int choice[MAX_SWEEPS];
-  int discovering;             /* first walk: register sweeps */
-  pscratch ps;
-  int have[NKEYS_MAX];              /* key given (this walk) */
-  yaml_mark_t mark[NKEYS_MAX];      /* where its value is */
-  yaml_mark_t smark[NSECTIONS_MAX]; /* where each section's key is */
-  int have_params;
-} walk;
-
-static int fail(walk *w, yaml_mark_t m, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
-static int fail(walk *w, yaml_mark_t m, const char *fmt, ...) {
+int walk_fail(walk *w, yaml_mark_t m, const char *fmt, ...) {
   char msg[512];
   va_list ap;
   va_start(ap, fmt);
@@ -75,8 +40,7 @@ static int fail(walk *w, yaml_mark_t m, const char *fmt, ...) {
   return -1;
 }
 
-/* Where a cross-key error points: the key's value, else its section, else 1:1. */
-static yaml_mark_t mark_of(const walk *w, const char *section, const char *key) {
+yaml_mark_t walk_mark(const walk *w, const char *section, const char *key) {
   const cp_keydef *k = key_find(section, key);
   if (k && w->have[k - KEYS]) return w->mark[k - KEYS];
   for (size_t i = 0; i < NSECTIONS; i++)
@@ -126,42 +90,26 @@ static const char *suggest(const char *section, const char *key) {
 /* A finite number within the row's bounds. */
 static int parse_number(walk *w, yaml_node_t *n, const cp_keydef *k, double *out) {
   const char *key = k->key;
-  if (n->type != YAML_SCALAR_NODE) return fail(w, n->start_mark, "'%s': expected a number", key);
+  if (n->type != YAML_SCALAR_NODE) return walk_fail(w, n->start_mark, "'%s': expected a number", key);
   const char *s = scalar(n);
-  if (s[0] == '\0') return fail(w, n->start_mark, "'%s': missing value", key);
+  if (s[0] == '\0') return walk_fail(w, n->start_mark, "'%s': missing value", key);
   /* YAML 1.1 spells non-finite values .nan / .inf / -.inf */
   const char *t = (s[0] == '-' || s[0] == '+') ? s + 1 : s;
   if (!strcasecmp(t, ".nan") || !strcasecmp(t, ".inf") || !strcasecmp(t, "nan") || !strcasecmp(t, "inf") ||
       !strcasecmp(t, "infinity"))
-    return fail(w, n->start_mark, "'%s': value must be finite, got '%.40s'", key, s);
+    return walk_fail(w, n->start_mark, "'%s': value must be finite, got '%.40s'", key, s);
   char *end = NULL;
   errno = 0;
   double v = strtod(s, &end);
   while (end && isspace((unsigned char)*end)) end++;
   if (end == s || (end && *end != '\0'))
-    return fail(w, n->start_mark, "'%s': expected a number, got '%.40s'", key, s);
-  if (!isfinite(v)) return fail(w, n->start_mark, "'%s': value must be finite, got '%.40s'", key, s);
-  if (errno == ERANGE && fabs(v) > 1.0) return fail(w, n->start_mark, "'%s': value out of range: '%.40s'", key, s);
+    return walk_fail(w, n->start_mark, "'%s': expected a number, got '%.40s'", key, s);
+  if (!isfinite(v)) return walk_fail(w, n->start_mark, "'%s': value must be finite, got '%.40s'", key, s);
+  if (errno == ERANGE && fabs(v) > 1.0) return walk_fail(w, n->start_mark, "'%s': value out of range: '%.40s'", key, s);
   if (k->type == CP_KEY_INT && v != floor(v))
-    return fail(w, n->start_mark, "'%s': expected an integer, got %g", key, v);
-  if ((k->flags & CP_KF_ZERO_OK) && v == 0.0) return *out = v, 0;
-  int lo_ok = (k->flags & CP_KF_LO_OPEN) ? v > k->lo : v >= k->lo;
-  if (!lo_ok && k->lo >= 0 && !(v > 0.0))
-    return fail(w, n->start_mark, "'%s': must %s, got %g", key,
-                (k->lo > 0 || (k->flags & CP_KF_LO_OPEN)) ? "be positive" : "not be negative", v);
-  if (!lo_ok || v > k->hi) {
-    char lo[32], hi[32];
-    num_text(lo, sizeof lo, k->lo);
-    num_text(hi, sizeof hi, k->hi);
-    if (k->hi >= NOLIM)
-      return fail(w, n->start_mark, "'%s': %g must be %s %s%s%s", key, v, (k->flags & CP_KF_LO_OPEN) ? ">" : ">=", lo,
-                  k->unit && k->unit[0] ? " " : "", k->unit ? k->unit : "");
-    if (k->lo <= -NOLIM)
-      return fail(w, n->start_mark, "'%s': %g must be <= %s%s%s", key, v, hi, k->unit && k->unit[0] ? " " : "",
-                  k->unit ? k->unit : "");
-    return fail(w, n->start_mark, "'%s': %g is outside %s..%s%s%s%s", key, v, lo, hi, k->unit && k->unit[0] ? " " : "",
-                k->unit ? k->unit : "", (k->flags & CP_KF_ZERO_OK) ? " (or 0)" : "");
-  }
+    return walk_fail(w, n->start_mark, "'%s': expected an integer, got %g", key, v);
+  char msg[160];
+  if (key_check_value(k, v, msg, sizeof msg) != 0) return walk_fail(w, n->start_mark, "'%s': %s", key, msg);
   *out = v;
   return 0;
 }
@@ -172,18 +120,14 @@ static int parse_bool(walk *w, yaml_node_t *n, const char *key, int *out) {
     if (!strcmp(s, "true") || !strcmp(s, "yes") || !strcmp(s, "on")) return *out = 1, 0;
     if (!strcmp(s, "false") || !strcmp(s, "no") || !strcmp(s, "off")) return *out = 0, 0;
   }
-  return fail(w, n->start_mark, "'%s': expected true or false", key);
+  return walk_fail(w, n->start_mark, "'%s': expected true or false", key);
 }
 
 /* The word's value, or an error listing the words. */
 static int parse_word(walk *w, yaml_node_t *n, const cp_keydef *k, const char *s, int *value) {
-  for (int i = 0; k->words[i].word; i++)
-    if (!strcmp(k->words[i].word, s)) return *value = k->words[i].value, 0;
-  cp_str list = {0};
-  words_text(&list, k->words, k->type == CP_KEY_ENUM, "'");
-  int rc = fail(w, n->start_mark, "'%s': expected %s, got '%.60s'", k->key, str_cstr(&list), s);
-  str_free(&list);
-  return rc;
+  char msg[200];
+  if (key_check_word(k, s, value, msg, sizeof msg) != 0) return walk_fail(w, n->start_mark, "'%s': %s", k->key, msg);
+  return 0;
 }
 
 /* The node to use for a scalar key: the node itself, or the chosen element
@@ -194,13 +138,13 @@ static int pick(walk *w, yaml_node_t *n, const cp_keydef *k, yaml_node_t **out) 
     return 0;
   }
   int count = (int)(n->data.sequence.items.top - n->data.sequence.items.start);
-  if (count == 0) return fail(w, n->start_mark, "'%s': empty sweep list", k->key);
+  if (count == 0) return walk_fail(w, n->start_mark, "'%s': empty sweep list", k->key);
   int idx = -1;
   for (int i = 0; i < w->nsweep; i++)
     if (w->sweeps[i].node == n) idx = i;
   if (idx < 0) {
-    if (!w->discovering) return fail(w, n->start_mark, "'%s': internal: unknown sweep", k->key);
-    if (w->nsweep >= MAX_SWEEPS) return fail(w, n->start_mark, "'%s': at most %d sweep keys per file", k->key, MAX_SWEEPS);
+    if (!w->discovering) return walk_fail(w, n->start_mark, "'%s': internal: unknown sweep", k->key);
+    if (w->nsweep >= MAX_SWEEPS) return walk_fail(w, n->start_mark, "'%s': at most %d sweep keys per file", k->key, MAX_SWEEPS);
     idx = w->nsweep++;
     sweep *s = &w->sweeps[idx];
     s->node = n;
@@ -212,23 +156,23 @@ static int pick(walk *w, yaml_node_t *n, const cp_keydef *k, yaml_node_t **out) 
     for (int i = 0; i < count; i++) {
       yaml_node_t *it = yaml_document_get_node(w->doc, n->data.sequence.items.start[i]);
       if (!it || it->type != YAML_SCALAR_NODE)
-        return fail(w, it ? it->start_mark : n->start_mark, "'%s': sweep values must be %s", k->key,
+        return walk_fail(w, it ? it->start_mark : n->start_mark, "'%s': sweep values must be %s", k->key,
                     k->type == CP_KEY_ENUM ? "words" : "numbers");
     }
   }
   yaml_node_t *item = yaml_document_get_node(w->doc, n->data.sequence.items.start[w->choice[idx]]);
-  if (!item || item->type != YAML_SCALAR_NODE) return fail(w, n->start_mark, "'%s': sweep values must be scalars", k->key);
+  if (!item || item->type != YAML_SCALAR_NODE) return walk_fail(w, n->start_mark, "'%s': sweep values must be scalars", k->key);
   *out = item;
   return 0;
 }
 
 static int parse_list(walk *w, yaml_node_t *n, const cp_keydef *k, cp_case *c) {
   if (n->type != YAML_SEQUENCE_NODE)
-    return fail(w, n->start_mark, "'%s': expected a list of %d numbers", k->key, k->nmax);
+    return walk_fail(w, n->start_mark, "'%s': expected a list of %d numbers", k->key, k->nmax);
   int count = (int)(n->data.sequence.items.top - n->data.sequence.items.start);
   if (count < k->nmin || count > k->nmax) {
-    if (k->nmin == k->nmax) return fail(w, n->start_mark, "'%s': expected %d numbers, got %d", k->key, k->nmax, count);
-    return fail(w, n->start_mark, "'%s': expected %d to %d numbers, got %d", k->key, k->nmin, k->nmax, count);
+    if (k->nmin == k->nmax) return walk_fail(w, n->start_mark, "'%s': expected %d numbers, got %d", k->key, k->nmax, count);
+    return walk_fail(w, n->start_mark, "'%s': expected %d to %d numbers, got %d", k->key, k->nmin, k->nmax, count);
   }
   double *dst = (double *)(void *)((char *)c + k->off);
   for (int i = 0; i < count; i++) {
@@ -241,22 +185,8 @@ static int parse_list(walk *w, yaml_node_t *n, const cp_keydef *k, cp_case *c) {
 
 /* CP_KF_CSV: a non-empty comma list of the row's words */
 static int check_csv(walk *w, yaml_node_t *n, const cp_keydef *k, const char *s) {
-  int ntok = 0;
-  for (const char *p = s; *p;) {
-    while (*p == ',' || isspace((unsigned char)*p)) p++;
-    if (!*p) break;
-    const char *q = p;
-    while (*q && *q != ',' && !isspace((unsigned char)*q)) q++;
-    char tok[32];
-    if ((size_t)(q - p) >= sizeof tok) return fail(w, n->start_mark, "'%s': '%.40s' is not in the list", k->key, p);
-    memcpy(tok, p, (size_t)(q - p));
-    tok[q - p] = '\0';
-    int v;
-    if (parse_word(w, n, k, tok, &v) != 0) return -1;
-    ntok++;
-    p = q;
-  }
-  if (ntok == 0) return fail(w, n->start_mark, "'%s': empty list", k->key);
+  char msg[200];
+  if (key_check_csv(k, s, msg, sizeof msg) != 0) return walk_fail(w, n->start_mark, "'%s': %s", k->key, msg);
   return 0;
 }
 
@@ -265,7 +195,7 @@ static int set_key(walk *w, cp_case *c, const cp_keydef *k, yaml_node_t *val) {
   yaml_node_t *n = val;
   if (k->type == CP_KEY_LIST) return parse_list(w, val, k, c);
   if (pick(w, val, k, &n) != 0) return -1;
-  if (n->type == YAML_MAPPING_NODE) return fail(w, n->start_mark, "'%s': expected a value, got a mapping", k->key);
+  if (n->type == YAML_MAPPING_NODE) return walk_fail(w, n->start_mark, "'%s': expected a value, got a mapping", k->key);
   switch (k->type) {
     case CP_KEY_NUM: {
       double v;
@@ -288,13 +218,13 @@ static int set_key(walk *w, cp_case *c, const cp_keydef *k, yaml_node_t *val) {
     }
     case CP_KEY_BOOL: return parse_bool(w, n, k->key, (int *)(void *)f);
     case CP_KEY_ENUM:
-      if (n->type != YAML_SCALAR_NODE) return fail(w, n->start_mark, "'%s': expected a word", k->key);
+      if (n->type != YAML_SCALAR_NODE) return walk_fail(w, n->start_mark, "'%s': expected a word", k->key);
       return parse_word(w, n, k, scalar(n), (int *)(void *)f);
     case CP_KEY_STR: {
-      if (n->type != YAML_SCALAR_NODE) return fail(w, n->start_mark, "'%s': expected a string", k->key);
+      if (n->type != YAML_SCALAR_NODE) return walk_fail(w, n->start_mark, "'%s': expected a string", k->key);
       const char *s = scalar(n);
       if (n->data.scalar.length >= k->size)
-        return fail(w, n->start_mark, "'%s': longer than %zu bytes", k->key, k->size - 1);
+        return walk_fail(w, n->start_mark, "'%s': longer than %zu bytes", k->key, k->size - 1);
       int v;
       if (k->words && !(k->flags & CP_KF_CSV) && parse_word(w, n, k, s, &v) != 0) return -1;
       if (k->words && (k->flags & CP_KF_CSV) && check_csv(w, n, k, s) != 0) return -1;
@@ -314,7 +244,7 @@ static int walk_mapping(walk *w, cp_case *c, yaml_node_t *map, const char *secti
     yaml_node_t *kn = yaml_document_get_node(w->doc, pr->key);
     yaml_node_t *vn = yaml_document_get_node(w->doc, pr->value);
     if (!kn || !vn) continue;
-    if (kn->type != YAML_SCALAR_NODE) return fail(w, kn->start_mark, "keys must be plain names");
+    if (kn->type != YAML_SCALAR_NODE) return walk_fail(w, kn->start_mark, "keys must be plain names");
     const char *key = scalar(kn);
 
     /* a section: recurse */
@@ -323,8 +253,8 @@ static int walk_mapping(walk *w, cp_case *c, yaml_node_t *map, const char *secti
       for (size_t i = 0; i < NSECTIONS; i++)
         if (!strcmp(key, SECTIONS[i])) sec = (int)i;
     if (sec >= 0) {
-      if (sseen[sec]++) return fail(w, kn->start_mark, "section '%s' given twice", key);
-      if (vn->type != YAML_MAPPING_NODE) return fail(w, vn->start_mark, "'%s': expected a mapping of keys", key);
+      if (sseen[sec]++) return walk_fail(w, kn->start_mark, "section '%s' given twice", key);
+      if (vn->type != YAML_MAPPING_NODE) return walk_fail(w, vn->start_mark, "'%s': expected a mapping of keys", key);
       w->smark[sec] = kn->start_mark;
       if (!strcmp(key, "parameters")) w->have_params = 1;
       if (walk_mapping(w, c, vn, key) != 0) return -1;
@@ -336,13 +266,13 @@ static int walk_mapping(walk *w, cp_case *c, yaml_node_t *map, const char *secti
       const char *s = suggest(section, key);
       char where[80] = "";
       if (section[0]) snprintf(where, sizeof where, " in '%s'", section);
-      if (s) return fail(w, kn->start_mark, "unknown key '%.60s'%s (did you mean '%s'?)", key, where, s);
-      return fail(w, kn->start_mark, "unknown key '%.60s'%s", key, where);
+      if (s) return walk_fail(w, kn->start_mark, "unknown key '%.60s'%s (did you mean '%s'?)", key, where, s);
+      return walk_fail(w, kn->start_mark, "unknown key '%.60s'%s", key, where);
     }
     size_t ki = (size_t)(k - KEYS);
-    if (seen[ki]++) return fail(w, kn->start_mark, "key '%s' given twice%s%s", key, section[0] ? " in " : "", section);
+    if (seen[ki]++) return walk_fail(w, kn->start_mark, "key '%s' given twice%s%s", key, section[0] ? " in " : "", section);
     if (vn->type == YAML_SCALAR_NODE && scalar(vn)[0] == '\0' && vn->data.scalar.style == YAML_PLAIN_SCALAR_STYLE)
-      return fail(w, vn->start_mark, "'%s': missing value", key);
+      return walk_fail(w, vn->start_mark, "'%s': missing value", key);
     w->have[ki] = 1;
     w->mark[ki] = vn->start_mark;
     if (set_key(w, c, k, vn) != 0) return -1;
@@ -354,7 +284,7 @@ static int walk_mapping(walk *w, cp_case *c, yaml_node_t *map, const char *secti
 
 static int need(walk *w, int g, const char *name, const char *form) {
   if (w->ps.have[g]) return 0;
-  return fail(w, mark_of(w, "parameters", ""), "missing key '%s' in 'parameters' (needed for the %s form)", name, form);
+  return walk_fail(w, walk_mark(w, "parameters", ""), "missing key '%s' in 'parameters' (needed for the %s form)", name, form);
 }
 
 /* a parameter as given, else its default from the table */
@@ -363,7 +293,7 @@ static double pv(walk *w, int g) { return w->ps.have[g] ? w->ps.v[g] : param_def
 /* Work out the parameter form from the keys present and fill c->par/phys. */
 static int resolve_params(walk *w, cp_case *c) {
   pscratch *ps = &w->ps;
-  if (!w->have_params) return fail(w, (yaml_mark_t){0, 0, 0}, "missing section 'parameters'");
+  if (!w->have_params) return walk_fail(w, (yaml_mark_t){0, 0, 0}, "missing section 'parameters'");
   int dimless = ps->have[G_mu] || ps->have[G_alpha] || ps->have[G_K];
   int paper = ps->have[G_omega1] || ps->have[G_omega2];
   int phys = ps->have[G_k] || ps->have[G_l] || ps->have[G_b1] || ps->have[G_b2] || ps->have[G_F];
@@ -371,7 +301,7 @@ static int resolve_params(walk *w, cp_case *c) {
     /* name one conflicting key, at its line */
     int g = dimless ? (ps->have[G_mu] ? G_mu : ps->have[G_alpha] ? G_alpha : G_K) : G_omega1;
     if (!dimless) g = ps->have[G_omega1] ? G_omega1 : G_omega2;
-    return fail(w, ps->mark[g],
+    return walk_fail(w, ps->mark[g],
                 "parameters mix the %s form with the %s form; give one of: physical (M m l k b1 b2 F Omega g), "
                 "paper (omega1 omega2 c1 c2 M m f p), dimensionless (mu alpha K c1 c2 f p)",
                 dimless ? "dimensionless" : "paper", phys ? "physical" : "paper");
@@ -381,7 +311,7 @@ static int resolve_params(walk *w, cp_case *c) {
   P->g = pv(w, G_g);
   if (dimless) {
     if (ps->have[G_M] || ps->have[G_m] || ps->have[G_Omega])
-      return fail(w, ps->mark[ps->have[G_M] ? G_M : ps->have[G_m] ? G_m : G_Omega],
+      return walk_fail(w, ps->mark[ps->have[G_M] ? G_M : ps->have[G_m] ? G_m : G_Omega],
                   "masses and Omega are not used in the dimensionless form");
     if (need(w, G_mu, "mu", "dimensionless") || need(w, G_alpha, "alpha", "dimensionless") ||
         need(w, G_K, "K", "dimensionless"))
@@ -396,7 +326,7 @@ static int resolve_params(walk *w, cp_case *c) {
     c->par.f = pv(w, G_f);
     c->par.p = pv(w, G_p);
     if (c->par.mu * c->par.mu * c->par.alpha >= 1.0)
-      return fail(w, ps->mark[G_mu], "singular mass matrix: mu^2 alpha = %g >= 1 (the accelerations cannot be solved)",
+      return walk_fail(w, ps->mark[G_mu], "singular mass matrix: mu^2 alpha = %g >= 1 (the accelerations cannot be solved)",
                   c->par.mu * c->par.mu * c->par.alpha);
     if (fabs(c->par.mu * c->par.alpha - 1.5) > 1e-9)
       case_warn(c, "mu*alpha = %g differs from 3/2: no physical cart-pendulum has these parameters", c->par.mu * c->par.alpha);
@@ -408,7 +338,7 @@ static int resolve_params(walk *w, cp_case *c) {
   P->J = P->M + P->m;
   if (paper) {
     if (need(w, G_omega1, "omega1", "paper") || need(w, G_omega2, "omega2", "paper")) return -1;
-    if (ps->have[G_p] && ps->have[G_Omega]) return fail(w, ps->mark[G_Omega], "give p or Omega, not both");
+    if (ps->have[G_p] && ps->have[G_Omega]) return walk_fail(w, ps->mark[G_Omega], "give p or Omega, not both");
     c->given = CP_GIVEN_PAPER;
     P->omega1 = ps->v[G_omega1];
     P->omega2 = ps->v[G_omega2];
@@ -422,7 +352,7 @@ static int resolve_params(walk *w, cp_case *c) {
     P->Omega = ps->have[G_Omega] ? ps->v[G_Omega] : pv(w, G_p) * P->omega1;
   } else {
     if (ps->have[G_c1] || ps->have[G_c2] || ps->have[G_f] || ps->have[G_p])
-      return fail(w, ps->mark[ps->have[G_c1] ? G_c1 : ps->have[G_c2] ? G_c2 : ps->have[G_f] ? G_f : G_p],
+      return walk_fail(w, ps->mark[ps->have[G_c1] ? G_c1 : ps->have[G_c2] ? G_c2 : ps->have[G_f] ? G_f : G_p],
                   "dimensionless keys (c1 c2 f p) cannot be mixed with the physical form (use b1 b2 F Omega)");
     if (need(w, G_l, "l", "physical") || need(w, G_k, "k", "physical")) return -1;
     c->given = CP_GIVEN_PHYSICAL;
@@ -487,48 +417,6 @@ static void sanitize(char *s) {
     if (!(isalnum((unsigned char)*s) || *s == '-' || *s == '_' || *s == '=' || *s == '.')) *s = '_';
 }
 
-/* A name becomes a folder and a page (OUT/<name>.html): not hidden, not
- * '.'/'..', not a name the report uses itself, not too long. */
-static int check_name(walk *w, const char *name, yaml_mark_t m, const char *from) {
-  static const char *reserved[] = {"index", "style", "data"};
-  size_t n = strlen(name);
-  if (n == 0) return fail(w, m, "empty case name%s", from);
-  if (n > CP_NAME_LEN_MAX) return fail(w, m, "case name of %zu bytes%s: at most %d", n, from, CP_NAME_LEN_MAX);
-  if (name[0] == '.') return fail(w, m, "case name '%s'%s starts with '.' (hidden, or outside OUT); set 'name'", name, from);
-  for (size_t i = 0; i < sizeof reserved / sizeof reserved[0]; i++)
-    if (!strcmp(name, reserved[i]))
-      return fail(w, m, "case name '%s'%s is reserved by the report (index, style, data); set 'name'", name, from);
-  return 0;
-}
-
-/* 'output': a relative folder inside OUT, normalised in place ('./a//b/' ->
- * 'a/b'); no '..', no hidden component, not OUT itself. */
-static int check_output(walk *w, char *out, yaml_mark_t m) {
-  if (out[0] == '/' || strchr(out, '\\'))
-    return fail(w, m, "'output': '%s' lies outside the output folder (use a relative path without '..')", out);
-  cp_str norm = {0};
-  int rc = 0;
-  for (char *p = out; *p && rc == 0;) {
-    char *q = strchr(p, '/');
-    size_t len = q ? (size_t)(q - p) : strlen(p);
-    if (len == 2 && p[0] == '.' && p[1] == '.')
-      rc = fail(w, m, "'output': '%s' lies outside the output folder (use a relative path without '..')", out);
-    else if (len > 0 && !(len == 1 && p[0] == '.')) {
-      if (p[0] == '.') rc = fail(w, m, "'output': component '%.*s' is hidden (starts with '.')", (int)len, p);
-      else if (len > CP_NAME_LEN_MAX) rc = fail(w, m, "'output': a component longer than %d bytes", CP_NAME_LEN_MAX);
-      for (size_t i = 0; i < len && rc == 0; i++)
-        if ((unsigned char)p[i] < 0x20) rc = fail(w, m, "'output': control character in the path");
-      if (rc == 0 && ((norm.len && str_add(&norm, "/") != 0) || str_addn(&norm, p, len) != 0))
-        rc = fail(w, m, "'output': out of memory");
-    }
-    p += len + (q ? 1 : 0);
-  }
-  if (rc == 0 && norm.len == 0) rc = fail(w, m, "'output': '%s' names the output folder itself", out);
-  if (rc == 0) memcpy(out, norm.s, norm.len + 1);
-  str_free(&norm);
-  return rc;
-}
-
 /* A readable legend label for a swept key (Unicode for the figures). */
 static void sweep_label(char *out, size_t n, const char *key, const char *text) {
   static const struct { const char *key, *sym, *unit; } L[] = {
@@ -555,78 +443,6 @@ static void shortest_g(char *out, size_t n, double v) {
   }
 }
 
-/* ---- cross-key checks -------------------------------------------------- */
-
-static int check_time(walk *w, const cp_case *c) {
-  if (c->tau1 <= c->tau0)
-    return fail(w, mark_of(w, "time", "tau_end"), "'time': tau_end (%g) must exceed tau_start (%g)", c->tau1, c->tau0);
-  if (c->dtau > c->tau1 - c->tau0)
-    return fail(w, mark_of(w, "time", "dtau"), "'time': dtau (%g) exceeds the window", c->dtau);
-  double samples = floor((c->tau1 - c->tau0) / c->dtau + 1e-9) + 1;
-  if (samples > (double)c->max_samples)
-    return fail(w, mark_of(w, "time", "dtau"), "'time': %.0f output samples exceed max_samples = %ld (raise it, or dtau)",
-                samples, c->max_samples);
-  return 0;
-}
-
-/* Animation settings that can be judged before anything runs: picture size,
- * the frame window against the simulated range, the frame count. */
-static int check_animation(walk *w, const cp_case *c) {
-  const cp_anim_opts *a = &c->anim;
-  yaml_mark_t m = mark_of(w, "animation", "");
-  if ((double)a->width * a->height > (double)CP_ANIM_MAX_PIXELS)
-    return fail(w, mark_of(w, "animation", "width"), "'animation': picture %dx%d has more than %ld pixels (8K UHD)",
-                a->width, a->height, (long)CP_ANIM_MAX_PIXELS);
-  if (!a->enabled) return 0;
-  if (!a->time_in_tau && !c->physical)
-    return fail(w, mark_of(w, "animation", "time_unit"),
-                "'animation': time_unit 'seconds' needs physical parameters (use 'tau')");
-  double unit = a->time_in_tau ? 1.0 : c->phys.omega1; /* tau per window unit */
-  const char *u = a->time_in_tau ? "tau" : "s";
-  if (a->t_end < a->t_start)
-    return fail(w, mark_of(w, "animation", "end"), "'animation': end (%g) before start (%g)", a->t_end, a->t_start);
-  double lo = c->tau0 / unit, hi = c->tau1 / unit;
-  if (a->t_start < lo - 1e-9 || a->t_end > hi + 1e-9)
-    return fail(w, m, "'animation': window [%g, %g] %s lies outside the simulated range [%g, %g] %s", a->t_start,
-                a->t_end, u, lo, hi, u);
-  if (a->still_at >= 0 && (a->still_at < lo - 1e-9 || a->still_at > hi + 1e-9))
-    return fail(w, mark_of(w, "animation", "still_at"),
-                "'animation': still_at = %g %s lies outside the simulated range [%g, %g] %s", a->still_at, u, lo, hi, u);
-  double frames = floor((a->t_end - a->t_start) * a->fps + 1e-9) + 1;
-  if (frames > (double)CP_ANIM_FRAMES_HARD_MAX)
-    return fail(w, mark_of(w, "animation", "fps"), "'animation': %.0f frames exceed the hard limit of %ld (even with force)",
-                frames, CP_ANIM_FRAMES_HARD_MAX);
-  if (frames > (double)a->max_frames && !a->force)
-    return fail(w, m, "'animation': %.0f frames exceed max_frames = %ld (set force: true to allow)", frames,
-                a->max_frames);
-  return 0;
-}
-
-/* Figure PNG size: the tallest figure type is 0.75 of its width (x 1.35
- * below 120 mm), unless height_mm is given. */
-static int check_figures(walk *w, const cp_case *c) {
-  const cp_plot_opts *p = &c->plot;
-  if (!p->enabled) return 0;
-  double wpx = p->width_mm / 25.4 * p->dpi;
-  double hmm = p->height_mm > 0 ? p->height_mm : p->width_mm * 0.75 * (p->width_mm < 120 ? 1.35 : 1.0);
-  double hpx = hmm / 25.4 * p->dpi;
-  if (wpx > CP_FIG_MAX_SIDE_PX || hpx > CP_FIG_MAX_SIDE_PX || wpx * hpx > CP_FIG_MAX_PIXELS)
-    return fail(w, mark_of(w, "figures", "dpi"),
-                "'figures': %.0f x %.0f mm at %g dpi is %.0f x %.0f pixels (at most %d a side, %.0f Mpixel)", p->width_mm,
-                hmm, p->dpi, wpx, hpx, CP_FIG_MAX_SIDE_PX, CP_FIG_MAX_PIXELS / 1e6);
-  return 0;
-}
-
-static int check_case(walk *w, const cp_case *c, yaml_node_t *root) {
-  if (check_time(w, c) != 0) return -1;
-  if (c->analysis.sigma1_max <= c->analysis.sigma1_min)
-    return fail(w, mark_of(w, "analysis", "sigma1_max"), "'analysis': sigma1_max must exceed sigma1_min");
-  if (check_animation(w, c) != 0 || check_figures(w, c) != 0) return -1;
-  if (model_mass_det(&c->par, c->model, c->y0[2]) <= 0.0)
-    return fail(w, root->start_mark, "singular mass matrix at the initial angle");
-  return 0;
-}
-
 /* ---- loading ----------------------------------------------------------- */
 
 /* cases held by loaded groups, all together (each ~15 kB) */
@@ -640,8 +456,8 @@ static int build_case(walk *w, cp_case *c, const char *path, const char *base) {
   w->have_params = 0;
   snprintf(c->source, sizeof c->source, "%s", path);
   yaml_node_t *root = yaml_document_get_root_node(w->doc);
-  if (!root) return fail(w, (yaml_mark_t){0, 0, 0}, "empty case file");
-  if (root->type != YAML_MAPPING_NODE) return fail(w, root->start_mark, "a case file is a mapping of keys");
+  if (!root) return walk_fail(w, (yaml_mark_t){0, 0, 0}, "empty case file");
+  if (root->type != YAML_MAPPING_NODE) return walk_fail(w, root->start_mark, "a case file is a mapping of keys");
   if (walk_mapping(w, c, root, "") != 0) return -1;
   if (resolve_params(w, c) != 0) return -1;
   if (c->rtol < 1e-14) case_warn(c, "rtol = %g is below what double precision supports; results limited by round-off", c->rtol);
@@ -651,17 +467,17 @@ static int build_case(walk *w, cp_case *c, const char *path, const char *base) {
   yaml_mark_t nm = w->have[kn - KEYS] ? w->mark[kn - KEYS] : (yaml_mark_t){0, 0, 0};
   if (c->name[0] == '\0') snprintf(c->name, sizeof c->name, "%s", base);
   sanitize(c->name);
-  if (check_name(w, c->name, nm, w->have[kn - KEYS] ? "" : " (from the file name)") != 0) return -1;
+  if (walk_check_name(w, c->name, nm, w->have[kn - KEYS] ? "" : " (from the file name)") != 0) return -1;
   snprintf(c->group, sizeof c->group, "%s", c->name);
   c->name_line = (unsigned long)nm.line + 1;
   c->name_col = (unsigned long)nm.column + 1;
   if (c->outdir[0]) {
     yaml_mark_t om = w->mark[ko - KEYS];
-    if (check_output(w, c->outdir, om) != 0) return -1;
+    if (walk_check_output(w, c->outdir, om) != 0) return -1;
     c->name_line = (unsigned long)om.line + 1;
     c->name_col = (unsigned long)om.column + 1;
   }
-  return check_case(w, c, root);
+  return walk_check_case(w, c, root);
 }
 
 static void base_name(const char *path, char *out, size_t n) {
@@ -697,7 +513,7 @@ static int name_swept(walk *w, cp_case *c) {
     size_t nl = strlen(c->name);
     int np = snprintf(c->name + nl, sizeof c->name - nl, "-%s=%s", k->key, text);
     if (np < 0 || nl + (size_t)np > CP_NAME_LEN_MAX)
-      return fail(w, w->sweeps[i].node->start_mark, "case name '%s-%s=%s...' longer than %d bytes; shorten 'name'",
+      return walk_fail(w, w->sweeps[i].node->start_mark, "case name '%s-%s=%s...' longer than %d bytes; shorten 'name'",
                   c->group, k->key, text, CP_NAME_LEN_MAX);
     sweep_label(lab, sizeof lab, k->key, text);
     size_t ll = strlen(label);
@@ -769,14 +585,14 @@ int case_load_buffer(const char *path, const char *text, size_t len, cp_group *g
   for (int i = 0; i < w.nsweep; i++) {
     total *= w.sweeps[i].count; /* both <= CP_CASE_MAX_NODES: no overflow in a long */
     if (total > CP_GROUP_MAX_CASES) {
-      fail(&w, w.sweeps[i].node->start_mark, "'%s': the sweep expands to more than %d cases (limit per file)",
+      walk_fail(&w, w.sweeps[i].node->start_mark, "'%s': the sweep expands to more than %d cases (limit per file)",
            w.sweeps[i].k->key, CP_GROUP_MAX_CASES);
       goto done;
     }
   }
   if (atomic_fetch_add(&run_cases, total) + total > CP_RUN_MAX_CASES) {
     atomic_fetch_sub(&run_cases, total);
-    fail(&w, w.nsweep ? w.sweeps[0].node->start_mark : (yaml_mark_t){0, 0, 0},
+    walk_fail(&w, w.nsweep ? w.sweeps[0].node->start_mark : (yaml_mark_t){0, 0, 0},
          "more than %d cases loaded at once (all case files together)", CP_RUN_MAX_CASES);
     goto done;
   }
@@ -784,7 +600,7 @@ int case_load_buffer(const char *path, const char *text, size_t len, cp_group *g
   g->cases = calloc((size_t)total, sizeof(cp_case));
   order = calloc((size_t)total, sizeof *order);
   if (!g->cases || !order) {
-    fail(&w, (yaml_mark_t){0, 0, 0}, "out of memory for %ld cases", total);
+    walk_fail(&w, (yaml_mark_t){0, 0, 0}, "out of memory for %ld cases", total);
     goto done;
   }
   snprintf(g->name, sizeof g->name, "%s", probe.name);
@@ -804,7 +620,7 @@ int case_load_buffer(const char *path, const char *text, size_t len, cp_group *g
     if (c->outdir[0] && total > 1) {
       size_t ol = strlen(c->outdir);
       if (ol + 1 + strlen(c->name) >= sizeof c->outdir) {
-        fail(&w, w.mark[key_find("", "output") - KEYS], "'output': path too long");
+        walk_fail(&w, w.mark[key_find("", "output") - KEYS], "'output': path too long");
         goto done;
       }
       snprintf(c->outdir + ol, sizeof c->outdir - ol, "/%s", c->name);
@@ -819,7 +635,7 @@ int case_load_buffer(const char *path, const char *text, size_t len, cp_group *g
   qsort(order, (size_t)total, sizeof *order, cmp_name);
   for (long i = 1; i < total; i++)
     if (!strcmp(order[i]->name, order[i - 1]->name)) {
-      fail(&w, w.sweeps[0].node->start_mark, "two sweep values give the same case '%s'", order[i]->name);
+      walk_fail(&w, w.sweeps[0].node->start_mark, "two sweep values give the same case '%s'", order[i]->name);
       goto done;
     }
   rc = 0;

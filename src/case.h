@@ -225,6 +225,13 @@ int case_load(const char *path, cp_group *g, char *err, size_t errsz);
  * path names it in messages. */
 int case_load_buffer(const char *path, const char *text, size_t len, cp_group *g, char *err, size_t errsz);
 
+/* Command-line overrides of case keys (--formats, --dpi, --width,
+ * --backend; 0 or "" = not given) against the same rows' bounds and words,
+ * and the figure sizes they give every loaded case.  0, or -1 with
+ * "--dpi: 20 is outside 50..2400" in err. */
+int case_check_options(const cp_group *groups, int ngroups, const char *formats, double dpi, double width_mm,
+                       const char *backend, char *err, size_t errsz);
+
 /* Release a group's cases (accepts an empty group). */
 void group_free(cp_group *g);
 

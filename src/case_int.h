@@ -9,6 +9,8 @@
 #include <float.h>
 #include <stddef.h>
 
+#include <yaml.h>
+
 #include "buf.h"
 #include "case.h"
 
@@ -37,6 +39,16 @@ const cp_keydef *key_find(const char *section, const char *key);
  * not NULL); parameters have none. */
 void key_default(const cp_keydef *k, char *f, int *count);
 
+/* v against row k's bounds: 0, or -1 with "must be positive, got 0" /
+ * "5 is outside 16..8192 pixels" in msg. */
+int key_check_value(const cp_keydef *k, double v, char *msg, size_t n);
+
+/* s one of row k's words: 0 and *value, or -1 with "expected 'a' or 'b', got 'c'". */
+int key_check_word(const cp_keydef *k, const char *s, int *value, char *msg, size_t n);
+
+/* s a non-empty comma list of row k's words. */
+int key_check_csv(const cp_keydef *k, const char *s, char *msg, size_t n);
+
 /* A parameter's default (NAN: none; the form decides). */
 double param_default(int g);
 
@@ -58,5 +70,53 @@ int case_check_text(const char *path, const char *text, size_t len, char *err, s
 /* "path:line:col: message" of a libyaml parser error (reader errors carry
  * a byte offset, converted here). */
 int case_yaml_error(const void *parser, const char *path, const char *text, size_t len, char *err, size_t errsz);
+
+/* ---- the walk (case.c, case_check.c) ---------------------------------- */
+
+#define MAX_SWEEPS 4
+
+typedef struct {
+  yaml_node_t *node;   /* the sequence given for a scalar key */
+  const cp_keydef *k;
+  char key[64];        /* "section.key" */
+  int count;
+} sweep;
+
+/* Parameters are read into a scratch block first: the form (physical,
+ * paper, dimensionless) is only known once all keys are seen. */
+typedef struct {
+  double v[G_COUNT];
+  int have[G_COUNT];
+  yaml_mark_t mark[G_COUNT];
+} pscratch;
+
+/* One walk of the document against the table (one per case). */
+typedef struct {
+  const char *path;
+  yaml_document_t *doc;
+  char *err;
+  size_t errsz;
+  sweep sweeps[MAX_SWEEPS];
+  int nsweep;
+  int choice[MAX_SWEEPS];
+  int discovering;             /* first walk: register sweeps */
+  pscratch ps;
+  int have[NKEYS_MAX];              /* key given (this walk) */
+  yaml_mark_t mark[NKEYS_MAX];      /* where its value is */
+  yaml_mark_t smark[NSECTIONS_MAX]; /* where each section's key is */
+  int have_params;
+} walk;
+
+/* "path:line:col: message" at m into w->err; returns -1. */
+int walk_fail(walk *w, yaml_mark_t m, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+
+/* Where a cross-key error points: the key's value, else its section, else 1:1. */
+yaml_mark_t walk_mark(const walk *w, const char *section, const char *key);
+
+/* case_check.c: the name (given at m, or from the file name: from says so);
+ * 'output' normalised in place; the cross-key checks of a built case. */
+int walk_check_name(walk *w, const char *name, yaml_mark_t m, const char *from);
+int walk_check_output(walk *w, char *out, yaml_mark_t m);
+int walk_check_case(walk *w, const cp_case *c, yaml_node_t *root);
 
 #endif

@@ -3,6 +3,7 @@
  *
  * Adding a key is one row here plus its field in cp_case; the loader, the
  * defaults, the bounds checks and the reference all read the row. */
+#include <ctype.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -160,6 +161,56 @@ const cp_keydef *key_find(const char *section, const char *key) {
   return NULL;
 }
 
+/* ---- bounds and words ---------------------------------------------------- */
+
+int key_check_value(const cp_keydef *k, double v, char *msg, size_t n) {
+  if ((k->flags & CP_KF_ZERO_OK) && v == 0.0) return 0;
+  int lo_ok = (k->flags & CP_KF_LO_OPEN) ? v > k->lo : v >= k->lo;
+  const char *sp = k->unit && k->unit[0] ? " " : "", *unit = k->unit ? k->unit : "";
+  char lo[32], hi[32];
+  num_text(lo, sizeof lo, k->lo);
+  num_text(hi, sizeof hi, k->hi);
+  if (lo_ok && v <= k->hi) return 0;
+  if (!lo_ok && k->lo >= 0 && !(v > 0.0))
+    snprintf(msg, n, "must %s, got %g", (k->lo > 0 || (k->flags & CP_KF_LO_OPEN)) ? "be positive" : "not be negative", v);
+  else if (k->hi >= NOLIM)
+    snprintf(msg, n, "%g must be %s %s%s%s", v, (k->flags & CP_KF_LO_OPEN) ? ">" : ">=", lo, sp, unit);
+  else if (k->lo <= -NOLIM)
+    snprintf(msg, n, "%g must be <= %s%s%s", v, hi, sp, unit);
+  else
+    snprintf(msg, n, "%g is outside %s..%s%s%s%s", v, lo, hi, sp, unit, (k->flags & CP_KF_ZERO_OK) ? " (or 0)" : "");
+  return -1;
+}
+
+int key_check_word(const cp_keydef *k, const char *s, int *value, char *msg, size_t n) {
+  for (int i = 0; k->words[i].word; i++)
+    if (!strcmp(k->words[i].word, s)) return *value = k->words[i].value, 0;
+  cp_str list = {0};
+  words_text(&list, k->words, k->type == CP_KEY_ENUM, "'");
+  snprintf(msg, n, "expected %s, got '%.60s'", str_cstr(&list), s);
+  str_free(&list);
+  return -1;
+}
+
+int key_check_csv(const cp_keydef *k, const char *s, char *msg, size_t n) {
+  int ntok = 0, v;
+  for (const char *p = s; *p;) {
+    while (*p == ',' || isspace((unsigned char)*p)) p++;
+    if (!*p) break;
+    const char *q = p;
+    while (*q && *q != ',' && !isspace((unsigned char)*q)) q++;
+    char tok[32];
+    if ((size_t)(q - p) >= sizeof tok) return snprintf(msg, n, "'%.40s' is not in the list", p), -1;
+    memcpy(tok, p, (size_t)(q - p));
+    tok[q - p] = '\0';
+    if (key_check_word(k, tok, &v, msg, n) != 0) return -1;
+    ntok++;
+    p = q;
+  }
+  if (ntok == 0) return snprintf(msg, n, "empty list"), -1;
+  return 0;
+}
+
 /* ---- defaults ---------------------------------------------------------- */
 
 void key_default(const cp_keydef *k, char *f, int *count) {
@@ -225,8 +276,11 @@ void words_text(cp_str *s, const cp_keyword *w, int is_enum, const char *quote) 
       if (w[shown[j]].value == w[i].value) alias = 1;
     if (!alias) shown[n++] = i;
   }
-  for (int i = 0; i < n; i++)
-    str_addf(s, "%s%s%s%s", i == 0 ? "" : i == n - 1 ? " or " : ", ", quote, w[shown[i]].word, quote);
+  for (int i = 0; i < n; i++) {
+    const char *word = w[shown[i]].word, *sep = i == 0 ? "" : i == n - 1 ? " or " : ", ";
+    if (word[0]) str_addf(s, "%s%s%s%s", sep, quote, word, quote);
+    else str_addf(s, "%sempty", sep);
+  }
 }
 
 static void key_default_text(const cp_keydef *k, cp_str *s) {

@@ -469,6 +469,7 @@ int pipeline_main(pipe_opts *o, const char *const *paths, int npaths) {
     goto done;
   }
   rc = load_all(paths, npaths, groups, &nrun);
+  if (rc == 0 && case_check_options(groups, npaths, o->formats, o->dpi, o->width_mm, o->backend, err, sizeof err) != 0) fprintf(stderr, "cartpend: %s\n", err), rc = 2; /* what run would refuse */
   if (rc == 0 && outpath_check_out(o->outdir, o->upto == STAGE_RUN || (o->upto == STAGE_CHECK && o->outdir_given), err, sizeof err) != 0) fprintf(stderr, "cartpend: %s\n", err), rc = 3; /* OUT can take the output */
   if (rc != 0 || o->upto == STAGE_CHECK) {
     if (rc == 0) log_info("check", "%d case file(s), %d case(s): ok", npaths, nrun);

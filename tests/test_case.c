@@ -333,6 +333,32 @@ static void test_buffer(void) {
   CHECK_STR_CONTAINS(err, "mem.yaml:1:");
 }
 
+/* command-line overrides: the rows' bounds and words, and the figure size
+ * they give each case */
+static void test_options(void) {
+  char err[1024];
+  cp_group g;
+  const char *p = case_path("opts", "parameters: {mu: 0.1, alpha: 15, K: 0.9}\nfigures: {width_mm: 175, height_mm: 100}\n");
+  CHECK_MSG(case_load(p, &g, err, sizeof err) == 0, "%s", err);
+  CHECK(case_check_options(&g, 1, "", 0, 0, "", err, sizeof err) == 0);
+  CHECK(case_check_options(&g, 1, "svg, pdf", 600, 85, "egl", err, sizeof err) == 0);
+  CHECK(case_check_options(&g, 1, "png,tiff", 0, 0, "", err, sizeof err) != 0);
+  CHECK_STR_CONTAINS(err, "--formats: expected 'png', 'svg' or 'pdf', got 'tiff'");
+  CHECK(case_check_options(&g, 1, NULL, 49, 0, NULL, err, sizeof err) != 0);
+  CHECK_STR_CONTAINS(err, "--dpi: 49 is outside 50..2400");
+  CHECK(case_check_options(&g, 1, NULL, 0, 1001, NULL, err, sizeof err) != 0);
+  CHECK_STR_CONTAINS(err, "--width: 1001 is outside 10..1000 mm");
+  CHECK(case_check_options(&g, 1, NULL, 0, 0, "OSMesa", err, sizeof err) != 0);
+  CHECK_STR_CONTAINS(err, "--backend:");
+  /* 175 x 100 mm at 2400 dpi: 16535 x 9449 = 156 Mpixel > 120 */
+  CHECK(case_check_options(&g, 1, NULL, 2400, 0, NULL, err, sizeof err) != 0);
+  CHECK_STR_CONTAINS(err, "16535 x 9449 pixels");
+  /* a width override drops height_mm (the aspect decides): 175 x 131 mm at 2000 dpi = 12.9 k x 10.3 k px */
+  CHECK(case_check_options(&g, 1, NULL, 2000, 175, NULL, err, sizeof err) != 0);
+  CHECK(case_check_options(&g, 1, NULL, 1800, 175, NULL, err, sizeof err) == 0);
+  group_free(&g);
+}
+
 int main(void) {
   snprintf(tmpdir, sizeof tmpdir, "/tmp/cp_test_case.XXXXXX");
   if (!mkdtemp(tmpdir)) return 1;
@@ -344,6 +370,7 @@ int main(void) {
   test_enum_sweep();
   test_outpath();
   test_buffer();
+  test_options();
   char cmd[300];
   snprintf(cmd, sizeof cmd, "rm -rf %s", tmpdir);
   if (system(cmd) != 0) return 1;

@@ -10,7 +10,7 @@ endif()
 set(CP_FUZZ_FLAGS -std=c11 -D_XOPEN_SOURCE=700 -g -O1 -fsanitize=fuzzer,address,undefined
   -fno-sanitize-recover=all -I${CMAKE_SOURCE_DIR}/src -I${CMAKE_SOURCE_DIR}/src/util
   -I${CMAKE_SOURCE_DIR}/src/report -I${CMAKE_SOURCE_DIR}/tests/fuzz)
-set(CP_FUZZ_CASE_SRC tests/fuzz/fuzz_case.c src/case.c src/case_keys.c src/case_read.c src/outpath.c
+set(CP_FUZZ_CASE_SRC tests/fuzz/fuzz_case.c src/case.c src/case_keys.c src/case_read.c src/case_check.c src/outpath.c
   src/model.c src/util/fs.c src/util/log.c src/util/buf.c)
 set(CP_FUZZ_TMPL_SRC tests/fuzz/fuzz_tmpl.c src/report/tmpl.c src/util/fs.c src/util/log.c src/util/buf.c)
 foreach(f case tmpl)

@@ -127,7 +127,14 @@ done
 run_one "-o a file (simulate)" 3 "" "exists and is not a folder" "$bin" -q simulate -o "$t/afile" "$good"
 [ "$(cat "$t/notreport/mine.txt")" = keep ] || fail "the non-report folder was changed"
 
-# 4. odd but valid files pass
+# 4. command-line overrides of case keys: the same bounds, refused by check
+run_one "--dpi 20 (check)" 2 "" "--dpi: 20 is outside 50..2400" "$bin" -q check --dpi 20 "$good"
+run_one "--width 5mm (check)" 2 "" "--width: 5 is outside 10..1000 mm" "$bin" -q check --width 5mm "$good"
+run_one "--formats gif (check)" 2 "" "--formats: expected 'png', 'svg' or 'pdf', got 'gif'" "$bin" -q check --formats gif "$good"
+run_one "--backend vulkan (check)" 2 "" "--backend: expected" "$bin" -q check --backend vulkan "$good"
+run_one "--dpi 2400 --width 900mm (simulate)" 2 "" "pixels (at most 32767 a side" "$bin" -q simulate -o out --dpi 2400 --width 900mm "$good"
+
+# 5. odd but valid files pass
 nvalid=0
 for f in "$dir"/valid/*.yaml; do
   nvalid=$((nvalid + 1))
