@@ -6,7 +6,7 @@ set -euo pipefail
 PKGS=(
   build-essential cmake pkg-config git bc
   clang                    # CI builds with clang too: the code must stay warning-free under both compilers
-  libsundials-dev          # CVODES: ODE integration and sensitivities (src/ode.c)
+  libsundials-dev          # CVODE: ODE integration (src/ode.c)
   liblapack-dev libblas-dev # dense eigenvalues (dgeev/dhseqr) for Jacobians and companion matrices
   libfftw3-dev             # harmonic balance: FFTs of the alternating frequency-time residual
   nettle-dev               # SHA-256 of case files (provenance, result cache)

@@ -1,4 +1,4 @@
-/* ode.c: the CVODES set-up shared by the simulation, the slow flows and the shooting. */
+/* ode.c: the CVODE set-up shared by the simulation, the slow flows and the shooting. */
 #include "ode.h"
 
 #include <cvodes/cvodes.h>
@@ -13,25 +13,20 @@
 
 #include "log.h"
 
-#define ODE_NMAX 16
+#define ODE_NMAX 24 /* the shooting's flow with its variational equations */
 
 struct ode {
-  int n, nsens;
+  int n;
   ode_rhs_fn f;
   ode_jac_fn jac;
-  ode_sens_fn sens;
   void *user;
   ode_opts o;
   SUNContext ctx;
   void *cv;
   N_Vector y;
-  N_Vector *yS;          /* nsens sensitivity vectors */
-  const double **Sp;     /* nsens: their data, for the sensitivity callback */
-  double **dSp;
   SUNMatrix A;           /* Newton: dense matrix and solver */
   SUNLinearSolver LS;
   SUNNonlinearSolver NLS; /* fixed point */
-  int sens_on;
   int stopped;           /* f returned < 0 */
 };
 
@@ -78,17 +73,6 @@ static int tr_jac(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix Jm, void *ud
   return 0;
 }
 
-static int tr_sens(int Ns, sunrealtype t, N_Vector y, N_Vector ydot, N_Vector *yS, N_Vector *ySdot, void *ud,
-                   N_Vector t1, N_Vector t2) {
-  (void)t1, (void)t2;
-  ode *s = ud;
-  for (int k = 0; k < Ns; k++) {
-    s->Sp[k] = N_VGetArrayPointer(yS[k]);
-    s->dSp[k] = N_VGetArrayPointer(ySdot[k]);
-  }
-  return s->sens(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot), Ns, s->Sp, s->dSp, s->user);
-}
-
 /* a failing set-up call: its name and flag, e.g. "CVodeInit: CV_MEM_FAIL at t=0" */
 #define CV_TRY(fn, ...)                                   \
   do {                                                    \
@@ -102,7 +86,7 @@ static int tr_sens(int Ns, sunrealtype t, N_Vector y, N_Vector ydot, N_Vector *y
 int ode_create(int n, ode_rhs_fn f, ode_jac_fn jac, void *user, const ode_opts *o, double t0, const double *y0,
                ode **out, char *err, size_t errsz) {
   *out = NULL;
-  if (n < 1 || n > ODE_NMAX || !f || (o && o->nsens > 0 && !o->sens)) {
+  if (n < 1 || n > ODE_NMAX || !f) {
     cp_errf(err, errsz, "ode_create: bad problem (n=%d)", n);
     return -1;
   }
@@ -117,10 +101,8 @@ int ode_create(int n, ode_rhs_fn f, ode_jac_fn jac, void *user, const ode_opts *
     ode_opts_default(&s->o);
   if (!s->o.tname) s->o.tname = "t";
   s->n = n;
-  s->nsens = s->o.nsens > 0 ? s->o.nsens : 0;
   s->f = f;
   s->jac = jac;
-  s->sens = s->o.sens;
   s->user = user;
   int flag;
   if ((flag = SUNContext_Create(NULL, &s->ctx)) != 0) {
@@ -133,6 +115,12 @@ int ode_create(int n, ode_rhs_fn f, ode_jac_fn jac, void *user, const ode_opts *
     goto fail;
   }
   memcpy(N_VGetArrayPointer(s->y), y0, sizeof(double) * (size_t)n);
+  /* fused vector operations: a few calls per step instead of dozens (the
+   * vectors are tiny, call overhead dominates); CVODE's clones inherit them */
+  if (N_VEnableFusedOps_Serial(s->y, SUNTRUE) != 0) {
+    cp_errf(err, errsz, "N_VEnableFusedOps_Serial: failed");
+    goto fail;
+  }
   s->cv = CVodeCreate(s->o.method == ODE_BDF ? CV_BDF : CV_ADAMS, s->ctx);
   if (!s->cv) {
     cp_errf(err, errsz, "CVodeCreate: failed");
@@ -160,30 +148,6 @@ int ode_create(int n, ode_rhs_fn f, ode_jac_fn jac, void *user, const ode_opts *
     }
     CV_TRY(CVodeSetNonlinearSolver, s->cv, s->NLS);
   }
-  if (s->nsens > 0) {
-    s->yS = N_VCloneVectorArray(s->nsens, s->y);
-    s->Sp = calloc((size_t)s->nsens, sizeof *s->Sp);
-    s->dSp = calloc((size_t)s->nsens, sizeof *s->dSp);
-    double *atol = malloc(sizeof(double) * (size_t)s->nsens);
-    if (!s->yS || !s->Sp || !s->dSp || !atol) {
-      free(atol);
-      cp_errf(err, errsz, "ode_create: out of memory (sensitivities)");
-      goto fail;
-    }
-    for (int k = 0; k < s->nsens; k++) {
-      N_VConst(0.0, s->yS[k]);
-      atol[k] = s->o.atol;
-    }
-    flag = CVodeSensInit(s->cv, s->nsens, CV_SIMULTANEOUS, tr_sens, s->yS);
-    if (flag == CV_SUCCESS) flag = CVodeSensSStolerances(s->cv, s->o.rtol, atol);
-    free(atol);
-    if (flag != CV_SUCCESS) {
-      ode_errf(err, errsz, "CVodeSensInit/CVodeSensSStolerances", flag, s->o.tname, t0);
-      goto fail;
-    }
-    CV_TRY(CVodeSetSensErrCon, s->cv, SUNTRUE);
-    s->sens_on = 1;
-  }
   *out = s;
   return 0;
 fail:
@@ -197,27 +161,15 @@ void ode_destroy(ode *s) {
   SUNNonlinSolFree(s->NLS);
   SUNLinSolFree(s->LS);
   SUNMatDestroy(s->A);
-  if (s->yS) N_VDestroyVectorArray(s->yS, s->nsens);
-  free(s->Sp);
-  free(s->dSp);
   N_VDestroy(s->y);
   SUNContext_Free(&s->ctx);
   free(s);
 }
 
-int ode_restart(ode *s, double t0, const double *y0, const double *S0, char *err, size_t errsz) {
+int ode_restart(ode *s, double t0, const double *y0, char *err, size_t errsz) {
   memcpy(N_VGetArrayPointer(s->y), y0, sizeof(double) * (size_t)s->n);
   s->stopped = 0;
   CV_TRY(CVodeReInit, s->cv, t0, s->y);
-  if (S0 && s->nsens > 0) {
-    for (int k = 0; k < s->nsens; k++)
-      memcpy(N_VGetArrayPointer(s->yS[k]), S0 + (size_t)k * (size_t)s->n, sizeof(double) * (size_t)s->n);
-    CV_TRY(CVodeSensReInit, s->cv, CV_SIMULTANEOUS, s->yS);
-    s->sens_on = 1;
-  } else if (s->sens_on) {
-    CV_TRY(CVodeSensToggleOff, s->cv);
-    s->sens_on = 0;
-  }
   return 0;
 fail:
   return -1;
@@ -252,19 +204,6 @@ int ode_advance(ode *s, double tout, double *y, double *t, char *err, size_t err
     }
     y[i] = yy[i];
   }
-  return 0;
-}
-
-int ode_sens_get(ode *s, double *S, char *err, size_t errsz) {
-  double t = 0.0;
-  int flag = s->sens_on ? CVodeGetSens(s->cv, &t, s->yS) : CV_ILL_INPUT;
-  if (flag != CV_SUCCESS) {
-    CVodeGetCurrentTime(s->cv, &t);
-    ode_errf(err, errsz, "CVodeGetSens", flag, s->o.tname, t);
-    return -1;
-  }
-  for (int k = 0; k < s->nsens; k++)
-    memcpy(S + (size_t)k * (size_t)s->n, N_VGetArrayPointer(s->yS[k]), sizeof(double) * (size_t)s->n);
   return 0;
 }
 

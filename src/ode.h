@@ -1,4 +1,4 @@
-/* ode.h: y' = f(t, y) (+ forward sensitivities) -> y at requested t: the one SUNDIALS CVODES set-up.
+/* ode.h: y' = f(t, y) -> y at requested t: the one SUNDIALS CVODE set-up.
  *
  * Every integration in cartpend goes through here: the simulation (sim.c),
  * the slow flows (analysis/slowflow.c) and the periodic orbits by shooting
@@ -10,7 +10,8 @@
  * Typical use: ode_opts_default + overrides, ode_create, then ode_advance to
  * each output time (CVODE's interpolant: dense output), ode_stats_get,
  * ode_destroy.  ode_restart starts a new integration with the same
- * solver (shooting integrates one period per call). */
+ * solver (shooting integrates one period per call, its monodromy matrix
+ * from the variational equations appended to the state). */
 #ifndef CP_ODE_H
 #define CP_ODE_H
 
@@ -23,11 +24,6 @@ typedef int (*ode_rhs_fn)(double t, const double *y, double *dy, void *user);
 /* Jacobian df/dy at (t, y), row-major n x n.  Returns as ode_rhs_fn. */
 typedef int (*ode_jac_fn)(double t, const double *y, double *J, void *user);
 
-/* Sensitivity right-hand sides: dS[k] = d/dt S[k] for k < ns, given y and
- * dy = f(t, y) (n values each).  Returns as ode_rhs_fn. */
-typedef int (*ode_sens_fn)(double t, const double *y, const double *dy, int ns, const double *const *S,
-                           double *const *dS, void *user);
-
 typedef enum { ODE_ADAMS = 0, ODE_BDF = 1 } ode_method;
 
 typedef enum {
@@ -38,11 +34,9 @@ typedef enum {
 typedef struct {
   ode_method method;    /* default ODE_ADAMS */
   ode_iter iter;        /* default ODE_FIXED_POINT */
-  double rtol, atol;    /* scalar tolerances (states and sensitivities); default 1e-10, 1e-12 */
+  double rtol, atol;    /* scalar tolerances; default 1e-10, 1e-12 */
   long max_steps;       /* CVODE mxstep between outputs; default 500000 */
   const char *tname;    /* the independent variable's name in error text; default "t" */
-  int nsens;            /* forward sensitivities (simultaneous corrector, in the error test); default 0 */
-  ode_sens_fn sens;     /* their right-hand sides (required when nsens > 0) */
 } ode_opts;
 
 /* Solver statistics since the last ode_create or ode_restart. */
@@ -60,20 +54,17 @@ typedef struct ode ode;
 /* Defaults as listed in ode_opts. */
 void ode_opts_default(ode_opts *o);
 
-/* A solver for y' = f(t, y), y in R^n (1 <= n <= 16), from y(t0) = y0,
- * with jac (NULL allowed) for Newton.  Sensitivities start at zero and are
- * off until ode_restart gives their initial values.  Caller owns *out; free
- * with ode_destroy.  Returns 0 or -1 + err naming the failing call. */
+/* A solver for y' = f(t, y), y in R^n (1 <= n <= 24), from y(t0) = y0,
+ * with jac (NULL allowed) for Newton.  Caller owns *out; free with
+ * ode_destroy.  Returns 0 or -1 + err naming the failing call. */
 int ode_create(int n, ode_rhs_fn f, ode_jac_fn jac, void *user, const ode_opts *o, double t0, const double *y0,
                ode **out, char *err, size_t errsz);
 
 /* Release a solver; accepts NULL. */
 void ode_destroy(ode *s);
 
-/* Start again from y(t0) = y0.  S0 (nsens x n, row-major): initial
- * sensitivities, which switches them on; NULL switches them off.
- * Returns 0 or -1 + err. */
-int ode_restart(ode *s, double t0, const double *y0, const double *S0, char *err, size_t errsz);
+/* Start again from y(t0) = y0 (same solver, fresh history).  Returns 0 or -1 + err. */
+int ode_restart(ode *s, double t0, const double *y0, char *err, size_t errsz);
 
 /* Do not step past tstop (until it is reached once).  Returns 0 or -1 + err. */
 int ode_stop_at(ode *s, double tstop, char *err, size_t errsz);
@@ -82,10 +73,6 @@ int ode_stop_at(ode *s, double tstop, char *err, size_t errsz);
  * time reached.  Returns 0; -1 + err ("CVode: CV_TOO_MUCH_WORK at
  * tau=37.2"; also a non-finite state); -2 + err when f returned < 0. */
 int ode_advance(ode *s, double tout, double *y, double *t, char *err, size_t errsz);
-
-/* Sensitivities at the time last reached, into S (nsens x n, row-major).
- * Returns 0 or -1 + err. */
-int ode_sens_get(ode *s, double *S, char *err, size_t errsz);
 
 /* Statistics (zero for entries CVODE does not report). */
 void ode_stats_get(const ode *s, ode_stats *st);

@@ -1,6 +1,6 @@
 /* test_shoot.c: shooting for periodic orbits of the full equations.
  *
- * - monodromy matrix and dy/dp from CVODES sensitivities = central
+ * - monodromy matrix and dy/dp from the variational equations = central
  *   differences of the flow map;
  * - mu = 0 (cart decoupled from the pendulum): the exact FRC of xi is the
  *   linear oscillator's f / sqrt((1 - p^2)^2 + (c1 p)^2) at every point of

@@ -34,6 +34,7 @@ int main(void) {
   shoot_frc_opts fo;
   shoot_frc_opts_default(&fo);
   fo.ds_max = 4e-3; /* finer branch: interpolation error below the 2e-3 tolerance */
+  fo.turn = 0.0;    /* (fixed small steps) */
   shoot_frc frc;
   CHECK_MSG(shoot_frc_trace(s, &fo, &frc, err, sizeof err) == 0, "%s", err);
   CHECK(frc.nbranch == 1);

@@ -3,6 +3,7 @@
  * slow up-sweep in time follows the stable lower branch up to that fold and
  * jumps off it at the first step past it (onto motion that no longer settles:
  * the upper branch is unstable there, past a Neimark-Sacker point). */
+#include <math.h>
 #include <stdlib.h>
 
 #include "check.h"
@@ -55,15 +56,19 @@ int main(void) {
       CHECK(ratio > 1.3);
       /* before the fold: every point settled on the exact stable branch */
       for (int i = 0; i < first_past; i++) {
-        double best = 1e9, amp = NAN;
-        for (int j = 0; j < b->np; j++) {
-          if (b->stable[j] != 1) continue;
-          double dl = fabs(b->lam[j] - sw->sigma1[i]);
-          if (dl < best) best = dl, amp = b->aux[(size_t)j * (size_t)b->naux + SHOOT_AUX_AMP_XI];
+        /* the exact amplitude there: linear between the two stable branch
+         * points around sigma1 (the adaptive steps sample it sparsely) */
+        double amp = NAN, sg = sw->sigma1[i];
+        for (int j = 0; j + 1 < b->np && isnan(amp); j++) {
+          double l0 = b->lam[j], l1 = b->lam[j + 1];
+          if (b->stable[j] != 1 || b->stable[j + 1] != 1 || !((l0 <= sg && sg <= l1) || (l1 <= sg && sg <= l0)))
+            continue;
+          double a0 = b->aux[(size_t)j * (size_t)b->naux + SHOOT_AUX_AMP_XI];
+          double a1 = b->aux[(size_t)(j + 1) * (size_t)b->naux + SHOOT_AUX_AMP_XI];
+          amp = l1 != l0 ? a0 + (sg - l0) / (l1 - l0) * (a1 - a0) : a0;
         }
         CHECK(sw->converged[i] == 1);
-        CHECK_MSG(best < 2e-3 && fabs(sw->amp_xi[i] - amp) <= 0.02 * amp, "sigma1 %g: sweep %g, exact %g (dl %g)",
-                  sw->sigma1[i], sw->amp_xi[i], amp, best);
+        CHECK_MSG(fabs(sw->amp_xi[i] - amp) <= 0.02 * amp, "sigma1 %g: sweep %g, exact %g", sg, sw->amp_xi[i], amp);
       }
     }
   }

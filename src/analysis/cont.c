@@ -40,6 +40,8 @@ void cont_opts_default(cont_opts *o) {
   o->locate = 1;
   o->locate_tol = 1e-9;
   o->detect_loop = 1;
+  o->chord = 0;
+  o->turn_target = 0.0;
 }
 
 const char *cont_event_name(cont_event_kind k) {
@@ -91,6 +93,7 @@ typedef struct {
   double *x;         /* n scratch state */
   double *zt;        /* N scratch */
   double *wr, *wi, *aux; /* test output */
+  double *zo, *Fo;   /* chord corrector: previous iterate (N) and its residual (n) */
   long nres, njac, ntest;
 } ws_t;
 
@@ -177,24 +180,54 @@ static int tangent(ws_t *ws, const double *tprev, double *tn) {
   return 0;
 }
 
-/* Corrector: from zp, Newton on [F(z); t.(z - zp)] = 0.  On success z holds
- * the point, ws->J/ws->F its Jacobian and residual, *iters the count. */
-static int correct(ws_t *ws, const double *zp, const double *t, double *z, int *iters) {
+/* Broyden's rank-one update of ws->J (unscaled) from the step z - zo and
+ * the residual change F - Fo: superlinear convergence without Jacobians. */
+static void broyden(ws_t *ws, const double *z) {
   int n = ws->n, N = ws->N;
+  double dx[64], dd = 0.0;
+  if (N > 64) return;
+  for (int j = 0; j < N; j++) {
+    dx[j] = (z[j] - ws->zo[j]) / (j == n ? ws->w : 1.0);
+    dd += dx[j] * dx[j];
+  }
+  if (!(dd > 0.0)) return;
+  for (int i = 0; i < n; i++) {
+    double r = ws->F[i] - ws->Fo[i];
+    for (int j = 0; j < N; j++) r -= ws->J[i * N + j] * dx[j];
+    for (int j = 0; j < N; j++) ws->J[i * N + j] += r * dx[j] / dd;
+  }
+}
+
+/* Corrector: from zp, Newton on [F(z); t.(z - zp)] = 0.  On success z holds
+ * the point, ws->J/ws->F its Jacobian and residual, *iters the count.  In
+ * chord mode the Jacobian of the last evaluated point is carried on with
+ * Broyden updates while F contracts at least 4x per iteration (only F is
+ * evaluated), evaluated afresh when it does not, and once more at the
+ * converged point (its tangent and the next step start from it). */
+static int correct(ws_t *ws, const double *zp, const double *t, double *z, int *iters) {
+  int n = ws->n, N = ws->N, chord = ws->o->chord, fresh = !chord;
   memcpy(z, zp, sizeof(double) * (size_t)N);
   double prev = INFINITY;
   for (int it = 0; it <= ws->o->newton_max; it++) {
-    if (eval_jac(ws, z) != 0) return -1;
+    if ((fresh ? eval_jac(ws, z) : eval_res(ws, z, ws->F)) != 0) return -1;
     double fn = norm_inf(n, ws->F);
     if (!isfinite(fn)) return -1;
     if (fn <= ws->o->tol) {
+      /* the tangent and the next step need the Jacobian here */
+      if (!fresh && eval_jac(ws, z) != 0) return -1;
       *iters = it;
       return 0;
     }
     /* diverging: give up early so the step gets shortened */
     if (it >= 2 && fn > 2.0 * prev) return -1;
+    if (chord && !fresh && it > 0) broyden(ws, z);
+    fresh = !chord || fn > 0.25 * prev;
     prev = fn;
     if (it == ws->o->newton_max) break;
+    if (chord) {
+      memcpy(ws->zo, z, sizeof(double) * (size_t)N);
+      memcpy(ws->Fo, ws->F, sizeof(double) * (size_t)n);
+    }
     build_bordered(ws, t);
     double border = 0.0;
     for (int j = 0; j < N; j++) border += t[j] * (z[j] - zp[j]);
@@ -239,7 +272,7 @@ static int ws_init(ws_t *ws, const cont_problem *pb, const cont_opts *o) {
   ws->w = (o->lam_weight > 0.0) ? o->lam_weight : 1.0;
   size_t n = (size_t)pb->n, N = n + 1;
   size_t ne = (size_t)(pb->neig > 0 ? pb->neig : 1), na = (size_t)(pb->naux > 0 ? pb->naux : 1);
-  ws->J = malloc(sizeof(double) * (n * N + N * N + N + n + n + N + 2 * ne + na));
+  ws->J = malloc(sizeof(double) * (n * N + N * N + N + n + n + N + 2 * ne + na + N + n));
   if (!ws->J) return -1;
   ws->A = ws->J + n * N;
   ws->r = ws->A + N * N;
@@ -249,6 +282,8 @@ static int ws_init(ws_t *ws, const cont_problem *pb, const cont_opts *o) {
   ws->wr = ws->zt + N;
   ws->wi = ws->wr + ne;
   ws->aux = ws->wi + ne;
+  ws->zo = ws->aux + na;
+  ws->Fo = ws->zo + N;
   return 0;
 }
 
@@ -580,9 +615,14 @@ static int trace_dir(ws_t *ws, const double *z0, const double *J0, int dir, cont
   const cont_opts *o = ws->o;
   int n = ws->n, N = ws->N;
   size_t nJ = (size_t)n * (size_t)N;
-  double *mem = malloc(sizeof(double) * (size_t)(6 * N));
+  double *mem = malloc(sizeof(double) * ((size_t)(7 * N) + 2 * nJ));
   if (!mem) return -1;
+  /* chord mode: the Jacobians at the last two points, extrapolated to the
+   * predicted one (the corrector then contracts at O(ds^2), not O(ds)) */
+  double *Jk = mem + 7 * N, *Jk1 = Jk + nJ;
   double *z = mem, *t = mem + N, *zp = mem + 2 * N, *zn = mem + 3 * N, *tn = mem + 4 * N, *t0 = mem + 5 * N;
+  double *curv = mem + 6 * N; /* chord mode: dt/ds from the last two tangents (second-order predictor) */
+  double ds_last = 0.0;
   int rc = 0;
   memcpy(z, z0, sizeof(double) * (size_t)N);
   memcpy(ws->J, J0, sizeof(double) * nJ);
@@ -604,6 +644,7 @@ static int trace_dir(ws_t *ws, const double *z0, const double *J0, int dir, cont
   if ((t[n] < 0.0) != (dir < 0))
     for (int i = 0; i < N; i++) t[i] = -t[i];
   memcpy(t0, t, sizeof(double) * (size_t)N);
+  memcpy(Jk, J0, sizeof(double) * nJ);
   if (branch_push(ws, b, z, t[n]) != 0) {
     free(mem);
     return -1;
@@ -614,6 +655,12 @@ static int trace_dir(ws_t *ws, const double *z0, const double *J0, int dir, cont
   while (b->np < o->max_points) {
     int it = 0;
     for (int i = 0; i < N; i++) zp[i] = z[i] + ds * t[i];
+    if (o->chord && ds_last > 0.0) {
+      for (int i = 0; i < N; i++) zp[i] += 0.5 * ds * ds * curv[i];
+      for (size_t i = 0; i < nJ; i++) ws->J[i] = Jk[i] + (ds / ds_last) * (Jk[i] - Jk1[i]);
+    } else if (o->chord) {
+      memcpy(ws->J, Jk, sizeof(double) * nJ);
+    }
     int cr = correct(ws, zp, t, zn, &it);
     if (cr == 0) cr = tangent(ws, t, tn);
     if (cr == 0) {
@@ -644,6 +691,9 @@ static int trace_dir(ws_t *ws, const double *z0, const double *J0, int dir, cont
       *stop = CONT_STOP_BOUND;
       break;
     }
+    /* the converged point's own Jacobian, before events overwrite ws->J */
+    memcpy(Jk1, Jk, sizeof(double) * nJ);
+    memcpy(Jk, ws->J, sizeof(double) * nJ);
     rc = branch_push(ws, b, zn, tn[n]);
     if (rc == 0) rc = detect_events(ws, b, z, t, zn, ds);
     if (rc != 0) break;
@@ -659,12 +709,26 @@ static int trace_dir(ws_t *ws, const double *z0, const double *J0, int dir, cont
         break;
       }
     }
+    double grow = 1.0, ds_taken = ds;
+    if (it <= o->newton_fast)
+      grow = 1.5;
+    else if (it >= o->newton_max - 1)
+      grow = 0.7;
+    if (o->turn_target > 0.0) {
+      /* curvature: aim at turn_target between successive tangents */
+      double dot = 0.0;
+      for (int i = 0; i < N; i++) dot += t[i] * tn[i];
+      double ang = acos(fmax(-1.0, fmin(1.0, dot)));
+      grow = fmin(grow, ang > 0.0 ? fmax(0.5, fmin(2.0, o->turn_target / ang)) : 2.0);
+    }
+    if (grow > 1.0)
+      ds = fmin(grow * ds, o->ds_max);
+    else if (grow < 1.0)
+      ds = fmax(grow * ds, o->ds_min);
+    for (int i = 0; i < N; i++) curv[i] = (tn[i] - t[i]) / ds_taken;
+    ds_last = ds_taken;
     memcpy(z, zn, sizeof(double) * (size_t)N);
     memcpy(t, tn, sizeof(double) * (size_t)N);
-    if (it <= o->newton_fast)
-      ds = fmin(1.5 * ds, o->ds_max);
-    else if (it >= o->newton_max - 1)
-      ds = fmax(0.7 * ds, o->ds_min);
   }
   free(mem);
   return rc;

@@ -68,6 +68,11 @@ typedef struct {
   int locate;               /* 1: refine event positions by secant iteration on the step */
   double locate_tol;        /* event location: |test function step| tolerance on ds */
   int detect_loop;          /* 1: stop when the branch returns to its start (isola) */
+  int chord;                /* 1: the corrector reuses the last Jacobian and evaluates only F while F
+                               contracts fast (>= 4x per iteration), a fresh Jacobian otherwise and at
+                               the converged point (for its tangent); for costly Jacobians (shooting) */
+  double turn_target;       /* > 0: the step also follows the curvature: it grows or shrinks (x0.5..2)
+                               so the tangent turns about this angle (rad) per step; 0: off */
 } cont_opts;
 
 typedef enum {
@@ -115,7 +120,8 @@ typedef struct {
 
 /* Defaults: ds0 1e-2, ds in [1e-8, 5e-2], lam in [-1e300, 1e300], 2000 points,
  * dir +1, 8 Newton iterations (fast <= 3), tol 1e-10, max_turn 0.3 rad,
- * fd_rel 1e-7, lam_weight 1, stab_tol 1e-9, locate on (1e-9), loop detection on. */
+ * fd_rel 1e-7, lam_weight 1, stab_tol 1e-9, locate on (1e-9), loop detection on,
+ * chord off, turn_target 0 (off). */
 void cont_opts_default(cont_opts *o);
 
 /* Newton at fixed lam on F(x, lam) = 0 (x updated in place), to o->tol.

@@ -1,5 +1,6 @@
-/* shoot.c: periodic orbits of the full equations by shooting (CVODES with
- * forward sensitivities), Floquet multipliers, continuation in sigma1. */
+/* shoot.c: periodic orbits of the full equations by shooting (CVODE, the
+ * flow with its variational equations), Floquet multipliers, continuation
+ * in sigma1. */
 #include "shoot.h"
 
 #include <complex.h>
@@ -13,14 +14,21 @@
 #include "log.h"
 #include "ode.h"
 
-#define NS 5 /* sensitivities: 4 initial conditions + p */
+#define NS 5 /* variational columns: 4 initial conditions + p */
 #define TWO_PI 6.283185307179586476925286766559
 
 struct shooter {
   cp_params P;         /* P.p set per call */
   cp_model model;
   shoot_opts o;
-  ode *ode;            /* CVODES memory reused between periods */
+  ode *ode;            /* the flow alone, reused between periods */
+  ode *var;            /* the flow with its variational equations (rhs_var) */
+  /* the last period integrated with the variational equations and samples (the
+   * corrector's Jacobian at a converged point): its monodromy matrix and
+   * samples describe that orbit without integrating it again */
+  int kept;
+  double kept_p, kept_y0[4], kept_M[16];
+  double *kept_samp;   /* nsamples x 4 */
   long nperiods;
   char err[256];       /* last failure, for the continuation callbacks */
 };
@@ -39,6 +47,8 @@ void shoot_frc_opts_default(shoot_frc_opts *o) {
   o->ds0 = 2e-3;
   o->ds_max = 1e-2;
   o->max_points = 4000;
+  o->turn = 0.1;
+  o->ds_max_turn = 0.1;
 }
 
 long shoot_nperiods(const shooter *s) { return s ? s->nperiods : 0; }
@@ -62,19 +72,26 @@ static int jac(double s, const double *y, double *J, void *user) {
   return 0;
 }
 
-/* sensitivities: S_i' = (J/p) S_i for the initial conditions; the p one adds
- * dg/dp = -g/p (the forcing cos(s) does not depend on p at fixed s) */
-static int rhs_sens(double s, const double *y, const double *g, int Ns, const double *const *S, double *const *D,
-                    void *user) {
+/* The flow and its variational equations as one system u = (y, S_0..S_4),
+ * S_k = dy/dy0_k (k < 4) and S_4 = dy/dp: S_k' = (J/p) S_k, and the p one
+ * adds dg/dp = -g/p (the forcing cos(s) does not depend on p at fixed s).
+ * One 24-vector costs CVODE little more per step than the 4-vector alone
+ * (its work per step is call overhead on tiny vectors), where CVODES's
+ * forward-sensitivity machinery cost six times a plain period. */
+static int rhs_var(double s, const double *u, double *du, void *user) {
   shooter *sh = user;
   double J[16], p = sh->P.p;
-  if (model_jac(&sh->P, sh->model, s / p, y, J) != 0) return 1;
-  for (int k = 0; k < Ns; k++) {
+  if (model_rhs(&sh->P, sh->model, s / p, u, du) != 0) return 1; /* singular mass matrix: retry */
+  if (model_jac(&sh->P, sh->model, s / p, u, J) != 0) return 1;
+  for (int i = 0; i < 4; i++) du[i] /= p;
+  for (int k = 0; k < NS; k++) {
+    const double *S = u + 4 + 4 * k;
+    double *D = du + 4 + 4 * k;
     for (int i = 0; i < 4; i++) {
       double acc = 0.0;
-      for (int j = 0; j < 4; j++) acc += J[i * 4 + j] * S[k][j];
-      D[k][i] = acc / p;
-      if (k == 4) D[k][i] -= g[i] / p;
+      for (int j = 0; j < 4; j++) acc += J[i * 4 + j] * S[j];
+      D[i] = acc / p;
+      if (k == 4) D[i] -= du[i] / p;
     }
   }
   return 0;
@@ -95,7 +112,14 @@ int shoot_create(const cp_params *P, cp_model model, const shoot_opts *o, shoote
   else
     shoot_opts_default(&s->o);
   if (s->o.nsamples < 8) s->o.nsamples = 8;
-  /* Adams: the equations are not stiff; Newton with the analytic Jacobian */
+  s->kept_samp = malloc(sizeof(double) * (size_t)s->o.nsamples * 4);
+  if (!s->kept_samp) {
+    cp_errf(err, errsz, "shoot_create: out of memory");
+    free(s);
+    return -1;
+  }
+  /* Adams: the equations are not stiff; Newton with the analytic Jacobian
+   * for the flow, functional iteration for the 24-dimensional system */
   ode_opts oo;
   ode_opts_default(&oo);
   oo.method = ODE_ADAMS;
@@ -104,10 +128,13 @@ int shoot_create(const cp_params *P, cp_model model, const shoot_opts *o, shoote
   oo.atol = s->o.atol;
   oo.max_steps = s->o.max_steps;
   oo.tname = "s";
-  oo.nsens = NS;
-  oo.sens = rhs_sens;
-  static const double zero[4] = {0, 0, 0, 0};
+  static const double zero[4 + 4 * NS] = {0};
   if (ode_create(4, rhs, jac, s, &oo, 0.0, zero, &s->ode, err, errsz) != 0) {
+    shoot_destroy(s);
+    return -1;
+  }
+  oo.iter = ODE_FIXED_POINT;
+  if (ode_create(4 + 4 * NS, rhs_var, NULL, s, &oo, 0.0, zero, &s->var, err, errsz) != 0) {
     shoot_destroy(s);
     return -1;
   }
@@ -118,6 +145,8 @@ int shoot_create(const cp_params *P, cp_model model, const shoot_opts *o, shoote
 void shoot_destroy(shooter *s) {
   if (!s) return;
   ode_destroy(s->ode);
+  ode_destroy(s->var);
+  free(s->kept_samp);
   free(s);
 }
 
@@ -129,32 +158,30 @@ int shoot_flow(shooter *s, double p, const double y0[4], double yT[4], double *M
     return -1;
   }
   s->P.p = p;
-  /* sensitivities start at the identity in y0 and zero in p */
-  double S[NS * 4] = {0};
-  for (int k = 0; k < 4; k++) S[k * 4 + k] = 1.0;
-  if (ode_restart(s->ode, 0.0, y0, want_sens ? S : NULL, err, errsz) != 0) return -1;
-  if (ode_stop_at(s->ode, TWO_PI, err, errsz) != 0) return -1;
+  /* the variational part starts at the identity in y0 and zero in p */
+  double u[4 + 4 * NS] = {0};
+  memcpy(u, y0, sizeof(double) * 4);
+  for (int k = 0; k < 4; k++) u[4 + 4 * k + k] = 1.0;
+  ode *o = want_sens ? s->var : s->ode;
+  if (ode_restart(o, 0.0, u, err, errsz) != 0) return -1;
+  if (ode_stop_at(o, TWO_PI, err, errsz) != 0) return -1;
   s->nperiods++;
   int ns = samp ? s->o.nsamples : 1;
-  double t = 0.0, y[4];
+  double t = 0.0;
   if (samp)
     for (int i = 0; i < 4; i++) samp[i] = y0[i];
   for (int k = 1; k <= ns; k++) {
     double tout = (k == ns) ? TWO_PI : TWO_PI * k / ns;
-    if (ode_advance(s->ode, tout, y, &t, err, errsz) != 0) return -1;
+    if (ode_advance(o, tout, u, &t, err, errsz) != 0) return -1;
     if (samp && k < ns)
-      for (int i = 0; i < 4; i++) samp[k * 4 + i] = y[i];
+      for (int i = 0; i < 4; i++) samp[k * 4 + i] = u[i];
   }
-  for (int i = 0; i < 4; i++) yT[i] = y[i];
-  if (want_sens) {
-    if (ode_sens_get(s->ode, S, err, errsz) != 0) return -1;
-    for (int k = 0; k < NS; k++) {
-      for (int i = 0; i < 4; i++) {
-        if (k < 4 && M) M[i * 4 + k] = S[k * 4 + i];
-        if (k == 4 && dydp) dydp[i] = S[k * 4 + i];
-      }
+  for (int i = 0; i < 4; i++) yT[i] = u[i];
+  for (int k = 0; want_sens && k < NS; k++)
+    for (int i = 0; i < 4; i++) {
+      if (k < 4 && M) M[i * 4 + k] = u[4 + 4 * k + i];
+      if (k == 4 && dydp) dydp[i] = u[4 + 4 * k + i];
     }
-  }
   return 0;
 }
 
@@ -171,16 +198,28 @@ void shoot_linear_guess(const cp_params *P, double p, double y0[4]) {
   y0[3] = -p * cimag(q2);
 }
 
+/* One period from y0 at p with the variational equations and samples, kept (see struct
+ * shooter); dydp may be NULL. */
+static int flow_kept(shooter *s, double p, const double y0[4], double yT[4], double *dydp, char *err,
+                     size_t errsz) {
+  s->kept = 0;
+  if (shoot_flow(s, p, y0, yT, s->kept_M, dydp, s->kept_samp, err, errsz) != 0) return -1;
+  s->kept = 1;
+  s->kept_p = p;
+  memcpy(s->kept_y0, y0, sizeof s->kept_y0);
+  return 0;
+}
+
 int shoot_describe(shooter *s, double p, const double y0[4], shoot_orbit *orb, char *err, size_t errsz) {
-  int ns = s->o.nsamples;
-  double *samp = malloc(sizeof(double) * (size_t)ns * 4);
-  if (!samp) {
-    cp_errf(err, errsz, "shoot_describe: out of memory");
-    return -1;
+  int ns = s->o.nsamples, rc = 0;
+  const double *samp = s->kept_samp;
+  /* the same period as the one kept: same numbers, no second integration */
+  if (!(s->kept && s->kept_p == p && memcmp(s->kept_y0, y0, sizeof s->kept_y0) == 0)) {
+    double yT[4];
+    rc = flow_kept(s, p, y0, yT, NULL, err, errsz);
   }
-  double yT[4];
-  int rc = shoot_flow(s, p, y0, yT, orb->M, NULL, samp, err, errsz);
   if (rc == 0) {
+    memcpy(orb->M, s->kept_M, sizeof orb->M);
     orb->sigma1 = p - 1.0;
     memcpy(orb->y0, y0, sizeof(double) * 4);
     if (la_eig(4, orb->M, orb->mult_re, orb->mult_im) != 0) {
@@ -214,7 +253,6 @@ int shoot_describe(shooter *s, double p, const double y0[4], shoot_orbit *orb, c
     orb->mean_th = tmean / ns;
     orb->stable = cont_classify(CONT_SPEC_FLOQUET, 4, orb->mult_re, orb->mult_im, 1e-7, NULL);
   }
-  free(samp);
   return rc;
 }
 
@@ -230,8 +268,10 @@ static int cb_res(void *user, const double *x, double lam, double *F) {
 
 static int cb_jac(void *user, const double *x, double lam, double *J, double *F, int *fw) {
   shooter *s = user;
-  double yT[4], M[16], dp[4];
-  if (shoot_flow(s, 1.0 + lam, x, yT, M, dp, NULL, s->err, sizeof s->err) != 0) return -1;
+  double yT[4], dp[4];
+  /* kept: at a converged point the test callback describes this same period */
+  if (flow_kept(s, 1.0 + lam, x, yT, dp, s->err, sizeof s->err) != 0) return -1;
+  const double *M = s->kept_M;
   for (int i = 0; i < 4; i++) {
     for (int j = 0; j < 4; j++) J[i * 5 + j] = M[i * 4 + j] - (i == j ? 1.0 : 0.0);
     J[i * 5 + 4] = dp[i]; /* d/dsigma1 = d/dp */
@@ -340,6 +380,15 @@ int shoot_frc_trace(shooter *s, const shoot_frc_opts *o, shoot_frc *out, char *e
   co.ds_max = o->ds_max;
   co.max_points = o->max_points;
   co.detect_loop = 0;
+  /* a Jacobian is a period with the variational equations: the corrector iterates on
+   * the residual alone (a period without) while that converges fast */
+  co.chord = 1;
+  co.newton_max = 10;
+  co.newton_fast = 4;
+  if (o->turn > 0.0) {
+    co.turn_target = o->turn;
+    co.ds_max = o->ds_max_turn;
+  }
 
   /* the small-amplitude state at either end, polished from the linear response */
   double ylo[4], yhi[4];

@@ -3,8 +3,8 @@
  * Time is rescaled by s = p tau so the forcing period is always 2 pi:
  * dy/ds = g(y, s; p) = f(y, tau = s/p)/p with the forcing f cos(s).  The
  * state stays y = (xi, dxi/dtau, th, dth/dtau).  One period of the flow map
- * y0 -> y(2 pi) is integrated with CVODES and its forward sensitivities
- * (analytic sensitivity right-hand side from model_jac): the monodromy
+ * y0 -> y(2 pi) is integrated with CVODE, alone or together with its
+ * variational equations (from model_jac, in the error test): the monodromy
  * matrix M = dy(2 pi)/dy0 and dy(2 pi)/dp.  A periodic orbit solves
  * y(2 pi) - y0 = 0 (Newton, or continuation in sigma1 with cont.h); its
  * Floquet multipliers are the eigenvalues of M. */
@@ -18,7 +18,7 @@
 
 /* Integration settings. */
 typedef struct {
-  double rtol, atol;   /* CVODES tolerances (state and sensitivities); default 1e-10, 1e-12 */
+  double rtol, atol;   /* CVODE tolerances (state and variational equations); default 1e-10, 1e-12 */
   long max_steps;      /* CVODE mxstep per period; default 20000 */
   int nsamples;        /* samples per period for harmonics and peak-to-peak (>= 8); default 128 */
   double newton_tol;   /* |y(2 pi) - y0|_inf accepted as periodic; default 1e-9 */
@@ -43,7 +43,7 @@ enum {
   SHOOT_AUX_PHASE_XI, SHOOT_AUX_PHASE_TH, SHOOT_AUX_MEAN_TH, SHOOT_NAUX
 };
 
-/* Opaque integrator (CVODES memory reused between periods). */
+/* Opaque integrator (CVODE memory reused between periods). */
 typedef struct shooter shooter;
 
 /* Defaults listed in shoot_opts. */
@@ -58,7 +58,7 @@ int shoot_create(const cp_params *P, cp_model model, const shoot_opts *o, shoote
 void shoot_destroy(shooter *s);
 
 /* One period of the flow map at p: y0 -> yT.  With M (16) non-NULL also the
- * monodromy matrix, with dydp (4) non-NULL also dyT/dp (sensitivities).
+ * monodromy matrix, with dydp (4) non-NULL also dyT/dp (variational equations).
  * With samp (nsamples x 4) non-NULL the state at s = 2 pi k / nsamples,
  * k = 0..nsamples-1.  Returns 0 or -1 + err ("CVode: CV_TOO_MUCH_WORK ..."). */
 int shoot_flow(shooter *s, double p, const double y0[4], double yT[4], double *M, double *dydp, double *samp,
@@ -84,8 +84,12 @@ void shoot_problem(shooter *s, cont_problem *pb);
 /* Options of the exact frequency response. */
 typedef struct {
   double sigma1_min, sigma1_max; /* range of p - 1 */
-  double ds0, ds_max;            /* arclength steps (norm of (y0, sigma1)) */
+  double ds0, ds_max;            /* arclength steps (norm of (y0, sigma1)): first, largest */
   int max_points;                /* per branch */
+  /* > 0: adaptive steps in shoot_frc_trace: as long as the corrector
+   * converges fast and the tangent turns about `turn` (rad) per step, up to
+   * ds_max_turn (ds_max is then unused); 0: steps up to ds_max */
+  double turn, ds_max_turn;
 } shoot_frc_opts;
 
 /* Exact FRC branches (caller owns; free with shoot_frc_free). */
@@ -96,7 +100,7 @@ typedef struct {
   long nperiods;                 /* integrated periods (flow maps) */
 } shoot_frc;
 
-/* Defaults: sigma1 in [-0.1, 0.1], ds0 2e-3, ds_max 1e-2, 4000 points. */
+/* Defaults: sigma1 in [-0.1, 0.1], ds0 2e-3, ds_max 1e-2, 4000 points, turn 0.1 rad, ds_max_turn 0.1. */
 void shoot_frc_opts_default(shoot_frc_opts *o);
 
 /* Trace the periodic orbits over [sigma1_min, sigma1_max] through folds:

@@ -59,7 +59,7 @@ typedef int (*sf_ode_fn)(double t, const double *y, double *dy, void *user);
 /* Optional dense Jacobian df/dy (row-major n x n) of an sf_ode_fn. */
 typedef int (*sf_ode_jac_fn)(double t, const double *y, double *J, void *user);
 
-/* Integrate y' = f(t, y) (dimension n <= 16) with CVODES BDF/Newton and a dense
+/* Integrate y' = f(t, y) (dimension n <= 16) with CVODE BDF/Newton and a dense
  * linear solver (Jacobian from jac, or CVODE's difference quotients if NULL)
  * from y0 at t[0]; writes y at the nt increasing times t[] into out
  * (nt x n).  Every SUNDIALS return is checked; failures name the call and
