@@ -181,7 +181,8 @@ static int tangent(ws_t *ws, const double *tprev, double *tn) {
 }
 
 /* Broyden's rank-one update of ws->J (unscaled) from the step z - zo and
- * the residual change F - Fo: superlinear convergence without Jacobians. */
+ * the residual change F - Fo: superlinear convergence without Jacobians
+ * (systems up to 63 unknowns; larger ones iterate on the plain chord). */
 static void broyden(ws_t *ws, const double *z) {
   int n = ws->n, N = ws->N;
   double dx[64], dd = 0.0;

@@ -68,9 +68,11 @@ typedef struct {
   int locate;               /* 1: refine event positions by secant iteration on the step */
   double locate_tol;        /* event location: |test function step| tolerance on ds */
   int detect_loop;          /* 1: stop when the branch returns to its start (isola) */
-  int chord;                /* 1: the corrector reuses the last Jacobian and evaluates only F while F
-                               contracts fast (>= 4x per iteration), a fresh Jacobian otherwise and at
-                               the converged point (for its tangent); for costly Jacobians (shooting) */
+  int chord;                /* 1, for costly Jacobians (shooting): the corrector starts from the
+                               Jacobians of the last two points extrapolated, updates it (Broyden)
+                               and evaluates only F while F contracts >= 4x per iteration, a fresh
+                               Jacobian otherwise and at the converged point (its tangent); the
+                               predictor is second order (the last two tangents) */
   double turn_target;       /* > 0: the step also follows the curvature: it grows or shrinks (x0.5..2)
                                so the tangent turns about this angle (rad) per step; 0: off */
 } cont_opts;

@@ -354,7 +354,8 @@ static int write_sweep_csv(const analysis_ctx *x, int d, const sweep_result *sw,
   analysis_file f;
   if (analysis_file_open(&f, x->outdir, d == 0 ? "sweep_up.csv" : "sweep_down.csv", err, errsz) != 0) return -1;
   FILE *fp = f.fp;
-  fprintf(fp, "# %s-sweep in time of the %s equations (state carried over between sigma1 values)\n",
+  fprintf(fp, "# %s-sweep in time of the %s equations (state carried over between sigma1 values; where not "
+              "converged, the amplitudes are the largest over the last periods of the modulated motion)\n",
           d == 0 ? "up" : "down", analysis_model_name(x->c));
   fprintf(fp, "sigma1,amp_xi,amp_theta,ptp_xi,ptp_theta,max_abs_multiplier,periods,converged\n");
   for (int j = 0; j < sw->n; j++)
@@ -383,11 +384,15 @@ int analysis_run_sweeps(analysis_ctx *x, char *err, size_t errsz) {
     return oom(err, errsz, "sweeps");
   }
   m->nbranch = 2;
+  /* up and down at once, on both cores */
+  sweep_result *both[2] = {NULL, NULL};
+  char eb[2][256] = {"", ""};
+  sweep_run_both(s, &wo, &both[0], &both[1], eb[0], eb[1], sizeof eb[0]);
   for (int d = 0; d < 2 && rc == 0; d++) {
-    sweep_result *sw = NULL;
-    char e2[256] = "";
-    if (sweep_run(s, &wo, d == 0 ? 1 : -1, NULL, &sw, e2, sizeof e2) != 0) {
-      analysis_warn(x->res, "sweep %s failed: %s", d == 0 ? "up" : "down", e2);
+    sweep_result *sw = both[d];
+    both[d] = NULL;
+    if (!sw) {
+      analysis_warn(x->res, "sweep %s failed: %s", d == 0 ? "up" : "down", eb[d]);
       continue;
     }
     analysis_branch *ab = &m->br[d];
@@ -409,6 +414,7 @@ int analysis_run_sweeps(analysis_ctx *x, char *err, size_t errsz) {
     }
     sweep_destroy(sw);
   }
+  sweep_destroy(both[1]); /* left over when the up-sweep's output failed */
   if (rc == 0 && analysis_out_finish(m, NULL) != 0) rc = oom(err, errsz, "sweeps");
   m->done = rc == 0;
   shoot_destroy(s);

@@ -142,6 +142,10 @@ int shoot_create(const cp_params *P, cp_model model, const shoot_opts *o, shoote
   return 0;
 }
 
+int shoot_clone(const shooter *s, shooter **out, char *err, size_t errsz) {
+  return shoot_create(&s->P, s->model, &s->o, out, err, errsz);
+}
+
 void shoot_destroy(shooter *s) {
   if (!s) return;
   ode_destroy(s->ode);
@@ -210,9 +214,35 @@ static int flow_kept(shooter *s, double p, const double y0[4], double yT[4], dou
   return 0;
 }
 
+/* First harmonics, peak-to-peak and mean of one period's ns samples into orb. */
+static void harmonics(const double *samp, int ns, shoot_orbit *orb) {
+  /* first harmonic by the periodic trapezoid rule (spectrally accurate) */
+  double complex cx = 0.0, ct = 0.0;
+  double xmin = INFINITY, xmax = -INFINITY, tmin = INFINITY, tmax = -INFINITY, tmean = 0.0;
+  for (int k = 0; k < ns; k++) {
+    double sk = TWO_PI * k / ns, xi = samp[k * 4], th = samp[k * 4 + 2];
+    double complex e = cexp(-I * sk);
+    cx += xi * e;
+    ct += th * e;
+    xmin = fmin(xmin, xi);
+    xmax = fmax(xmax, xi);
+    tmin = fmin(tmin, th);
+    tmax = fmax(tmax, th);
+    tmean += th;
+  }
+  cx *= 2.0 / ns;
+  ct *= 2.0 / ns;
+  orb->amp_xi = cabs(cx);
+  orb->amp_th = cabs(ct);
+  orb->phase_xi = -carg(cx);
+  orb->phase_th = -carg(ct);
+  orb->ptp_xi = xmax - xmin;
+  orb->ptp_th = tmax - tmin;
+  orb->mean_th = tmean / ns;
+}
+
 int shoot_describe(shooter *s, double p, const double y0[4], shoot_orbit *orb, char *err, size_t errsz) {
-  int ns = s->o.nsamples, rc = 0;
-  const double *samp = s->kept_samp;
+  int rc = 0;
   /* the same period as the one kept: same numbers, no second integration */
   if (!(s->kept && s->kept_p == p && memcmp(s->kept_y0, y0, sizeof s->kept_y0) == 0)) {
     double yT[4];
@@ -228,31 +258,28 @@ int shoot_describe(shooter *s, double p, const double y0[4], shoot_orbit *orb, c
     }
   }
   if (rc == 0) {
-    /* first harmonic by the periodic trapezoid rule (spectrally accurate) */
-    double complex cx = 0.0, ct = 0.0;
-    double xmin = INFINITY, xmax = -INFINITY, tmin = INFINITY, tmax = -INFINITY, tmean = 0.0;
-    for (int k = 0; k < ns; k++) {
-      double sk = TWO_PI * k / ns, xi = samp[k * 4], th = samp[k * 4 + 2];
-      double complex e = cexp(-I * sk);
-      cx += xi * e;
-      ct += th * e;
-      xmin = fmin(xmin, xi);
-      xmax = fmax(xmax, xi);
-      tmin = fmin(tmin, th);
-      tmax = fmax(tmax, th);
-      tmean += th;
-    }
-    cx *= 2.0 / ns;
-    ct *= 2.0 / ns;
-    orb->amp_xi = cabs(cx);
-    orb->amp_th = cabs(ct);
-    orb->phase_xi = -carg(cx);
-    orb->phase_th = -carg(ct);
-    orb->ptp_xi = xmax - xmin;
-    orb->ptp_th = tmax - tmin;
-    orb->mean_th = tmean / ns;
+    harmonics(s->kept_samp, s->o.nsamples, orb);
     orb->stable = cont_classify(CONT_SPEC_FLOQUET, 4, orb->mult_re, orb->mult_im, 1e-7, NULL);
   }
+  return rc;
+}
+
+int shoot_harmonics(shooter *s, double p, const double y0[4], double yT[4], shoot_orbit *orb, char *err,
+                    size_t errsz) {
+  double *samp = malloc(sizeof(double) * (size_t)s->o.nsamples * 4);
+  if (!samp) {
+    cp_errf(err, errsz, "shoot_harmonics: out of memory");
+    return -1;
+  }
+  int rc = shoot_flow(s, p, y0, yT, NULL, NULL, samp, err, errsz);
+  if (rc == 0) {
+    memset(orb, 0, sizeof *orb);
+    orb->sigma1 = p - 1.0;
+    memcpy(orb->y0, y0, sizeof(double) * 4);
+    harmonics(samp, s->o.nsamples, orb);
+    orb->stable = -2;
+  }
+  free(samp);
   return rc;
 }
 

@@ -54,6 +54,10 @@ void shoot_opts_default(shoot_opts *o);
  * err naming the failing SUNDIALS call. */
 int shoot_create(const cp_params *P, cp_model model, const shoot_opts *o, shooter **out, char *err, size_t errsz);
 
+/* A new shooter with s's parameters, model and options (for another
+ * thread: a shooter is not shared between threads).  As shoot_create. */
+int shoot_clone(const shooter *s, shooter **out, char *err, size_t errsz);
+
 /* Release a shooter; accepts NULL. */
 void shoot_destroy(shooter *s);
 
@@ -71,6 +75,13 @@ int shoot_orbit_solve(shooter *s, double p, double y0[4], shoot_orbit *orb, char
 /* Describe the orbit through y0 at p (assumed periodic): monodromy,
  * multipliers, harmonics, peak-to-peak.  Returns 0 or -1 + err. */
 int shoot_describe(shooter *s, double p, const double y0[4], shoot_orbit *orb, char *err, size_t errsz);
+
+/* The harmonics and peak-to-peak of the period from y0 at p (not assumed
+ * periodic), its end state into yT; no monodromy (orb's M and multipliers
+ * zero, stable -2): one period without the variational equations.
+ * Returns 0 or -1 + err. */
+int shoot_harmonics(shooter *s, double p, const double y0[4], double yT[4], shoot_orbit *orb, char *err,
+                    size_t errsz);
 
 /* Initial state of the linear (small-angle, linearised) steady response at p:
  * a good Newton start far from resonance. */

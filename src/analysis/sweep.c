@@ -3,6 +3,7 @@
 #include "sweep.h"
 
 #include <math.h>
+#include <pthread.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -17,6 +18,10 @@ void sweep_opts_default(sweep_opts *o) {
   o->tol = 1e-8;
   o->min_periods = 3;
   o->max_periods = 3000;
+  o->window = 50;
+  o->window_decay = 0.9;
+  o->envelope = 20;
+  o->newton = 1;
 }
 
 void sweep_destroy(sweep_result *r) {
@@ -76,8 +81,16 @@ int sweep_run(shooter *s, const sweep_opts *o, int dir, const double *y_start, s
       else
         shoot_linear_guess(shoot_params(s), p, y);
     }
-    /* iterate the Poincare map until the section point settles */
-    int per = 0, conv = 0;
+    /* iterate the Poincare map until the section point settles, or until
+     * it plainly circles instead: twice in a row, over `window` periods the
+     * largest step between section points is no smaller than over the
+     * window before and the points went round (net displacement under half
+     * the path): an invariant circle of the section, modulated motion.  A
+     * transient that first grows, or drifts past a fold's ghost (steps
+     * flat, but going one way), is let run. */
+    int per = 0, conv = 0, unsettled = 0, flat = 0, tried = 0;
+    double wmax = 0.0, wmax_prev = INFINITY, path = 0.0, ystart[4];
+    memcpy(ystart, y, sizeof ystart);
     while (per < o->max_periods) {
       if (shoot_flow(s, p, y, yn, NULL, NULL, NULL, err, errsz) != 0) {
         sweep_destroy(r);
@@ -94,27 +107,118 @@ int sweep_run(shooter *s, const sweep_opts *o, int dir, const double *y_start, s
         conv = 1;
         break;
       }
+      /* close to a fixed point of the section: Newton on the periodic orbit
+       * from here; taken when it converges nearby (within 100 section
+       * steps: the map contracts no slower than 0.99) to a stable orbit,
+       * which is where these iterations were heading */
+      if (o->newton && !tried && per >= o->min_periods && d <= 1e-3 * (sc + 1e-6)) {
+        double ys[4], dist = 0.0;
+        char e2[256];
+        shoot_orbit orb;
+        tried = 1;
+        memcpy(ys, y, sizeof ys);
+        if (shoot_orbit_solve(s, p, ys, &orb, e2, sizeof e2) == 0 && orb.stable == 1) {
+          for (int j = 0; j < 4; j++) dist = fmax(dist, fabs(ys[j] - y[j]));
+          if (dist <= 100.0 * d) {
+            memcpy(y, ys, sizeof y);
+            conv = 1;
+            break;
+          }
+        }
+      }
+      wmax = fmax(wmax, d);
+      path += d;
+      if (o->window > 0 && per % o->window == 0) {
+        double net = 0.0;
+        for (int j = 0; j < 4; j++) net = fmax(net, fabs(y[j] - ystart[j]));
+        flat = wmax > o->window_decay * wmax_prev && net < 0.5 * path ? flat + 1 : 0;
+        if (flat >= 2) {
+          unsettled = 1;
+          break;
+        }
+        wmax_prev = wmax;
+        wmax = path = 0.0;
+        memcpy(ystart, y, sizeof ystart);
+      }
     }
-    if (!conv) log_warn("analysis", "sweep: section not converged at sigma1=%.5g after %d periods", sig, per);
-    shoot_orbit orb;
-    if (shoot_describe(s, p, y, &orb, err, errsz) != 0) {
-      sweep_destroy(r);
-      return -1;
-    }
+    if (!conv)
+      log_warn("analysis", "sweep: section not converged at sigma1=%.5g after %d periods%s", sig, per,
+               unsettled ? " (not approaching a periodic orbit)" : "");
+    /* settled: the orbit's period; not settled: the envelope of the
+     * modulated motion, the largest values over `envelope` more periods
+     * (the multipliers those of the last one) */
     memcpy(r->y + (size_t)i * 4, y, sizeof y);
-    r->amp_xi[i] = orb.amp_xi;
-    r->amp_th[i] = orb.amp_th;
-    r->ptp_xi[i] = orb.ptp_xi;
-    r->ptp_th[i] = orb.ptp_th;
-    double mm = 0.0;
-    for (int j = 0; j < 4; j++) mm = fmax(mm, hypot(orb.mult_re[j], orb.mult_im[j]));
-    r->max_mult[i] = mm;
+    r->amp_xi[i] = r->amp_th[i] = r->ptp_xi[i] = r->ptp_th[i] = 0.0;
+    for (int e = 0; e <= (conv ? 0 : o->envelope); e++) {
+      shoot_orbit orb;
+      int last = conv || e == o->envelope;
+      if ((last ? shoot_describe(s, p, y, &orb, err, errsz) : shoot_harmonics(s, p, y, yn, &orb, err, errsz)) != 0) {
+        sweep_destroy(r);
+        return -1;
+      }
+      r->amp_xi[i] = fmax(r->amp_xi[i], orb.amp_xi);
+      r->amp_th[i] = fmax(r->amp_th[i], orb.amp_th);
+      r->ptp_xi[i] = fmax(r->ptp_xi[i], orb.ptp_xi);
+      r->ptp_th[i] = fmax(r->ptp_th[i], orb.ptp_th);
+      if (last) {
+        double mm = 0.0;
+        for (int j = 0; j < 4; j++) mm = fmax(mm, hypot(orb.mult_re[j], orb.mult_im[j]));
+        r->max_mult[i] = mm;
+      } else {
+        memcpy(y, yn, sizeof y);
+        per++;
+      }
+    }
     r->periods[i] = per;
     r->converged[i] = conv;
   }
   r->seconds = cp_now() - t0;
   *out = r;
   return 0;
+}
+
+/* one direction of sweep_run_both */
+typedef struct {
+  shooter *s;
+  const sweep_opts *o;
+  int dir, rc;
+  sweep_result *r;
+  char *err;
+  size_t errsz;
+} sweep_job;
+
+static void *sweep_thread(void *arg) {
+  sweep_job *j = arg;
+  j->rc = sweep_run(j->s, j->o, j->dir, NULL, &j->r, j->err, j->errsz);
+  return NULL;
+}
+
+int sweep_run_both(shooter *s, const sweep_opts *o, sweep_result **up, sweep_result **down, char *err_up,
+                   char *err_down, size_t errsz) {
+  *up = *down = NULL;
+  shooter *s2 = NULL;
+  char e[256];
+  sweep_job ju = {s, o, 1, 0, NULL, err_up, errsz}, jd = {NULL, o, -1, 0, NULL, err_down, errsz};
+  pthread_t th;
+  int threaded = 0;
+  /* the down-sweep on its own integrator in a second thread; without one
+   * (no memory, no thread) the two run one after the other */
+  if (shoot_clone(s, &s2, e, sizeof e) == 0) {
+    jd.s = s2;
+    threaded = pthread_create(&th, NULL, sweep_thread, &jd) == 0;
+  } else {
+    log_debug("analysis", "sweeps one after the other: %s", e);
+  }
+  if (!threaded) jd.s = s;
+  sweep_thread(&ju);
+  if (threaded)
+    pthread_join(th, NULL);
+  else
+    sweep_thread(&jd);
+  shoot_destroy(s2);
+  *up = ju.r;
+  *down = jd.r;
+  return ju.rc == 0 && jd.rc == 0 ? 0 : -1;
 }
 
 int sweep_jumps(const sweep_result *r, double factor, int *idx, int max) {
