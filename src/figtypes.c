@@ -239,7 +239,9 @@ static int draw_frc(const fig_job *j, int m, char *err, size_t errsz) {
   }
   rc = 1;
   if (k > 0 && any > 0) {
-    rc = fig_frc(fc, k, m == ANALYSIS_PAPER34 ? "paper eq. (34)" : "corrected slow flow", j->fo, j->base, err, errsz);
+    rc = fig_frc(fc, k,
+                 m == ANALYSIS_PAPER34 ? "paper eq. (34)" : m == ANALYSIS_MODAL ? "modal averaging" : "corrected slow flow",
+                 j->fo, j->base, err, errsz);
     if (rc == 0 && fig_var(j->vars, "sigma2", "%g", gr->g->cases[0].analysis.sigma2) != 0) goto nomem;
   }
   goto done;
@@ -256,6 +258,8 @@ static int draw_frc_paper34(const fig_job *j, char *err, size_t errsz) { return 
 static int draw_frc_corrected(const fig_job *j, char *err, size_t errsz) {
   return draw_frc(j, ANALYSIS_CORRECTED, err, errsz);
 }
+
+static int draw_frc_modal(const fig_job *j, char *err, size_t errsz) { return draw_frc(j, ANALYSIS_MODAL, err, errsz); }
 
 /* the MMS reconstruction of one case against its integration */
 static int draw_mms_vs_exact(const fig_job *j, char *err, size_t errsz) {
@@ -381,36 +385,45 @@ const fig_type fig_types[] = {
     {.id = "model", .file = "still", .scope = FIG_CASE, .draw = NULL, .title = "The model, rendered",
      .caption = "Cart on spring and dashpot, uniform link hinged to it, the horizontal force F(t) at its lower end "
                 "(arrow), at t = {t} {unit} of the simulation; cart displacement drawn ×{x_scale}.",
-     .section = "The model", .paper = paper_model, .theory = "s1"},
+     .section = "The model", .paper = paper_model, .theory = 1},
     {.id = "time_history", .scope = FIG_GROUP, .draw = draw_time_history, .title = "Time histories ξ(τ), θ(τ)",
      .caption = "ξ(τ) and θ(τ) from CVODE's integration of the {model} equations, on τ ∈ [0, {w1}] (a, c) and "
                 "[0, {w2}] (b, d). {note}",
-     .section = "Time histories", .paper = paper_time_history, .theory = "s5"},
+     .section = "Time histories", .paper = paper_time_history, .theory = 5},
     {.id = "modulation_paper34", .scope = FIG_GROUP, .draw = draw_modulation_paper34,
      .title = "Amplitudes and phases: paper's eq. (34)",
      .caption = "Amplitudes a (of ξ), b (of θ) and phases δ, γ from the paper's modulation equations (34) as printed, "
                 "integrated with CVODE from the case's initial amplitudes (the paper's Figs 6–9). (34) has no "
                 "amplitude damping: compare with the corrected flow.",
-     .section = "Slow flows", .paper = paper_modulation, .theory = "s3"},
+     .section = "Slow flows", .paper = paper_modulation, .theory = 3},
     {.id = "modulation_corrected", .scope = FIG_GROUP, .draw = draw_modulation_corrected,
      .title = "Amplitudes and phases: corrected slow flow",
      .caption = "The same from the corrected first-order slow flow (damping, coupling and pendulum forcing restored; "
                 "theory §7), integrated with CVODE.",
-     .section = "Slow flows", .theory = "s7"},
+     .section = "Slow flows", .theory = 7},
     {.id = "frc_paper34", .scope = FIG_GROUP, .draw = draw_frc_paper34,
      .title = "Frequency response: paper's eq. (34)",
      .caption = "The paper's modulation equations (34): all steady states from the quintic in b (Figs 10–13)."
          FRC_CAPTION_TAIL,
-     .section = "Frequency response", .paper = paper_frc, .theory = "s3", .flags = FIG_THUMB},
+     .section = "Frequency response", .paper = paper_frc, .theory = 3, .flags = FIG_THUMB},
     {.id = "frc_corrected", .scope = FIG_GROUP, .draw = draw_frc_corrected,
      .title = "Frequency response: corrected slow flow",
      .caption = "The corrected slow flow (theory §7): branches by continuation." FRC_CAPTION_TAIL,
-     .section = "Frequency response", .theory = "s7"},
+     .section = "Frequency response", .theory = 7},
+    {.id = "frc_modal", .scope = FIG_GROUP, .draw = draw_frc_modal,
+     .title = "Frequency response: modal averaging",
+     .caption = "The modal averaging (theory §8): the resonant coupled mode's slow flow, all steady states from one "
+                "quintic, the other mode slaved; states with θ amplitude above 1 rad left out. Its errors against "
+                "the exact response are in the accuracy table. Steady amplitudes a (of ξ) and b (of θ) against σ₁ "
+                "(p = 1 + σ₁): solid = not unstable, dashed = unstable (eigenvalues of the slow flow's 2×2 "
+                "Jacobian). Open markers: the exact periodic responses, where computed. Vertical lines: the linear "
+                "natural frequencies of (6)–(7).",
+     .section = "Frequency response", .theory = 8},
     {.id = "mms_vs_exact", .scope = FIG_CASE, .draw = draw_mms_vs_exact, .title = "MMS vs exact",
      .caption = "The paper's second-order multiple-scales solution (eqs. 13, 18–27, A and B by reconstitution) "
                 "against CVODE's integration of the {model} equations; lower panel: |difference| on a log scale. "
                 "max |ξ_MMS − ξ| = {err_xi}, max |θ_MMS − θ| = {err_th} rad.",
-     .section = "Multiple scales vs exact integration", .theory = "s2"},
+     .section = "Multiple scales vs exact integration", .theory = 2},
 };
 const size_t n_fig_types = sizeof fig_types / sizeof fig_types[0];
 const fig_type *const fig_type_model = &fig_types[0];
