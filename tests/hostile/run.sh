@@ -70,7 +70,8 @@ run_one() {
 run_case() {
   local label=$1 want=$2 where=$3 msg=$4
   shift 4
-  run_one "$label (check)" "$want" "$where" "$msg" "$bin" -q check "$@"
+  # a sanitizer build (slow starts) runs only simulate: the same loader as check
+  [ -n "${CP_HOSTILE_SANITIZED:-}" ] || run_one "$label (check)" "$want" "$where" "$msg" "$bin" -q check "$@"
   run_one "$label (simulate)" "$want" "$where" "$msg" "$bin" -q simulate -o out "$@"
 }
 
