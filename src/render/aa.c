@@ -55,12 +55,16 @@ void aa_rgba_to_rgb(const uint8_t *restrict src, uint8_t *restrict dst, size_t n
 
 void aa_fxaa_rgba(const uint8_t *restrict src, uint8_t *restrict dst, size_t dst_stride, uint8_t *restrict luma, int w,
                   int h) {
-  size_t n = (size_t)w * (size_t)h;
-  for (int y = 0; y < h; y++) aa_rgba_to_rgb(src + (size_t)y * (size_t)w * 4, dst + (size_t)y * dst_stride, (size_t)w);
-  if (w < 3 || h < 3 || w > CP_AA_MAX_W) return;
-  /* luma once per pixel (Rec. 601 weights) */
-  for (size_t i = 0; i < n; i++)
-    luma[i] = (uint8_t)((77u * src[4 * i] + 150u * src[4 * i + 1] + 29u * src[4 * i + 2]) >> 8);
+  int aa = w >= 3 && h >= 3 && w <= CP_AA_MAX_W;
+  /* row by row, copy and luma (Rec. 601 weights) while the row is in cache */
+  for (int y = 0; y < h; y++) {
+    const uint8_t *s = src + (size_t)y * (size_t)w * 4;
+    uint8_t *l = luma + (size_t)y * (size_t)w;
+    aa_rgba_to_rgb(s, dst + (size_t)y * dst_stride, (size_t)w);
+    if (aa)
+      for (int x = 0; x < w; x++) l[x] = (uint8_t)((77u * s[4 * x] + 150u * s[4 * x + 1] + 29u * s[4 * x + 2]) >> 8);
+  }
+  if (!aa) return;
   for (int y = 1; y < h - 1; y++) {
     const uint8_t *L = luma + (size_t)y * (size_t)w;
     uint8_t rng[CP_AA_MAX_W];
