@@ -23,7 +23,8 @@ cp_add_test(test_slowflow_mms cp_slowflow)
 # the per-case driver: needs the exact periodic responses of cmake/exact.cmake
 if(TARGET cp_exact OR EXISTS ${CMAKE_SOURCE_DIR}/cmake/exact.cmake)
   # the stage's registry and driver (analysis.c) and its methods' run functions (methods.c)
-  add_library(cp_analysis STATIC src/analysis/analysis.c src/analysis/methods.c)
+  add_library(cp_analysis STATIC src/analysis/analysis.c src/analysis/methods.c src/analysis/hb_run.c)
   target_link_libraries(cp_analysis PUBLIC cp_slowflow cp_exact cp_core)
   cp_add_test(test_analysis cp_analysis)
+  cp_add_test(test_fold2p cp_analysis) # also the stage's hb and fold2p rows
 endif()

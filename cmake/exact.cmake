@@ -17,7 +17,7 @@ if(EXISTS ${CMAKE_SOURCE_DIR}/cmake/analysis.cmake)
   target_link_libraries(cp_exact PUBLIC cp_slowflow cp_core)
 endif()
 
-foreach(t test_cont test_frc test_shoot test_sweep test_sweep_jump test_hb test_fold2p)
+foreach(t test_cont test_frc test_shoot test_sweep test_sweep_jump test_hb)
   if(EXISTS ${CMAKE_SOURCE_DIR}/tests/${t}.c)
     cp_add_test(${t} cp_exact)
   endif()

@@ -63,6 +63,9 @@ typedef struct {
   int exact;              /* shoot periodic orbits of the full equations */
   int sweeps;             /* up/down sweeps in time as a cross-check */
   int sweep_points;       /* sigma1 values per sweep (default 41) */
+  int hb;                 /* harmonic balance of the full equations (hb.h) beside shooting */
+  char fold2p[8];         /* second parameter of the fold and NS curves (fold2p.h; "" none) */
+  double fold2p_range[2]; /* its range ([0, 0]: q/4 .. 3q of the case's value) */
 } cp_analysis_opts;
 
 /* Animation and still-frame options. */

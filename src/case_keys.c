@@ -18,9 +18,10 @@ static const cp_keyword W_MODEL[] = {{"full", CP_MODEL_FULL}, {"small-angle", CP
 static const cp_keyword W_METHOD[] = {{"adams", CP_METHOD_ADAMS}, {"bdf", CP_METHOD_BDF}, {NULL, 0}};
 static const cp_keyword W_TIMEUNIT[] = {{"tau", 1}, {"seconds", 0}, {"s", 0}, {NULL, 0}};
 static const cp_keyword W_BACKEND[] = {{"osmesa", 0}, {"egl", 0}, {"", 0}, {NULL, 0}};
+static const cp_keyword W_FOLD2P[] = {{"", 0}, {"f", 0}, {"c1", 0}, {"c2", 0}, {"K", 0}, {"mu", 0}, {"alpha", 0}, {NULL, 0}};
 static const cp_keyword W_FORMATS[] = {{"png", 0}, {"svg", 0}, {"pdf", 0}, {NULL, 0}};
 
-static const double D_ZERO3[3] = {0, 0, 0};
+static const double D_ZERO3[3] = {0, 0, 0}, D_ZERO2[2] = {0, 0};
 static const double D_BG[3] = {0.97, 0.97, 0.96}, D_CART[3] = {0.20, 0.42, 0.72}, D_LINK[3] = {0.85, 0.50, 0.15},
                     D_SPRING[3] = {0.55, 0.57, 0.60}, D_ARROW[3] = {0.80, 0.12, 0.12};
 static const double D_WINDOWS[2] = {100.0, 200.0};
@@ -100,6 +101,11 @@ const cp_keydef CP_KEYS[] = {
     BOOL("analysis", "exact", analysis.exact, 1, "exact periodic responses (shooting, continuation; ~1-2 s a case)"),
     BOOL("analysis", "sweeps", analysis.sweeps, 0, "up/down sweeps in time (slow: opt in)"),
     INT("analysis", "sweep_points", analysis.sweep_points, 41, 2, 1001, "", "sigma1 values per sweep"),
+    BOOL("analysis", "hb", analysis.hb, 0, "harmonic balance of the full equations beside shooting (H by a convergence test; ~1 s)"),
+    WORDS("analysis", "fold2p", analysis.fold2p, "", W_FOLD2P, 0,
+          "continue the folds and Neimark-Sacker points of the harmonic-balance response in this parameter (f, c1, c2, K, mu, alpha)"),
+    VEC("analysis", "fold2p_range", analysis.fold2p_range, 2, D_ZERO2, -NOLIM, NOLIM, 0,
+        "range of the fold2p parameter ([0, 0]: a quarter to three times the case's value)"),
 
     BOOL("animation", "enabled", anim.enabled, 1, "render frames and a still"),
     INT("animation", "width", anim.width, 1280, 16, 8192, "pixels", "picture width (width x height at most 7680 x 4320 pixels)"),

@@ -2,6 +2,8 @@
  * function per figure type: run state -> plain arrays -> figures.h. */
 #include "figtypes.h"
 
+#include "fig_fold2p.h"
+
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -406,6 +408,15 @@ const fig_type fig_types[] = {
      .title = "Frequency response: corrected slow flow",
      .caption = "The corrected slow flow (theory §7): branches by continuation." FRC_CAPTION_TAIL,
      .section = "Frequency response", .theory = "s7"},
+    {.id = "fold2p", .scope = FIG_CASE, .draw = fig_draw_fold2p, .title = "Folds and Neimark–Sacker points in two parameters",
+     .caption = "The {nfold} fold curve(s) (solid) and {nns} Neimark–Sacker curve(s) (long dashes) of the periodic "
+                "response, continued from the case's folds and NS points in σ₁ and {q} (harmonic balance of the full "
+                "equations, H = {H} harmonics). Inside a fold curve three periodic orbits coexist (hysteresis); "
+                "where the NS curve is crossed the orbit loses stability to amplitude modulation. {ncusp} cusp(s) "
+                "(triangles): the two folds merge and the hysteresis vanishes. Thin line: the case's {q} = {q0}, "
+                "with the folds (×) and NS points (◇) of its response. An NS curve that ends on a fold curve meets it "
+                "at a fold–Neimark–Sacker point, where the orbit it follows folds.",
+     .section = "Frequency response"},
     {.id = "mms_vs_exact", .scope = FIG_CASE, .draw = draw_mms_vs_exact, .title = "MMS vs exact",
      .caption = "The paper's second-order multiple-scales solution (eqs. 13, 18–27, A and B by reconstitution) "
                 "against CVODE's integration of the {model} equations; lower panel: |difference| on a log scale. "

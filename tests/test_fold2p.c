@@ -7,13 +7,16 @@
  *   at f_c: the response has two folds at 1.1 f_c and none at 0.9 f_c;
  * - folds_2p.csv / ns_2p.csv: header, one row per point and per cusp,
  *   numbers that read back exactly (%.17g);
- * - parameter names round-trip; an unknown one is refused. */
+ * - parameter names round-trip; an unknown one is refused;
+ * - the analysis stage's hb and fold2p rows (the example's keys): hb_frc.csv,
+ *   folds_2p.csv, ns_2p.csv and the result structs the figure reads. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
+#include "analysis.h"
 #include "case.h"
 #include "check.h"
 #include "fold2p.h"
@@ -78,6 +81,49 @@ static void check_csv(const f2p_result *r) {
     remove(path);
   }
   rmdir(dir);
+}
+
+/* lines of dir/name (-1: cannot be read) */
+static int lines_of(const char *dir, const char *name) {
+  char path[512], line[4096];
+  snprintf(path, sizeof path, "%s/%s", dir, name);
+  FILE *fp = fopen(path, "r");
+  if (!fp) return -1;
+  int n = 0;
+  while (fgets(line, sizeof line, fp)) n++;
+  fclose(fp);
+  remove(path);
+  return n;
+}
+
+/* the registry rows on the shipped example (its hb and fold2p keys), the
+ * slow ones (shooting, sweeps) left out */
+static void check_stage(const cp_case *c0, int H) {
+  cp_case c = *c0;
+  CHECK(c.analysis.hb == 1 && strcmp(c.analysis.fold2p, "f") == 0);
+  c.analysis.exact = 0;
+  c.analysis.sweeps = 0;
+  char dir[] = "/tmp/test_fold2p_stage.XXXXXX", err[512];
+  CHECK(mkdtemp(dir) != NULL);
+  analysis_result res;
+  memset(&res, 0, sizeof res);
+  CHECK_MSG(analysis_run(&c, NULL, dir, &res, err, sizeof err) == 0, "%s", err);
+  const analysis_out *m = &res.out[ANALYSIS_HB];
+  CHECK(m->done && m->nbranch >= 1 && m->nevent == 4 && res.hb_H == H);
+  CHECK(res.out[ANALYSIS_FOLD2P].done && res.fold2p.ncurve == 2 && res.fold2p.ncusp == 1);
+  int pts = 0, f2 = 0, n2 = 0;
+  for (int b = 0; b < m->nbranch; b++) pts += m->br[b].n;
+  for (int k = 0; k < res.fold2p.ncurve; k++) *(res.fold2p.c[k].kind == F2P_FOLD ? &f2 : &n2) += res.fold2p.c[k].np;
+  CHECK_MSG(lines_of(dir, "hb_frc.csv") == pts + 2, "hb_frc.csv: label, header and %d points", pts);
+  CHECK(lines_of(dir, "folds_2p.csv") == f2 + res.fold2p.ncusp + 2);
+  CHECK(lines_of(dir, "ns_2p.csv") == n2 + 2);
+  for (int w = 0; w < res.nwarn; w++) CHECK_MSG(strstr(res.warn[w], "harmonic balance") == NULL, "%s", res.warn[w]);
+  analysis_result_free(&res);
+  /* the stage's other files */
+  const char *other[] = {"mms.csv", "slowflow_paper34.csv", "steady_paper34.csv", "slowflow_corrected.csv",
+                         "steady_corrected.csv", "summary.json"};
+  for (size_t i = 0; i < sizeof other / sizeof other[0]; i++) lines_of(dir, other[i]);
+  CHECK_MSG(rmdir(dir) == 0, "%s: files left behind", dir);
 }
 
 int main(void) {
@@ -173,6 +219,8 @@ int main(void) {
   cp_params Pq = P;
   f2p_set(&Pq, F2P_K, 0.8);
   CHECK(Pq.K == 0.8 && f2p_get(&Pq, F2P_K) == 0.8 && f2p_get(&Pq, F2P_C2) == P.c2);
+
+  check_stage(&g.cases[0], hc.H);
 
   f2p_free(&r);
   shoot_frc_free(&fr10);

@@ -34,6 +34,8 @@
 static int always(const cp_case *c) { return c != NULL; }
 static int exact_on(const cp_case *c) { return c->analysis.exact; }
 static int sweeps_on(const cp_case *c) { return c->analysis.sweeps; }
+static int hb_on(const cp_case *c) { return c->analysis.hb; }
+static int fold2p_on(const cp_case *c) { return c->analysis.fold2p[0] != '\0'; }
 
 const analysis_method analysis_methods[ANALYSIS_NMETHOD] = {
     {ANALYSIS_MMS, "mms", "multiple scales, second order", "MMS", 0, always, analysis_run_mms, "mms.csv"},
@@ -45,6 +47,10 @@ const analysis_method analysis_methods[ANALYSIS_NMETHOD] = {
      analysis_run_exact, "exact_frc.csv"},
     {ANALYSIS_SWEEPS, "sweeps", "up/down sweeps in time", "sweeps", 0, sweeps_on, analysis_run_sweeps,
      "sweep_up.csv, sweep_down.csv"},
+    {ANALYSIS_HB, "hb", "harmonic balance (full equations)", "HB", ANALYSIS_BRANCHES, hb_on, analysis_run_hb,
+     "hb_frc.csv"},
+    {ANALYSIS_FOLD2P, "fold2p", "fold and Neimark-Sacker curves (harmonic balance)", "fold2p", 0, fold2p_on,
+     analysis_run_fold2p, "folds_2p.csv, ns_2p.csv"},
 };
 
 /* ------------------------------------------------------------ shared helpers */
@@ -132,6 +138,7 @@ void analysis_result_free(analysis_result *r) {
     free(r->hist[k].gamma);
   }
   for (int m = 0; m < ANALYSIS_NMETHOD; m++) out_free(&r->out[m]);
+  f2p_free(&r->fold2p);
   memset(r, 0, sizeof *r);
 }
 

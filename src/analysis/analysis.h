@@ -15,6 +15,10 @@
  *   exact      periodic orbits of the integrated equations by shooting and
  *              continuation, Floquet stability (shoot.h);            exact_frc.csv
  *   sweeps     up and down sweeps in time (sweep.h);   sweep_up.csv, sweep_down.csv
+ *   hb         periodic orbits by harmonic balance, H by a convergence test,
+ *              Floquet stability, events checked against exact's (hb.h);  hb_frc.csv
+ *   fold2p     fold and Neimark-Sacker curves in (sigma1, analysis.fold2p),
+ *              cusps (fold2p.h);                     folds_2p.csv, ns_2p.csv
  * and summary.json of all of them.  Files are written to a temporary name and
  * renamed; every CSV starts with a '#' label line naming the method. */
 #ifndef CP_ANALYSIS_H
@@ -24,6 +28,7 @@
 
 #include "buf.h"
 #include "case.h"
+#include "fold2p.h"
 #include "sim.h"
 #include "slowflow.h"
 
@@ -37,6 +42,8 @@ typedef enum {
   ANALYSIS_CORRECTED,
   ANALYSIS_EXACT,
   ANALYSIS_SWEEPS,
+  ANALYSIS_HB,
+  ANALYSIS_FOLD2P,
   ANALYSIS_NMETHOD
 } analysis_id;
 
@@ -105,6 +112,8 @@ typedef struct {
   double mms_err_xi, mms_err_th;     /* max |MMS - trajectory| over tau (1, rad); NaN if not computed */
   analysis_history hist[2];          /* slow-flow histories: [SF_PAPER34], [SF_CORRECTED] */
   analysis_out out[ANALYSIS_NMETHOD];
+  int hb_H;                   /* harmonics the hb row chose (0: not run) */
+  f2p_result fold2p;          /* the fold2p row's curves and cusps (empty: not run) */
   int nwarn;
   char warn[ANALYSIS_MAX_WARN][ANALYSIS_WARN_LEN];
   double seconds;             /* wall time of analysis_run */

@@ -8,6 +8,7 @@
 
 #include "analysis.h"
 #include "fs.h"
+#include "shoot.h"
 #include "steady.h"
 
 /* What a method's run function gets. */
@@ -54,5 +55,14 @@ int analysis_run_paper34(analysis_ctx *x, char *err, size_t errsz);
 int analysis_run_corrected(analysis_ctx *x, char *err, size_t errsz);
 int analysis_run_exact(analysis_ctx *x, char *err, size_t errsz);
 int analysis_run_sweeps(analysis_ctx *x, char *err, size_t errsz);
+/* Fill m from periodic-orbit branches (shooting or harmonic balance: lam =
+ * sigma1, SHOOT_AUX_* amplitudes, Floquet stability): branches, events
+ * (amps, if given, fills an event's amplitudes from its state), intervals and
+ * peak.  0 or -1 (out of memory).  In hb_run.c. */
+int analysis_out_from_orbits(analysis_out *m, const shoot_frc *fr, int (*amps)(void *, const double *, double *, double *),
+                             void *user);
+/* harmonic balance and the two-parameter curves (hb_run.c) */
+int analysis_run_hb(analysis_ctx *x, char *err, size_t errsz);
+int analysis_run_fold2p(analysis_ctx *x, char *err, size_t errsz);
 
 #endif

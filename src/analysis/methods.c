@@ -304,8 +304,7 @@ int analysis_run_exact(analysis_ctx *x, char *err, size_t errsz) {
   fo.sigma1_max = c->analysis.sigma1_max;
   shoot_frc fr;
   memset(&fr, 0, sizeof fr);
-  int rc = 0, *idx = NULL;
-  size_t cap_ev = 0, cap_idx = 0;
+  int rc = 0;
   char e2[256] = "";
   if (shoot_frc_trace(s, &fo, &fr, e2, sizeof e2) != 0) {
     analysis_warn(x->res, "exact FRC failed: %s", e2);
@@ -314,37 +313,13 @@ int analysis_run_exact(analysis_ctx *x, char *err, size_t errsz) {
   m->smin = fo.sigma1_min;
   m->smax = fo.sigma1_max;
   rc = -1;
-  if (analysis_out_branches(m, fr.nbranch) != 0) goto nomem;
-  for (int i = 0; i < fr.nbranch; i++) {
-    const cont_branch *b = fr.br[i];
-    analysis_branch *ab = &m->br[m->nbranch];
-    if (analysis_branch_alloc(ab, b->np) != 0) goto nomem;
-    m->nbranch++;
-    for (int j = 0; j < b->np; j++) {
-      const double *aux = b->aux + (size_t)j * (size_t)b->naux;
-      ab->sigma1[j] = b->lam[j];
-      ab->a[j] = aux[SHOOT_AUX_AMP_XI];
-      ab->b[j] = aux[SHOOT_AUX_AMP_TH];
-      ab->stable[j] = b->stable[j] == -2 ? ANALYSIS_UNSTABLE : b->stable[j];
-    }
-    for (int e = 0; e < b->nev; e++) {
-      size_t need = (size_t)m->nevent + 1;
-      if (buf_grow((void **)&m->ev, &cap_ev, need, sizeof *m->ev) != 0 ||
-          buf_grow((void **)&idx, &cap_idx, need, sizeof *idx) != 0)
-        goto nomem;
-      m->ev[m->nevent] = (analysis_event){cont_event_name(b->ev[e].kind), i, b->ev[e].lam, NAN, NAN, ANALYSIS_UNKNOWN,
-                                          ANALYSIS_UNKNOWN};
-      idx[m->nevent++] = b->ev[e].index;
-    }
-  }
-  if (analysis_out_finish(m, idx) != 0) goto nomem;
+  if (analysis_out_from_orbits(m, &fr, NULL, NULL) != 0) goto nomem;
   m->done = 1;
   rc = x->outdir ? write_exact_csv(x, &fr, err, errsz) : 0;
   goto done;
 nomem:
   rc = oom(err, errsz, "exact FRC");
 done:
-  free(idx);
   shoot_frc_free(&fr);
   shoot_destroy(s);
   return rc;
