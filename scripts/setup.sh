@@ -18,6 +18,7 @@ PKGS=(
   libxml2-dev              # figure tests: parse the SVG output as XML
   chromium fonts-dejavu-core      # browser test of the report; deterministic fonts
   nodejs                   # runs the browser test (tests/browser, Playwright driving chromium)
+  slurm-wlm munge          # Slurm test: a one-node cluster (slurmctld, slurmd, munged) on localhost
   python3                  # bench/compare.sh only (timings and old/new comparison, standard library)
 
 )
