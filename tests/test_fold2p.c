@@ -20,6 +20,7 @@
 #include "case.h"
 #include "check.h"
 #include "fold2p.h"
+#include "log.h"
 
 static int count_folds(const shoot_frc *fr) {
   int k = 0;
@@ -100,6 +101,7 @@ static int lines_of(const char *dir, const char *name) {
  * slow ones (shooting, sweeps) left out */
 static void check_stage(const cp_case *c0, int H) {
   cp_case c = *c0;
+  cp_log_level = 0; /* the stage's progress lines */
   CHECK(c.analysis.hb == 1 && strcmp(c.analysis.fold2p, "f") == 0);
   c.analysis.exact = 0;
   c.analysis.sweeps = 0;
