@@ -16,6 +16,7 @@ PKGS=(
   libosmesa6-dev libegl-dev libegl-mesa0 libgl-dev libgles-dev  # off-screen GL back ends
   libpng-dev               # PNG reading (tests and checks of the frames)
   libdeflate-dev           # frame encoding: DEFLATE about twice as fast as zlib at level 1 (pngio.h)
+  libcmark-dev             # the report's copy of docs/theory.md, Markdown rendered to HTML (CommonMark reference library)
   pngcheck poppler-utils tidy     # tests: PNG validity, PDF fonts, HTML validity
   libxml2-dev              # figure tests: parse the SVG output as XML
   chromium fonts-dejavu-core      # browser test of the report; deterministic fonts
