@@ -64,5 +64,7 @@ int analysis_out_from_orbits(analysis_out *m, const shoot_frc *fr, int (*amps)(v
 /* harmonic balance and the two-parameter curves (hb_run.c) */
 int analysis_run_hb(analysis_ctx *x, char *err, size_t errsz);
 int analysis_run_fold2p(analysis_ctx *x, char *err, size_t errsz);
+int analysis_run_modal(analysis_ctx *x, char *err, size_t errsz);    /* modal_run.c */
+int analysis_run_accuracy(analysis_ctx *x, char *err, size_t errsz); /* modal_run.c */
 
 #endif
