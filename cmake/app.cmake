@@ -26,3 +26,10 @@ add_test(NAME test_pipeline COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_pipeline
   $<TARGET_FILE:cartpend> ${CMAKE_SOURCE_DIR})
 set_tests_properties(test_pipeline PROPERTIES TIMEOUT 600
   ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_SOURCE_DIR}/tests/test_render_lsan.supp")
+
+# faults during a run: disk full, read-only OUT, signals, kills, concurrent runs,
+# cache corruption, links inside OUT (issue 10's run-side classes)
+add_test(NAME test_faults COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_faults.sh
+  $<TARGET_FILE:cartpend> ${CMAKE_SOURCE_DIR})
+set_tests_properties(test_faults PROPERTIES TIMEOUT 300
+  ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_SOURCE_DIR}/tests/test_render_lsan.supp")

@@ -2,7 +2,7 @@
 # CVODES set-up (cp_ode: simulation, slow flows and shooting integrate through
 # it), then case files and simulation (cp_core).
 pkg_check_modules(NETTLE REQUIRED IMPORTED_TARGET nettle)
-add_library(cp_util STATIC src/util/fs.c src/util/log.c src/util/buf.c src/model.c src/linalg.c)
+add_library(cp_util STATIC src/util/fs.c src/util/sig.c src/util/log.c src/util/buf.c src/model.c src/linalg.c)
 target_include_directories(cp_util PUBLIC src src/util ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(cp_util PUBLIC cp_warnings PkgConfig::NETTLE ${LAPACK_LIBRARIES} Threads::Threads m)
 

@@ -187,8 +187,53 @@ int cache_lookup(const char *root, const char *manifest, const char *key, cache_
   return ok;
 }
 
-int cache_link(const cache_entry *e, const char *old_root, const char *new_root, char *err, size_t errsz) {
+int cache_verify(const cache_entry *e, const char *root, char *err, size_t errsz) {
+  /* hard links of one file (data and page folder) are read once */
+  struct { uint64_t dev, ino; } *seen = calloc(e->nfile + 1, sizeof *seen);
+  if (!seen) {
+    cp_errf(err, errsz, "cache: out of memory");
+    return -1;
+  }
   int rc = 0;
+  for (size_t i = 0; i < e->nfile && rc == 0; i++) {
+    const cache_file *f = &e->files[i];
+    cp_str p = {0};
+    struct stat st;
+    char sha[CACHE_HEX];
+    uint64_t size = 0;
+    size_t k = 0;
+    if (str_path(&p, root, f->path) != 0) {
+      cp_errf(err, errsz, "cache: out of memory");
+      rc = -1;
+    } else if (lstat(p.s, &st) != 0 || !S_ISREG(st.st_mode)) {
+      cp_errf(err, errsz, "cache: %s is missing", f->path);
+      rc = -1;
+    } else if ((uint64_t)st.st_size != f->size) {
+      cp_errf(err, errsz, "cache: %s has %" PRIu64 " bytes, %" PRIu64 " when it was stored", f->path,
+              (uint64_t)st.st_size, f->size);
+      rc = -1;
+    } else {
+      seen[i].dev = (uint64_t)st.st_dev;
+      seen[i].ino = (uint64_t)st.st_ino;
+      while (k < i && !(seen[k].dev == seen[i].dev && seen[k].ino == seen[i].ino)) k++;
+      if (k < i && strcmp(e->files[k].sha256, f->sha256) == 0) {
+        /* a link of a file verified above */
+      } else if (sha256_file(p.s, &size, sha, err, errsz) != 0) {
+        rc = -1;
+      } else if (size != f->size || strcmp(sha, f->sha256) != 0) {
+        cp_errf(err, errsz, "cache: %s differs from the checksum recorded when it was stored", f->path);
+        rc = -1;
+      }
+    }
+    str_free(&p);
+  }
+  free(seen);
+  return rc;
+}
+
+int cache_link(const cache_entry *e, const char *old_root, const char *new_root, char *err, size_t errsz) {
+  /* everything checked before anything is linked: a bad entry leaves nothing staged */
+  int rc = cache_verify(e, old_root, err, errsz);
   for (size_t i = 0; i < e->nfile && rc == 0; i++) {
     cp_str src = {0}, dst = {0};
     struct stat st;

@@ -17,8 +17,8 @@
  *   cache_add_tree(&e, root, "fig02", err, errsz);   (and cache_add_file)
  *   cache_store(&e, root, "fig02/.cache", err, errsz);
  *
- * Reuse checks each file's size against the manifest (a file that changed
- * or vanished is a miss); the checksums are recorded for a full check. */
+ * Reuse checks every file's size and SHA-256 against the manifest (a file
+ * that changed or vanished is a miss: the entry is recomputed). */
 #ifndef CP_CACHE_H
 #define CP_CACHE_H
 
@@ -66,9 +66,15 @@ int cache_store(const cache_entry *e, const char *root, const char *manifest, ch
  * unreadable or another key (e then empty); never an error. */
 int cache_lookup(const char *root, const char *manifest, const char *key, cache_entry *e);
 
+/* Check every file of the entry under root against the manifest: a regular
+ * file (no link), its size, and its SHA-256.  0, or -1 + err naming the first
+ * file that is missing or differs.  Per entry, so any subset of entries (a
+ * shard) can be checked on its own. */
+int cache_verify(const cache_entry *e, const char *root, char *err, size_t errsz);
+
 /* Recreate the entry's files from old_root under new_root (hard links,
- * copies where linking fails).  -1 + err if a file is missing or its size
- * differs from the manifest (the caller then recomputes). */
+ * copies where linking fails) after cache_verify of old_root: -1 + err if a
+ * file is missing or differs (the caller then recomputes, nothing linked). */
 int cache_link(const cache_entry *e, const char *old_root, const char *new_root, char *err, size_t errsz);
 
 /* Release e's files (accepts an empty entry); e becomes empty. */

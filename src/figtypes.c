@@ -67,6 +67,8 @@ int fig_file(cp_str *out, const fig_type *t, const char *dir, const cp_case *c) 
   if (!t->file && str_add(out, t->id) != 0) return -1;
   /* case rows are named after the case: a group page shows several side by side */
   if (t->scope == FIG_CASE && !t->file && str_addf(out, "_%s", c->name) != 0) return -1;
+  /* a fixed name (the still) too when the case is one of a sweep's */
+  if (t->scope == FIG_CASE && t->file && c->sweep_key[0] && str_addf(out, "_%s", c->name) != 0) return -1;
   return 0;
 }
 

@@ -13,6 +13,7 @@
 #include "log.h"
 #include "pipeline.h"
 #include "plot.h"
+#include "sig.h"
 #include "version.h"
 
 static void usage(FILE *fp) {
@@ -51,11 +52,15 @@ static void usage(FILE *fp) {
       "  0  every case succeeded\n"
       "  1  at least one case failed (the others were still completed)\n"
       "  2  usage error, or a case file is invalid (nothing was written)\n"
-      "  3  output could not be written (e.g. the report folder)\n",
+      "  3  output could not be written (disk full, read-only, a link inside OUT); a run\n"
+      "     then keeps the previous report byte-identical\n"
+      "  130, 143  interrupted by SIGINT, SIGTERM (temporary files removed, previous report kept)\n",
       fp);
 }
 
 int main(int argc, char **argv) {
+  char serr[256];
+  if (sig_install(serr, sizeof serr) != 0) fprintf(stderr, "cartpend: %s\n", serr); /* before any thread */
   pipe_opts o;
   pipeline_defaults(&o);
   static const struct option longopts[] = {

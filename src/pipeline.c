@@ -185,6 +185,21 @@ static void group_key(const pipe_opts *o, const cp_group *g, char key[CACHE_HEX]
 
 static int manifest_name(cp_str *s, const cp_group *g) { return str_addf(s, "%s/.cache", g->name); }
 
+/* A sweep's group figures (data/<group>/figures/) lie in no case's folder:
+ * part of the entry too, or a reused report would lose them. */
+static int group_figures_dir(cache_entry *e, const char *root, const cp_group *g, char *err, size_t errsz) {
+  cp_str rel = {0}, full = {0};
+  int rc = str_addf(&rel, "data/%s/figures", g->name) != 0 || str_path(&full, root, rel.s) != 0 ? -1 : 0;
+  int listed = 0;
+  for (size_t i = 0; rc == 0 && i < e->nfile && !listed; i++)
+    listed = !strncmp(e->files[i].path, rel.s, rel.len) && e->files[i].path[rel.len] == '/';
+  if (rc == 0 && !listed && fs_exists(full.s)) rc = cache_add_tree(e, root, rel.s, err, errsz);
+  if (rc != 0 && !err[0]) cp_errf(err, errsz, "cache: out of memory");
+  str_free(&rel);
+  str_free(&full);
+  return rc;
+}
+
 /* The files of a group's entry under root. */
 static int group_files(cache_entry *e, const char *root, const cp_group *g, char *err, size_t errsz) {
   cp_str p = {0};
@@ -197,6 +212,7 @@ static int group_files(cache_entry *e, const char *root, const cp_group *g, char
     if (!rc && str_path(&full, root, p.s) == 0 && fs_exists(full.s)) rc = cache_add_tree(e, root, p.s, err, errsz);
     str_free(&full);
   }
+  if (!rc) rc = group_figures_dir(e, root, g, err, errsz);
   str_free(&p);
   return rc ? -1 : 0;
 }
@@ -331,7 +347,8 @@ int pipeline_main(pipe_opts *o, const char *const *paths, int npaths) {
 
   double t0 = cp_now();
   if (o->upto == STAGE_RUN) {
-    rep = report_begin(o->outdir, NULL, err, sizeof err);
+    /* two runs on one OUT: the second waits, so each swaps in a whole report */
+    if (fs_lock_beside(o->outdir, err, sizeof err) == 0) rep = report_begin(o->outdir, NULL, err, sizeof err);
     if (!rep) {
       fprintf(stderr, "cartpend: %s\n", err);
       rc = 3;
@@ -341,7 +358,8 @@ int pipeline_main(pipe_opts *o, const char *const *paths, int npaths) {
   runs = calloc((size_t)nrun + 1, sizeof(case_run));
   queue = calloc((size_t)nrun + 1, sizeof(case_run *));
   if (!runs || !queue || str_add(&base, rep ? report_staging_dir(rep) : o->outdir) != 0 ||
-      (rep && str_add(&base, "/data") != 0)) {
+      (rep && str_add(&base, "/data") != 0) ||
+      fs_confine(rep ? report_staging_dir(rep) : o->outdir) != 0) { /* no write through a link inside OUT */
     rc = 2;
     goto done;
   }
@@ -419,7 +437,8 @@ int pipeline_main(pipe_opts *o, const char *const *paths, int npaths) {
   log_info("run", "%d case(s): %d computed, %d reused, %d failed; %.2f s; output in %s", nrun, nrun - nreused,
            nreused, nfail, cp_now() - t0, o->outdir);
   if (rep) log_info("run", "report: %s/index.html", o->outdir);
-  rc = nfail ? 1 : 0;
+  /* a file that could not be written is exit 3, whichever command (README) */
+  rc = fs_output_failed(NULL, 0) ? 3 : nfail ? 1 : 0;
 
 done:
   report_destroy(rep);

@@ -88,14 +88,29 @@ fi
 # 4. the cache: unchanged -> nothing recomputed; an edited file -> only it
 "$bin" run "$t/cases/small.yaml" "$t/cases/sweep.yaml" -o "$out" 2> "$t/run2.log"
 grep -q '3 case(s): 0 computed, 3 reused, 0 failed' "$t/run2.log" && ok || bad "second run recomputed: $(grep 'case(s)' "$t/run2.log")"
-grep -q 'frame_' /dev/null
-[ $gl = 0 ] || [ -f "$out/small/frames/frame_000009.png" ] && ok || bad "reused report lost its frames"
+# the reused page still plays its frames: linked from the page, and there
+if [ $gl = 1 ]; then
+  grep -q 'small/frames/frame_000009.png' "$out/small.html" && [ -f "$out/small/frames/frame_000009.png" ] && ok ||
+    bad "reused report lost its frames"
+fi
 echo "# edited" >> "$t/cases/sweep.yaml"
 "$bin" run "$t/cases/small.yaml" "$t/cases/sweep.yaml" -o "$out" 2> "$t/run3.log"
 grep -q '3 case(s): 2 computed, 1 reused, 0 failed' "$t/run3.log" && ok || bad "edited case: $(grep 'case(s)' "$t/run3.log")"
 
 # 5. atomicity: SIGKILL part-way leaves the previous report byte-identical
-snap() { (cd "$out" && find . -type f ! -name '.*' -print0 | sort -z | xargs -0 sha256sum); }
+# (hidden files too); a run that got past the swap before the kill must have
+# left a complete report (every page there, every link resolves)
+snap() { (cd "$out" && find . -type f -print0 | sort -z | xargs -0 sha256sum); }
+links_resolve() {
+  local page l p
+  for page in "$out"/*.html; do
+    while IFS= read -r l; do
+      [ -z "$l" ] && continue
+      p=$(printf '%b' "${l//%/\\x}")
+      [ -e "$out/$p" ] || return 1
+    done < <(grep -oE '(href|src)="[^"#]+' "$page" | sed -E 's/^(href|src)="//' | grep -vE '^(https?:|mailto:|data:)' | sort -u)
+  done
+}
 snap > "$t/before.txt"
 for delay in 0.3 1.0 2.0; do
   "$bin" -q run --force "$t/cases/small.yaml" "$t/cases/sweep.yaml" -o "$out" 2> /dev/null &
@@ -103,12 +118,19 @@ for delay in 0.3 1.0 2.0; do
   sleep "$delay"
   kill -KILL "$pid" 2> /dev/null
   wait "$pid" 2> /dev/null
+  rc=$?
   snap > "$t/after.txt"
-  if cmp -s "$t/before.txt" "$t/after.txt"; then ok
+  if [ $rc = 0 ]; then
+    # it finished before the kill: the new report, complete
+    links_resolve && [ -f "$out/small.html" ] && [ -f "$out/sweep.html" ] && ok || bad "a finished run's report is incomplete"
+    snap > "$t/before.txt"
+  elif cmp -s "$t/before.txt" "$t/after.txt"; then
+    ok
+  elif [ -f "$out/.cartpend-report" ] && links_resolve && [ -f "$out/small.html" ] && [ -f "$out/sweep.html" ]; then
+    snap > "$t/before.txt" # killed just after its swap
+    ok
   else
-    # the run may have finished before the kill: then it is the new report, complete
-    if [ -f "$out/index.html" ] && [ -f "$out/small.html" ]; then snap > "$t/before.txt"; ok
-    else bad "killed after ${delay}s: report damaged"; fi
+    bad "killed after ${delay}s (status $rc): report changed and is not a complete report"
   fi
 done
 

@@ -20,6 +20,7 @@
 
 #include "fs.h"
 #include "log.h"
+#include "sig.h"
 #include "tmpl.h"
 #include "version.h"
 
@@ -195,8 +196,24 @@ static const char *status_label(report_status s) {
 
 static int pid_alive(long pid) { return pid > 0 && (kill((pid_t)pid, 0) == 0 || errno == EPERM); }
 
+/* A report folder is removed marker last: a kill half-way leaves a folder the
+ * next run still recognises (and an empty one, which rmdir takes). */
+static int remove_ours(const char *path) { return fs_remove_tree_last(path, MARKER); }
+
+/* 1 if folder path is a cartpend report folder: no link, holding our marker
+ * as a regular file (a staging folder gets it first thing; a report swapped
+ * out of OUT carries its own). */
+static int ours(const char *path) {
+  struct stat st;
+  char marker[1200];
+  return lstat(path, &st) == 0 && S_ISDIR(st.st_mode) && fs_join(marker, sizeof marker, path, MARKER) == 0 &&
+         lstat(marker, &st) == 0 && S_ISREG(st.st_mode);
+}
+
 /* Remove <base>.tmp.<pid> and <base>.old.<pid> of dead processes; restore an
- * old report that a crash between the two renames of the fallback swap left aside. */
+ * old report that a crash between the two renames of the fallback swap left aside.
+ * Only folders that carry our marker are touched (and only of dead pids):
+ * a user's own folder of that name is left alone, and said so. */
 static void clean_leftovers(const char *parent, const char *base, const char *out) {
   DIR *d = opendir(parent);
   if (!d) return;
@@ -212,6 +229,11 @@ static void clean_leftovers(const char *parent, const char *base, const char *ou
     if (*endp != '\0' || endp == n + bl + 5 || pid_alive(pid)) continue;
     char path[1400];
     if (fs_join(path, sizeof path, parent, n) != 0) continue;
+    if (!ours(path) && rmdir(path) != 0) { /* an empty one holds nothing of anybody's */
+      log_warn("report", "%s looks like a leftover of a cartpend run but has no %s marker: left alone", path,
+               MARKER);
+      continue;
+    }
     if (is_old && !fs_exists(out)) {
       if (rename(path, out) == 0) {
         log_warn("report", "restored %s from %s (an earlier run was interrupted)", out, n);
@@ -219,7 +241,7 @@ static void clean_leftovers(const char *parent, const char *base, const char *ou
       }
     }
     log_info("report", "removing %s left by an interrupted run", path);
-    fs_remove_tree(path);
+    remove_ours(path);
   }
   closedir(d);
 }
@@ -269,20 +291,22 @@ cp_report *report_begin(const char *out_dir, const char *templates_dir, char *er
     return NULL;
   }
   clean_leftovers(parent, base_name(r->out), r->out);
-  fs_remove_tree(r->tmp);
+  if (ours(r->tmp)) remove_ours(r->tmp); /* an earlier process with our pid */
   if (mkdir(r->tmp, 0777) != 0) {
     snprintf(err, errsz, "report: mkdir %s: %s", r->tmp, strerror(errno));
     free(r);
     return NULL;
   }
   char marker[1200];
+  /* first thing in the folder: clean_leftovers removes only folders that hold it */
   const char *mtext = "cartpend report folder: replaced as a whole by the next run\n";
   if (fs_join(marker, sizeof marker, r->tmp, MARKER) != 0 ||
       fs_write_atomic(marker, mtext, strlen(mtext), err, errsz) != 0) {
-    fs_remove_tree(r->tmp);
+    remove_ours(r->tmp);
     free(r);
     return NULL;
   }
+  sig_remove_on_exit(r->tmp); /* SIGINT/SIGTERM: no staging folder left behind */
   return r;
 }
 
@@ -341,11 +365,29 @@ static int replaceable(const char *path, char *err, size_t errsz) {
   return 1;
 }
 
+static int commit_swap(cp_report *r, char *err, size_t errsz);
+
+/* The swap is one critical section against SIGINT/SIGTERM (sig.h). */
 int report_commit(cp_report *r, char *err, size_t errsz) {
   if (r->finished) {
     snprintf(err, errsz, "report: %s: already committed or aborted", r->out);
     return -1;
   }
+  /* a file that could not be written (disk full, read-only, size limit) means
+   * results are missing: the previous report is kept as it is */
+  char why[512];
+  if (fs_output_failed(why, sizeof why)) {
+    cp_errf(err, errsz, "report: output could not be written: %s", why);
+    return -1;
+  }
+  sig_hold();
+  int rc = commit_swap(r, err, errsz);
+  if (r->finished) sig_remove_on_exit(NULL);
+  sig_release();
+  return rc;
+}
+
+static int commit_swap(cp_report *r, char *err, size_t errsz) {
   int have = replaceable(r->out, err, errsz);
   if (have < 0) return -1;
   if (have == 0) {
@@ -359,7 +401,7 @@ int report_commit(cp_report *r, char *err, size_t errsz) {
   /* one atomic exchange: OUT is the old or the new report at every instant */
   if (renameat2(AT_FDCWD, r->tmp, AT_FDCWD, r->out, RENAME_EXCHANGE) == 0) {
     r->finished = 1;
-    fs_remove_tree(r->tmp); /* now the previous report */
+    remove_ours(r->tmp); /* now the previous report */
     return 0;
   }
   if (errno != EINVAL && errno != ENOSYS && errno != EOPNOTSUPP) {
@@ -370,7 +412,7 @@ int report_commit(cp_report *r, char *err, size_t errsz) {
    * if a crash falls between them */
   char old[1100];
   snprintf(old, sizeof old, "%s.old.%ld", r->out, (long)getpid());
-  fs_remove_tree(old);
+  remove_ours(old);
   if (rename(r->out, old) != 0) {
     snprintf(err, errsz, "report: rename %s -> %s: %s", r->out, old, strerror(errno));
     return -1;
@@ -383,14 +425,16 @@ int report_commit(cp_report *r, char *err, size_t errsz) {
     return -1;
   }
   r->finished = 1;
-  fs_remove_tree(old);
+  remove_ours(old);
   return 0;
 }
 
 void report_abort(cp_report *r) {
   if (!r || r->finished) return;
-  fs_remove_tree(r->tmp);
+  log_warn("report", "nothing committed: %s is unchanged", r->out);
+  remove_ours(r->tmp);
   r->finished = 1;
+  sig_remove_on_exit(NULL);
 }
 
 static void entry_free(entry *e) {
