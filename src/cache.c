@@ -140,15 +140,38 @@ int cache_add_tree(cache_entry *e, const char *root, const char *rel, char *err,
   return rc;
 }
 
+int cache_add_dir(cache_entry *e, const char *root, char *err, size_t errsz) {
+  DIR *d = opendir(root);
+  if (!d) {
+    cp_errf(err, errsz, "cache: %s: %s", root, strerror(errno));
+    return -1;
+  }
+  int rc = 0;
+  struct dirent *de;
+  while (rc == 0 && (de = readdir(d)) != NULL)
+    if (strcmp(de->d_name, ".") != 0 && strcmp(de->d_name, "..") != 0) rc = cache_add_tree(e, root, de->d_name, err, errsz);
+  closedir(d);
+  return rc;
+}
+
 /* Manifest: "key <hex>" then one "file <size> <sha256> <path>" per line (the
  * path last: it may hold spaces, never a newline). */
+static int by_path(const void *a, const void *b) {
+  return strcmp((*(const cache_file *const *)a)->path, (*(const cache_file *const *)b)->path);
+}
+
 int cache_store(const cache_entry *e, const char *root, const char *manifest, char *err, size_t errsz) {
   cp_str t = {0}, p = {0};
-  int rc = str_addf(&t, "key %s\n", e->key);
+  /* sorted by path: the same files give the same bytes, whatever readdir's order */
+  const cache_file **ord = calloc(e->nfile + 1, sizeof *ord);
+  int rc = ord ? str_addf(&t, "key %s\n", e->key) : -1;
+  for (size_t i = 0; ord && i < e->nfile; i++) ord[i] = &e->files[i];
+  if (ord) qsort(ord, e->nfile, sizeof *ord, by_path);
   for (size_t i = 0; i < e->nfile && rc == 0; i++) {
-    if (!strcmp(e->files[i].path, manifest)) continue;
-    rc = str_addf(&t, "file %" PRIu64 " %s %s\n", e->files[i].size, e->files[i].sha256, e->files[i].path);
+    if (!strcmp(ord[i]->path, manifest)) continue;
+    rc = str_addf(&t, "file %" PRIu64 " %s %s\n", ord[i]->size, ord[i]->sha256, ord[i]->path);
   }
+  free(ord);
   if (rc == 0) rc = str_path(&p, root, manifest);
   if (rc != 0)
     cp_errf(err, errsz, "cache: out of memory");

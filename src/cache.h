@@ -59,6 +59,9 @@ void cache_entry_init(cache_entry *e, const char *key);
 int cache_add_file(cache_entry *e, const char *root, const char *rel, char *err, size_t errsz);
 int cache_add_tree(cache_entry *e, const char *root, const char *rel, char *err, size_t errsz);
 
+/* Add every regular file below root itself (paths relative to root). */
+int cache_add_dir(cache_entry *e, const char *root, char *err, size_t errsz);
+
 /* Write the manifest atomically to root/manifest (it never lists itself). */
 int cache_store(const cache_entry *e, const char *root, const char *manifest, char *err, size_t errsz);
 

@@ -29,7 +29,9 @@
 #include "outpath.h"
 #include "pages.h"
 #include "plot.h"
+#include "results.h"
 #include "run.h"
+#include "shard.h"
 #include "version.h"
 
 /* ------------------------------------------------------------ the stage lists */
@@ -50,7 +52,7 @@ static int anim_on(const cp_case *c) { return c->anim.enabled; }
 /* row i fills the timing slot i of run.h (RUN_T_*) */
 static const case_stage case_stages[] = {
     {"simulate", STAGE_SIMULATE, always, stage_simulate},
-    {"analysis", STAGE_ANALYSE, analysis_on, stage_analysis},
+    {"analysis", STAGE_ANALYSIS, analysis_on, stage_analysis},
     {"figures", STAGE_PLOT, plot_on, stage_case_figures},
     {"frames", STAGE_RENDER, anim_on, stage_frames},
 };
@@ -96,7 +98,7 @@ void pipeline_defaults(pipe_opts *o) {
 
 int pipeline_set_command(pipe_opts *o, const char *w) {
   static const struct { const char *word; cp_stage s; } T[] = {
-      {"check", STAGE_CHECK}, {"simulate", STAGE_SIMULATE}, {"analyse", STAGE_ANALYSE}, {"analyze", STAGE_ANALYSE},
+      {"check", STAGE_CHECK}, {"simulate", STAGE_SIMULATE}, {"analyse", STAGE_ANALYSIS}, {"analyze", STAGE_ANALYSIS},
       {"plot", STAGE_PLOT},   {"render", STAGE_RENDER},     {"run", STAGE_RUN},
   };
   for (size_t i = 0; i < sizeof T / sizeof T[0]; i++)
@@ -109,12 +111,116 @@ int pipeline_set_command(pipe_opts *o, const char *w) {
 
 /* ------------------------------------------------------------ cases: the pool */
 
+/* Every file of a store entry as its manifest recorded it (sizes, SHA-256):
+ * a truncated, altered or missing file makes the case recompute, said so. */
+#define STORE_MANIFEST ".cache" /* the name of every cache manifest */
+static int store_verified(case_run *r, const cp_str *ent) {
+  cache_entry e;
+  char err[512] = "no manifest";
+  int ok = cache_lookup(str_cstr(ent), STORE_MANIFEST, r->key, &e) == 1 && cache_verify(&e, str_cstr(ent), err, sizeof err) == 0;
+  if (!ok) log_warn("store", "%s: stored result unusable (%s): recomputing", r->c->name, err);
+  cache_entry_free(&e);
+  return ok;
+}
+
+static int store_manifest(case_run *r, const char *dir) {
+  cache_entry e;
+  cache_entry_init(&e, r->key);
+  int rc = cache_add_dir(&e, dir, r->err, sizeof r->err) == 0 && cache_store(&e, dir, STORE_MANIFEST, r->err, sizeof r->err) == 0 ? 0 : -1;
+  cache_entry_free(&e);
+  return rc;
+}
+
+/* The case's results from the store (a shard's or an earlier run's):
+ * its files linked into r->dir and into the new store, the arrays loaded.
+ * 1 when taken, 0 when it must be computed. */
+static int store_take(case_run *r) {
+  if (!r->store_old) return 0;
+  cp_str ent = {0}, bin = {0}, keep = {0};
+  int ok = 0;
+  if (res_entry_path(&ent, r->store_old, r->key) == 0 && fs_exists(str_cstr(&ent)) && !store_verified(r, &ent)) {
+    /* said by store_verified: recomputed */
+  } else if (str_path(&bin, str_cstr(&ent), RES_FILE) == 0 &&
+      res_load(str_cstr(&bin), &r->traj, &r->st, &r->an, &r->have_an) == 1) {
+    char err[512] = "";
+    str_clear(&bin);
+    ok = fs_link_tree(str_cstr(&ent), r->dir.s, err, sizeof err) == 0 && str_path(&bin, r->dir.s, RES_FILE) == 0 &&
+         unlink(str_cstr(&bin)) == 0 && str_path(&bin, r->dir.s, STORE_MANIFEST) == 0 && unlink(str_cstr(&bin)) == 0;
+    /* the store entry lives on in the new report */
+    if (ok && r->store_new && res_entry_path(&keep, r->store_new, r->key) == 0 &&
+        fs_link_tree(str_cstr(&ent), str_cstr(&keep), err, sizeof err) != 0)
+      log_warn("store", "%s: %s", r->c->name, err);
+    if (!ok) {
+      log_warn("store", "%s: stored result unusable (%s): recomputing", r->c->name, err);
+      traj_free(&r->traj);
+      analysis_result_free(&r->an);
+      r->have_an = 0;
+    }
+  }
+  str_free(&ent);
+  str_free(&bin);
+  str_free(&keep);
+  if (ok) log_info("store", "%s: taken from the result store", r->c->name);
+  return ok;
+}
+
+/* Put the freshly computed case into the new store: its files (linked, or
+ * in place for a shard) and result.bin in a private folder, published by
+ * one rename.  0 or -1 + r->err. */
+static int store_put(case_run *r, int in_place) {
+  cp_str tmp = {0}, fin = {0}, bin = {0};
+  int rc = -1;
+  if ((in_place ? str_add(&tmp, r->dir.s) : res_tmp_path(&tmp, r->store_new)) != 0 ||
+      res_entry_path(&fin, r->store_new, r->key) != 0 || str_path(&bin, str_cstr(&tmp), RES_FILE) != 0) {
+    cp_errf(r->err, sizeof r->err, "store: out of memory");
+    goto done;
+  }
+  if (!in_place && fs_link_tree(r->dir.s, str_cstr(&tmp), r->err, sizeof r->err) != 0) goto done;
+  if (res_save(str_cstr(&bin), &r->traj, &r->st, &r->an, r->have_an, r->err, sizeof r->err) != 0 ||
+      store_manifest(r, str_cstr(&tmp)) != 0)
+    goto done;
+  rc = res_publish(str_cstr(&tmp), str_cstr(&fin), r->err, sizeof r->err);
+done:
+  if (rc != 0 && !in_place) fs_remove_tree(str_cstr(&tmp));
+  str_free(&tmp);
+  str_free(&fin);
+  str_free(&bin);
+  return rc;
+}
+
+/* A shard's case: computed into a private folder of the store, published. */
+static void run_shard_case(const pipe_opts *o, case_run *r) {
+  if (res_tmp_path(&r->dir, r->store_new) != 0 || fs_mkdirs(r->dir.s, r->err, sizeof r->err) != 0) goto failed;
+  for (int s = RUN_T_SIMULATE; s <= RUN_T_ANALYSIS; s++) {
+    const case_stage *st = &case_stages[s];
+    if (!st->wanted(r->c)) continue;
+    double t0 = cp_now();
+    if (st->run(o, r) != 0) goto failed;
+    r->t[s] = cp_now() - t0;
+  }
+  if (store_put(r, 1) == 0) return;
+failed:
+  r->failed = 1;
+  fs_remove_tree(r->dir.s);
+  log_error("shard", "%s: %s", r->c->name, r->err);
+}
+
 static void run_case(const pipe_opts *o, case_run *r) {
   for (int s = 0; s < RUN_NT; s++) r->t[s] = -1;
+  if (o->shard_n > 0) {
+    run_shard_case(o, r);
+    return;
+  }
   if (fs_mkdirs(r->dir.s, r->err, sizeof r->err) != 0) goto failed;
+  int stored = store_take(r);
   for (int s = 0; s < RUN_NT; s++) {
     const case_stage *st = &case_stages[s];
     if (o->upto < st->upto || !st->wanted(r->c)) continue;
+    if (stored && s <= RUN_T_ANALYSIS) continue; /* taken from the store */
+    if (!stored && s == RUN_T_FIGURES && r->store_new && store_put(r, 0) != 0) {
+      log_warn("store", "%s: %s (the next run recomputes it)", r->c->name, r->err);
+      r->err[0] = '\0';
+    }
     double t0 = cp_now();
     r->t_wait = 0;
     if (st->run(o, r) != 0) goto failed;
@@ -269,6 +375,74 @@ done:
   return ok;
 }
 
+/* ------------------------------------------------------------ shards */
+
+/* cartpend run --shard I/N: this shard's part of the cases (shard.h),
+ * each computed and published into OUT/.results (results.h); no figures,
+ * no pages.  Cases already in the store are skipped, so a shard that was
+ * stopped can simply be run again.  Returns the exit status. */
+static int run_shard(const pipe_opts *o, cp_group *groups, int npaths, int nrun) {
+  char err[1024];
+  int rc = 0;
+  double *cost = calloc((size_t)nrun + 1, sizeof *cost);
+  int *owner = calloc((size_t)nrun + 1, sizeof *owner);
+  case_run *runs = calloc((size_t)nrun + 1, sizeof *runs);
+  case_run **queue = calloc((size_t)nrun + 1, sizeof *queue);
+  cp_str store = {0};
+  if (!cost || !owner || !runs || !queue || str_addf(&store, "%s/" RES_DIR, o->outdir) != 0) {
+    rc = 2;
+    goto done;
+  }
+  int n = 0;
+  for (int i = 0; i < npaths; i++)
+    for (int k = 0; k < groups[i].ncase; k++) cost[n++] = shard_cost(&groups[i].cases[k]);
+  if (shard_assign(cost, (size_t)nrun, o->shard_n, owner) != 0) {
+    rc = 2;
+    goto done;
+  }
+  /* OUT may not exist yet: claim it as a report folder so the report run may replace it */
+  if (report_claim_folder(o->outdir, err, sizeof err) != 0 || fs_mkdirs(str_cstr(&store), err, sizeof err) != 0) {
+    log_error("shard", "%s", err);
+    rc = 3;
+    goto done;
+  }
+  int mine = 0, nq = 0, have = 0;
+  n = 0;
+  for (int i = 0; i < npaths; i++)
+    for (int k = 0; k < groups[i].ncase; k++, n++) {
+      if (owner[n] != o->shard_i - 1) continue;
+      mine++;
+      case_run *r = &runs[n];
+      r->c = &groups[i].cases[k];
+      res_case_key(cache_program_id(), &groups[i], r->c, r->key);
+      r->store_new = o->outdir;
+      cp_str ent = {0};
+      int exists = res_entry_path(&ent, o->outdir, r->key) == 0 && fs_exists(str_cstr(&ent));
+      str_free(&ent);
+      if (exists) have++;
+      else queue[nq++] = r;
+    }
+  run_pool(o, queue, nq);
+  int nfail = 0;
+  for (int q = 0; q < nq; q++) nfail += queue[q]->failed;
+  log_info("shard", "%d/%d: %d of %d case(s) are this shard's: %d computed, %d already stored, %d failed",
+           o->shard_i, o->shard_n, mine, nrun, nq - nfail, have, nfail);
+  rc = nfail ? 1 : 0;
+done:
+  if (runs)
+    for (int i = 0; i < nrun; i++) {
+      traj_free(&runs[i].traj);
+      analysis_result_free(&runs[i].an);
+      str_free(&runs[i].dir);
+    }
+  free(runs);
+  free(queue);
+  free(cost);
+  free(owner);
+  str_free(&store);
+  return rc;
+}
+
 /* ------------------------------------------------------------ main */
 
 /* The shipped paper cases, found beside the working directory or the source tree. */
@@ -346,6 +520,10 @@ int pipeline_main(pipe_opts *o, const char *const *paths, int npaths) {
         log_warn("case", "%s: %s", groups[i].cases[k].name, groups[i].cases[k].warn[w]);
 
   double t0 = cp_now();
+  if (o->shard_n > 0) {
+    rc = run_shard(o, groups, npaths, nrun);
+    goto done;
+  }
   if (o->upto == STAGE_RUN) {
     /* two runs on one OUT: the second waits, so each swaps in a whole report */
     if (fs_lock_beside(o->outdir, err, sizeof err) == 0) rep = report_begin(o->outdir, NULL, err, sizeof err);
@@ -377,6 +555,12 @@ int pipeline_main(pipe_opts *o, const char *const *paths, int npaths) {
       r->c = &groups[i].cases[k];
       r->first_in_group = k == 0;
       nomem |= str_path(&r->dir, base.s, r->c->outdir) != 0;
+      if (rep) {
+        /* per-case results: a shard's or the previous report's, when current */
+        res_case_key(cache_program_id(), &groups[i], r->c, r->key);
+        r->store_old = o->force ? NULL : o->outdir;
+        r->store_new = report_staging_dir(rep);
+      }
       if (!gr->reused) queue[nqueued++] = r;
     }
     if (nomem) {
@@ -384,6 +568,17 @@ int pipeline_main(pipe_opts *o, const char *const *paths, int npaths) {
       goto done;
     }
     if (gr->reused) {
+      /* the reused cases' stored results stay in the new report */
+      for (int k = 0; k < groups[i].ncase; k++) {
+        case_run *r = &gr->runs[k];
+        cp_str a = {0}, b = {0};
+        char lerr[256];
+        if (res_entry_path(&a, o->outdir, r->key) == 0 && res_entry_path(&b, r->store_new, r->key) == 0 &&
+            fs_exists(str_cstr(&a)) && fs_link_tree(str_cstr(&a), str_cstr(&b), lerr, sizeof lerr) != 0)
+          log_warn("store", "%s: %s", r->c->name, lerr);
+        str_free(&a);
+        str_free(&b);
+      }
       nreused += groups[i].ncase;
       log_info("cache", "%s: unchanged, reusing %d case(s)", groups[i].name, groups[i].ncase);
     }
