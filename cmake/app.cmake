@@ -33,3 +33,12 @@ add_test(NAME test_faults COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_faults.sh
   $<TARGET_FILE:cartpend> ${CMAKE_SOURCE_DIR})
 set_tests_properties(test_faults PROPERTIES TIMEOUT 300
   ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_SOURCE_DIR}/tests/test_render_lsan.supp")
+
+# hostile case files: exit status, file:line:col, nothing written, time and memory bounds
+add_test(NAME test_hostile COMMAND bash ${CMAKE_SOURCE_DIR}/tests/hostile/run.sh
+  $<TARGET_FILE:cartpend> ${CMAKE_SOURCE_DIR})
+set_tests_properties(test_hostile PROPERTIES TIMEOUT 300)
+if(CARTPEND_SANITIZE)
+  set_tests_properties(test_hostile PROPERTIES ENVIRONMENT "CP_HOSTILE_SANITIZED=1")
+endif()
+include(${CMAKE_SOURCE_DIR}/tests/fuzz/fuzz.cmake)

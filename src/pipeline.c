@@ -527,7 +527,8 @@ int pipeline_main(pipe_opts *o, const char *const *paths, int npaths) {
   if (o->upto == STAGE_RUN) {
     /* two runs on one OUT: the second waits, so each swaps in a whole report */
     if (fs_lock_beside(o->outdir, err, sizeof err) == 0) rep = report_begin(o->outdir, NULL, err, sizeof err);
-    if (!rep) {
+    /* first the theory document every page cites: without it there is no report */
+    if (!rep || report_write_theory(rep, NULL, err, sizeof err) != 0) {
       fprintf(stderr, "cartpend: %s\n", err);
       rc = 3;
       goto done;

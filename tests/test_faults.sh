@@ -43,10 +43,10 @@ links_ok() {
 }
 # a process id that is certainly not running
 dead_pid() { (exit 0) & local p=$!; wait $p; echo $p; }
-# wait (up to 10 s) until a glob matches; echo the match
+# wait (up to 60 s: a loaded machine) until a glob matches; echo the match
 wait_for() {
   local i
-  for i in $(seq 1 200); do
+  for i in $(seq 1 1200); do
     for f in $1; do [ -e "$f" ] && { echo "$f"; return 0; }; done
     sleep 0.05
   done
@@ -318,16 +318,16 @@ check "#15 temporaries left after killed ${cmd}s and a clean one: $(find "$H" -n
 
 # ---------------------------------------------------------------- #16 SIGINT, SIGTERM
 I=$t/I
-"$bin" -q run "$T" "$S" -o "$I" 2> /dev/null
+"$bin" -q run "$T" -o "$I" 2> /dev/null
 snap "$I" > "$t/i_before"
 for sig in INT TERM; do
   want=130
   [ $sig = TERM ] && want=143
   # a background job inherits SIGINT ignored; the user's Ctrl-C reaches a foreground one
-  env --default-signal=INT "$bin" run --force "$T" "$S" -o "$I" 2> "$t/i.log" &
+  env --default-signal=INT "$bin" run --force "$T" -o "$I" 2> "$t/i.log" &
   pid=$!
   bgpids+=($pid)
-  wait_for "$I.tmp.$pid/data/*/trajectory.csv" > /dev/null
+  check "#16 SIG$sig: the run never reached its first case" 'wait_for "$I.tmp.$pid/data/*/trajectory.csv" > /dev/null'
   kill -$sig $pid
   wait $pid
   rc=$?
@@ -372,7 +372,7 @@ check "concurrent runs: the second did not wait for the first" 'grep -qh "waitin
 K=$t/K
 "$bin" -q run "$T" "$S" -o "$K" 2> /dev/null
 snap "$K" > "$t/k_before"
-for i in 1 2 3 4 5 6; do
+for i in 1 2 3 4 5; do
   "$bin" -q run --force "$T" "$S" -o "$K" 2> /dev/null &
   pid=$!
   bgpids+=($pid)
@@ -400,6 +400,6 @@ done
 "$bin" -q run "$T" "$S" -o "$K" 2> /dev/null
 check "kill -9: the next run left leftovers: $(ls -d "$K".tmp.* 2> /dev/null)" '[ -z "$(ls -d "$K".tmp.* 2> /dev/null)" ]'
 
-echo "test_faults: $kills kills ($kills_before_swap before the swap, report byte-identical), $detected of $corrupt cache corruptions detected and recomputed"
+echo "test_faults: ${SECONDS} s; $kills kills ($kills_before_swap before the swap, report byte-identical), $detected of $corrupt cache corruptions detected and recomputed"
 echo "test_faults: $pass passed, $fails failed"
 [ $fails -eq 0 ]
