@@ -13,18 +13,67 @@
  * starting where the exact theta amplitude is below 0.3 rad, log-log
  * least-squares slopes of the peak-a error and of the fold error against f.
  *
- *   modal_accuracy [--no-slopes] [-v] [case.yaml ...]      (-v: each rescaled set on stderr)
+ *   modal_accuracy [--no-slopes] [--markdown] [-v] [case.yaml ...]
  *
- * Output: a Markdown table on stdout. */
+ * Output on stdout: an aligned plain-text table indented by four spaces (a
+ * code block: readable as text and in any Markdown renderer, CommonMark has
+ * no tables), or with --markdown a pipe table.  -v: each rescaled set on stderr. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "buf.h"
 #include "case.h"
 #include "modal_cmp.h"
 
 static const char *mname[MC_NMETH] = {"modal", "paper (34)", "corrected"};
+
+enum { NCOL = 9 };
+static const char *head[NCOL] = {"case", "method", "peak a err", "peak b err", "max a err over window (at σ₁)",
+                                 "fold σ₁ err", "slope: peak a", "slope: fold", "slopes over f"};
+
+/* the table's rows, printed at the end (aligned text needs every width) */
+typedef struct {
+  char cell[NCOL][96];
+} row;
+static row *rows;
+static size_t nrows, caprows;
+
+/* display width of UTF-8 text: code points, not bytes */
+static size_t width(const char *t) {
+  size_t w = 0;
+  for (; *t; t++) w += ((unsigned char)*t & 0xC0) != 0x80;
+  return w;
+}
+
+static void print_table(int markdown) {
+  size_t w[NCOL];
+  for (int k = 0; k < NCOL; k++) {
+    w[k] = width(head[k]);
+    for (size_t r = 0; r < nrows; r++) w[k] = width(rows[r].cell[k]) > w[k] ? width(rows[r].cell[k]) : w[k];
+  }
+  for (size_t r = 0; r <= nrows + 1; r++) {
+    if (markdown && r == 1) {
+      printf("|");
+      for (int k = 0; k < NCOL; k++) printf(" --- |");
+      printf("\n");
+      continue;
+    }
+    if (!markdown && r == 1) continue;
+    printf(markdown ? "|" : "    ");
+    int last = NCOL - 1; /* no trailing blanks after the last non-empty cell */
+    while (!markdown && last > 0 && !*(r == 0 ? head[last] : rows[r - 2].cell[last])) last--;
+    for (int k = 0; k <= (markdown ? NCOL - 1 : last); k++) {
+      const char *t = r == 0 ? head[k] : rows[r - 2].cell[k];
+      if (markdown)
+        printf(" %s |", t);
+      else
+        printf("%s%*s", t, k < last ? (int)(w[k] - width(t) + 2) : 0, "");
+    }
+    printf("\n");
+  }
+}
 
 /* least-squares slope of log y against log x over the finite positive pairs (NAN if < 3) */
 static double loglog_slope(const double *x, const double *y, int n) {
@@ -60,21 +109,21 @@ static void num(char *b, size_t n, double v, const char *none) {
 
 int main(int argc, char **argv) {
   static const char *defaults[] = {"cases/paper/fig10.yaml", "cases/paper/fig12.yaml", "cases/examples/hysteresis.yaml"};
-  int slopes = 1, verbose = 0, nfiles = 0;
+  int slopes = 1, verbose = 0, markdown = 0, nfiles = 0;
   const char *files[32];
   for (int i = 1; i < argc; i++) {
     if (!strcmp(argv[i], "--no-slopes"))
       slopes = 0;
     else if (!strcmp(argv[i], "-v"))
       verbose = 1;
+    else if (!strcmp(argv[i], "--markdown"))
+      markdown = 1;
     else if (nfiles < 32)
       files[nfiles++] = argv[i];
   }
   if (nfiles == 0)
     for (int i = 0; i < 3; i++) files[nfiles++] = defaults[i];
   char err[512];
-  printf("| case | method | peak a err | peak b err | max a err over window (at σ₁) | fold σ₁ err | slope: peak a | slope: fold | slopes over f |\n");
-  printf("| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
   for (int fi = 0; fi < nfiles; fi++) {
     cp_group g;
     if (case_load(files[fi], &g, err, sizeof err) != 0) {
@@ -142,12 +191,18 @@ int main(int argc, char **argv) {
         num(f, sizeof f, nfe > 0 ? base[m].fold : NAN, "(exact: none)");
         num(sa, sizeof sa, slope_a[m], "—");
         num(sf, sizeof sf, slope_f[m], "—");
-        printf("| %s | %s | %s | %s | %s | %s | %s | %s | %s |\n", m == 0 ? c->name : "", mname[m], a, b, w, f, sa, sf,
-               fr);
+        if (buf_grow((void **)&rows, &caprows, nrows + 1, sizeof *rows) != 0) {
+          fprintf(stderr, "modal_accuracy: out of memory\n");
+          return 1;
+        }
+        const char *cells[NCOL] = {m == 0 ? c->name : "", mname[m], a, b, w, f, sa, sf, fr};
+        for (int k = 0; k < NCOL; k++) snprintf(rows[nrows].cell[k], sizeof rows[nrows].cell[k], "%s", cells[k]);
+        nrows++;
       }
-      fflush(stdout);
     }
     group_free(&g);
   }
+  print_table(markdown);
+  free(rows);
   return 0;
 }

@@ -223,7 +223,8 @@ static int draw_frc(const fig_job *j, int m, char *err, size_t errsz) {
     int nb = mm->nbranch, ne = ex ? ex->nbranch : 0;
     fig_branch *b = scratch_alloc(&sc, sizeof *b * (size_t)(nb + ne));
     double *vl = scratch_alloc(&sc, sizeof(double) * 2);
-    if (!b || !vl) goto nomem;
+    const char **vn = scratch_alloc(&sc, sizeof(char *) * 2);
+    if (!b || !vl || !vn) goto nomem;
     for (int q = 0; q < nb + ne; q++)
       if (plot_branch(&sc, q < nb ? &mm->br[q] : &ex->br[q - nb], &b[q]) != 0) goto nomem;
     /* the linear natural frequencies that fall in the range */
@@ -232,9 +233,11 @@ static int draw_frc(const fig_job *j, int m, char *err, size_t errsz) {
     int nv = 0;
     for (int q = 0; q < 2; q++) {
       double s1 = s.w_lin[q] - 1.0;
-      if (isfinite(s1) && s1 >= r->c->analysis.sigma1_min && s1 <= r->c->analysis.sigma1_max) vl[nv++] = s1;
+      /* each line named by its own mode (only omega_b may be in range) */
+      if (isfinite(s1) && s1 >= r->c->analysis.sigma1_min && s1 <= r->c->analysis.sigma1_max)
+        vn[nv] = vlab[q], vl[nv++] = s1;
     }
-    fc[k++] = (fig_frc_case){j->labels[i], nb, b, ne, b + nb, nv, vl, nv ? vlab : NULL};
+    fc[k++] = (fig_frc_case){j->labels[i], nb, b, ne, b + nb, nv, vl, nv ? vn : NULL};
     any += nb + ne;
   }
   rc = 1;

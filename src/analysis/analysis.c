@@ -42,7 +42,7 @@ const analysis_method analysis_methods[ANALYSIS_NMETHOD] = {
     {ANALYSIS_CORRECTED, "corrected", "corrected slow flow (theory §7)", "corrected", ANALYSIS_BRANCHES, always,
      analysis_run_corrected, "slowflow_corrected.csv, steady_corrected.csv"},
     {ANALYSIS_MODAL, "modal", "modal averaging (theory §8)", "modal", ANALYSIS_BRANCHES, always, analysis_run_modal,
-     "steady_modal.csv"},
+     "steady_modal.csv, backbone_modal.csv"},
     {ANALYSIS_EXACT, "exact", "exact (shooting, full equations)", "exact", ANALYSIS_BRANCHES, exact_on,
      analysis_run_exact, "exact_frc.csv"},
     {ANALYSIS_SWEEPS, "sweeps", "up/down sweeps in time", "sweeps", 0, sweeps_on, analysis_run_sweeps,

@@ -34,6 +34,24 @@ static int write_modal_csv(const analysis_ctx *x, const md_diagram *d, char *err
   return analysis_file_commit(&f, err, errsz);
 }
 
+/* the backbone of the resonant mode up to theta amplitude MD_THETA_MAX, 101 points */
+static int write_backbone_csv(const analysis_ctx *x, const md_system *s, char *err, size_t errsz) {
+  analysis_file f;
+  if (analysis_file_open(&f, x->outdir, "backbone_modal.csv", err, errsz) != 0) return -1;
+  FILE *fp = f.fp;
+  double amax = MD_THETA_MAX / fabs(s->modes.phi[s->r][1]);
+  fprintf(fp, "# backbone of mode %c (free undamped oscillation of that mode alone, docs/theory.md §8): frequency "
+              "p against the modal amplitude, up to theta amplitude %g rad\n",
+          s->r ? 'b' : 'a', MD_THETA_MAX);
+  fprintf(fp, "amp_mode,p,sigma1,amp_xi,amp_theta\n");
+  for (int i = 0; i <= 100; i++) {
+    double a = amax * i / 100.0, p, ax, at;
+    if (md_backbone(s, a, &p, &ax, &at) != 0) break;
+    fprintf(fp, "%.17g,%.17g,%.17g,%.17g,%.17g\n", a, p, p - 1.0, ax, at);
+  }
+  return analysis_file_commit(&f, err, errsz);
+}
+
 /* the diagram's valid runs of states as branches, its folds and Hopf points as events */
 static int out_from_modal(analysis_out *m, const md_diagram *d, int *ninvalid) {
   int nrun = 0;
@@ -115,7 +133,7 @@ int analysis_run_modal(analysis_ctx *x, char *err, size_t errsz) {
                   "(beyond the cubic truncation; kept in steady_modal.csv with valid = 0)",
                   ninvalid, MD_THETA_MAX);
   m->done = 1;
-  rc = x->outdir ? write_modal_csv(x, &d, err, errsz) : 0;
+  rc = x->outdir ? (write_modal_csv(x, &d, err, errsz) != 0 || write_backbone_csv(x, &s, err, errsz) != 0 ? -1 : 0) : 0;
 done:
   md_diagram_free(&d);
   return rc;
