@@ -1,7 +1,7 @@
 # app: the cartpend command.  cp_pipeline: the stage lists (pipeline.c), the
 # case stages (stages.c), the figure registry (figtypes.c), the report pages
 # (report/pages.c) and the result cache (cache.c), over every stage library.
-add_library(cp_pipeline STATIC src/pipeline.c src/stages.c src/figtypes.c src/cache.c src/report/pages.c)
+add_library(cp_pipeline STATIC src/pipeline.c src/stages.c src/figtypes.c src/cache.c src/report/pages.c src/study.c)
 target_include_directories(cp_pipeline PUBLIC src src/report)
 target_link_libraries(cp_pipeline PUBLIC cp_core cp_analysis cp_figures cp_report_params cp_anim cp_study)
 add_executable(cartpend src/main.c)

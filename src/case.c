@@ -702,6 +702,11 @@ static int name_swept(walk *w, cp_case *c) {
     sweep_label(lab, sizeof lab, k->key, text);
     size_t ll = strlen(label);
     snprintf(label + ll, sizeof label - ll, "%s%s", ll ? ", " : "", lab);
+    if (i < CP_STUDY_KEYS) {
+      snprintf(c->sweep_keys[i], sizeof c->sweep_keys[i], "%s", w->sweeps[i].key);
+      c->sweep_values[i] = v;
+    }
+    c->nsweep = w->nsweep;
     if (i == 0) {
       snprintf(c->sweep_key, sizeof c->sweep_key, "%s", w->sweeps[i].key);
       c->sweep_value = v;

@@ -15,6 +15,7 @@
 #include "model.h"
 
 #define CP_NAME_MAX 128
+#define CP_STUDY_KEYS 4 /* sweep keys a case remembers by name and value (study axes) */
 #define CP_TEXT_MAX 2048
 #define CP_PATH_MAX 1024
 #define CP_MAX_WARN 16
@@ -23,8 +24,8 @@
 #define CP_CASE_MAX_BYTES (1L << 20)  /* a case file's size */
 #define CP_CASE_MAX_DEPTH 16          /* nesting of mappings and lists */
 #define CP_CASE_MAX_NODES 100000      /* YAML events in one file */
-#define CP_GROUP_MAX_CASES 256        /* cases one file expands to */
-#define CP_RUN_MAX_CASES 4096         /* cases loaded at one time, all files together */
+#define CP_GROUP_MAX_CASES 20000      /* cases one file expands to (a parameter study: 100 x 100 and more) */
+#define CP_RUN_MAX_CASES 20000        /* cases loaded at one time, all files together (~16 KB each) */
 #define CP_NAME_LEN_MAX 120           /* a case or page name, in bytes */
 #define CP_ANIM_FRAMES_HARD_MAX 10000000L /* frames of one animation, even with force */
 #define CP_ANIM_MAX_PIXELS (7680L * 4320L) /* one picture (8K UHD) */
@@ -114,6 +115,9 @@ typedef struct {
   char sweep_key[64];           /* key that varies in the group ("" if none) */
   double sweep_value;           /* its value (enum keys: the enum's number) */
   char sweep_text[64];          /* its value as a word, for enum sweeps ("" for numbers) */
+  int nsweep;                   /* sweep keys of the group (a study: 2 or more); the first CP_STUDY_KEYS below */
+  char sweep_keys[CP_STUDY_KEYS][64];  /* in the case file's order */
+  double sweep_values[CP_STUDY_KEYS];  /* this case's values of them (enum keys: the enum's number) */
   unsigned long name_line, name_col; /* where the name or output that decides outdir was given (1-based; 1:1 if from the file name) */
 
   cp_given given;

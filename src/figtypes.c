@@ -10,6 +10,7 @@
 
 #include "fs.h"
 #include "log.h"
+#include "study.h"
 
 /* ------------------------------------------------------------ small helpers */
 
@@ -363,6 +364,24 @@ done:
   return rc;
 }
 
+/* study maps (study.h): one row per headline quantity, drawn for groups
+ * with two or more sweep keys only */
+#define STUDY_MAP(q, id)                                                          \
+  static int draw_map_##id(const fig_job *j, char *err, size_t errsz) {            \
+    int rc = study_map(j->gr, q, j->fo, j->base, err, errsz);                     \
+    if (rc == 0 && fig_var(j->vars, "what", "%s", study_quantities[q].title) != 0) \
+      return -1;                                                                  \
+    return rc;                                                                    \
+  }
+STUDY_MAP(0, peak_a_exact)
+STUDY_MAP(1, peak_b_exact)
+STUDY_MAP(2, stable_orbits)
+STUDY_MAP(3, hysteresis_width)
+STUDY_MAP(4, peak_a_corrected)
+STUDY_MAP(5, peak_a_paper34)
+STUDY_MAP(6, err34_peak)
+STUDY_MAP(7, mms_err_xi)
+
 /* ------------------------------------------------------------ the registry */
 
 static const char *paper_model(const cp_case *c) { return c->pfig_model; }
@@ -375,6 +394,14 @@ static const char *paper_frc(const cp_case *c) { return c->pfig_frc; }
   "dashed = unstable (eigenvalues of the 4×4 Jacobian). Open markers: the exact periodic responses of the full "     \
   "equations (shooting + continuation; first-harmonic amplitudes), where computed. Vertical lines: the linear "     \
   "natural frequencies of (6)–(7)."
+
+#define MAP_CAPTION                                                                                           \
+  "{what}, over the study's first two sweep keys (a third: one map per value, one colour scale). Cells sit at " \
+  "the swept values; hatched: not computed for that case, or the case failed. The CSV holds the map in long "   \
+  "form; study.html in this page's folder lists every case."
+#define MAP_ROW(name)                                                                                        \
+  {.id = "map_" #name, .scope = FIG_GROUP, .draw = draw_map_##name, .title = "Study map", .caption = MAP_CAPTION, \
+   .section = "Study maps"}
 
 const fig_type fig_types[] = {
     /* made by stage_frames (the renderer), not drawn here */
@@ -411,6 +438,8 @@ const fig_type fig_types[] = {
                 "against CVODE's integration of the {model} equations; lower panel: |difference| on a log scale. "
                 "max |ξ_MMS − ξ| = {err_xi}, max |θ_MMS − θ| = {err_th} rad.",
      .section = "Multiple scales vs exact integration", .theory = "s2"},
+    MAP_ROW(peak_a_exact), MAP_ROW(peak_b_exact), MAP_ROW(stable_orbits), MAP_ROW(hysteresis_width),
+    MAP_ROW(peak_a_corrected), MAP_ROW(peak_a_paper34), MAP_ROW(err34_peak), MAP_ROW(mms_err_xi),
 };
 const size_t n_fig_types = sizeof fig_types / sizeof fig_types[0];
 const fig_type *const fig_type_model = &fig_types[0];

@@ -32,6 +32,7 @@
 #include "results.h"
 #include "run.h"
 #include "shard.h"
+#include "study.h"
 #include "version.h"
 
 /* ------------------------------------------------------------ the stage lists */
@@ -75,10 +76,12 @@ typedef struct {
 static int group_figures(const pipe_opts *o, cp_report *rep, group_run *gr, char *err, size_t errsz);
 static int group_page(const pipe_opts *o, cp_report *rep, group_run *gr, char *err, size_t errsz);
 static int group_store(const pipe_opts *o, cp_report *rep, group_run *gr, char *err, size_t errsz);
+static int group_study(const pipe_opts *o, cp_report *rep, group_run *gr, char *err, size_t errsz);
 
 static const group_stage group_stages[] = {
     {"plot", STAGE_PLOT, group_figures, G_FAIL_GO_ON},
     {"report", STAGE_RUN, group_page, G_FAIL_STOP},
+    {"study", STAGE_RUN, group_study, G_FAIL_GO_ON},
     {"cache", STAGE_RUN, group_store, G_WARN},
 };
 
@@ -254,6 +257,19 @@ static int group_page(const pipe_opts *o, cp_report *rep, group_run *gr, char *e
   if (report_add_failed(rep, gr->g->name, gr->g->cases[0].title, err, e2, sizeof e2) != 0)
     log_error("report", "%s", e2);
   return -1;
+}
+
+/* A study's study.csv and table pages, in the group's page folder. */
+static int group_study(const pipe_opts *o, cp_report *rep, group_run *gr, char *err, size_t errsz) {
+  (void)o;
+  cp_str dir = {0};
+  if (str_path(&dir, report_staging_dir(rep), gr->g->name) != 0) {
+    cp_errf(err, errsz, "study: out of memory");
+    return -1;
+  }
+  int rc = study_write_table(gr, dir.s, 500, err, errsz);
+  str_free(&dir);
+  return rc < 0 ? -1 : 0;
 }
 
 /* The cache entry of a group: its page, its page folder and its cases' data. */

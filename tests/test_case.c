@@ -137,8 +137,8 @@ static const bad_case BAD[] = {
     {"reserved", "name: index\nparameters: {mu: 0.1, alpha: 15, K: 0.9}\n", ":1:7:", "reserved"},
     {"outdot", "output: ./.\nparameters: {mu: 0.1, alpha: 15, K: 0.9}\n", ":1:9:", "names the output folder itself"},
     {"sweepdup", "parameters: {mu: 0.1, alpha: 15, K: [0.9, 0.9]}\n", ":1:37:", "two sweep values give the same case"},
-    {"overflow", "parameters: {mu: 0.1, alpha: 15, K: 0.9, c1: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16],"
-                 " c2: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16]}\n", ":1:", "more than 256 cases"},
+    {"overflow", "parameters: {mu: 0.1, alpha: 15, K: 0.9, c1: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29],"
+                 " c2: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29], f: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29]}\n", ":1:", "more than 20000 cases"},
     {"dupkey", "parameters:\n  mu: 0.1\n  alpha: 15\n  K: 0.9\n  mu: 0.2\n", ":5:3:", "key 'mu' given twice"},
     {"dupsection", "parameters: {mu: 0.1, alpha: 15, K: 0.9}\nparameters: {mu: 0.1}\n", ":2:1:", "given twice"},
     {"twodocs", "parameters: {mu: 0.1, alpha: 15, K: 0.9}\n---\nparameters: {mu: 0.2}\n", ":2:1:", "second YAML document"},

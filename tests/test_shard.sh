@@ -35,6 +35,20 @@ grep -q ": 0 computed" "$tmp/again.log" || fail "shard rerun recomputed: $(cat "
   fail "the plain run recomputed cases: $(cat "$tmp/plain.log")"
 grep -q "^sim:\|^analyse: .*branches" "$tmp/plain.log" && fail "the plain run simulated or analysed"
 bash "$src/tests/compare_reports.sh" "$tmp/ref" "$tmp/out" || fail "sharded report differs from the unsharded one"
+# the study outputs: study.csv (a row per case, the peaks equal summary.json's
+# to the last digit), the long-form map CSV, the table page, the maps on the page
+csv=$tmp/ref/tiny_study/study.csv
+[ "$(wc -l < "$csv")" -eq 5 ] || fail "study.csv: not 4 rows"
+head -1 "$csv" | grep -q '^case,f,p,status,peak_a_exact,' || fail "study.csv header: $(head -1 "$csv")"
+while IFS=, read -r name f p status rest; do
+  want=$(grep -o '"paper34": {[^}]*"peak_a": [-0-9.e]*' "$tmp/ref/data/$name/summary.json" | sed 's/.*"peak_a": //')
+  got=$(echo "$rest" | cut -d, -f6)
+  [ "$status" = ok ] && [ -n "$want" ] && [ "$got" = "$want" ] || fail "$name: study.csv peak (34) '$got' vs summary.json '$want'"
+done < <(tail -n +2 "$csv")
+[ "$(wc -l < "$tmp/ref/tiny_study/fig_map_peak_a_paper34.csv")" -eq 5 ] || fail "map CSV not long form (4 rows)"
+[ ! -e "$tmp/ref/tiny_study/fig_map_peak_a_exact.png" ] || fail "a map of a quantity no case has"
+[ "$(grep -c '<tr><td><a href="../data/' "$tmp/ref/tiny_study/study.html")" -eq 4 ] || fail "study.html: not 4 rows"
+grep -q 'fig_map_peak_a_paper34.png' "$tmp/ref/tiny_study.html" || fail "the maps are not on the group page"
 # the comparison can fail: a changed number is caught
 f=$(cd "$tmp/out/data" && ls -d tiny_study-* | head -1)
 sed -i '3s/[0-9]/9/' "$tmp/out/data/$f/steady_paper34.csv"

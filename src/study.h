@@ -1,0 +1,45 @@
+/* study.h: a case group with two or more sweep keys (a parameter study)
+ * -> headline numbers per case, maps over the first two keys (small
+ * multiples over a third), OUT/<group>/study.csv and the study table pages.
+ *
+ * Axes: the case file's first sweep key is x, the second y, a third one
+ * panel per value (at most HM_MAX_PANELS, evenly chosen); cases with a
+ * fourth key's value other than its first are left out of the maps (all
+ * are in study.csv and the table).  Each quantity is one row of
+ * study_quantities[]: to add one, write its value function in study.c and
+ * add a row there and a map row in figtypes.c. */
+#ifndef CP_STUDY_H
+#define CP_STUDY_H
+
+#include <stddef.h>
+
+#include "figures.h"
+#include "run.h"
+
+/* One headline number of a case. */
+typedef struct {
+  const char *id;    /* CSV column and map file stem fig_map_<id> */
+  const char *label; /* colour-bar label (markup) */
+  const char *title; /* map title (plain) */
+  double (*value)(const case_run *r); /* NaN: not computed for this case */
+} study_quantity;
+
+extern const study_quantity study_quantities[];
+extern const size_t n_study_quantities;
+
+/* 1 when the group is a study (its cases have two or more sweep keys). */
+int study_is(const cp_group *g);
+
+/* The map of quantity q for the group into outbase.{formats,csv}.  Returns
+ * 0 drawn, 1 nothing to draw (not a study, or no case has the quantity),
+ * -1 + err. */
+int study_map(const group_run *gr, size_t q, const fig_opts *fo, const char *outbase, char *err, size_t errsz);
+
+/* study.csv (one row per case: name, swept values, status, every
+ * quantity at full precision) and the table pages study.html,
+ * study_2.html, ... (rows_per_page rows each, plain HTML links between
+ * them, sortable by clicking a heading where JavaScript runs) in dir;
+ * each case links to its data folder.  0, 1 not a study, or -1 + err. */
+int study_write_table(const group_run *gr, const char *dir, int rows_per_page, char *err, size_t errsz);
+
+#endif
