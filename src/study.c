@@ -97,7 +97,7 @@ const study_quantity study_quantities[] = {
     {"peak_a_exact", "peak <i>a</i> (exact)", "Peak exact amplitude of ξ", peak_a_exact},
     {"peak_b_exact", "peak <i>b</i> (exact, rad)", "Peak exact amplitude of θ", peak_b_exact},
     {"stable_orbits", "stable orbits", "Most coexisting stable periodic orbits at one σ₁", n_stable_exact},
-    {"hysteresis_width", "width in <i>σ</i><sub>1</sub>", "Width of the hysteresis interval in σ₁", hysteresis_width},
+    {"hysteresis_width", "width in <i>σ</i><sub>1</sub>", "Width of the σ₁ interval where two or more stable orbits coexist (hysteresis)", hysteresis_width},
     {"peak_a_corrected", "peak <i>a</i> (corrected flow)", "Peak amplitude of ξ, corrected slow flow", peak_a_corrected},
     {"peak_a_paper34", "peak <i>a</i> (34)", "Peak amplitude of ξ, paper's (34)", peak_a_paper34},
     {"err34_peak", "|(34) − exact| / exact", "Relative error of (34)'s peak against the exact peak", err34_peak},
@@ -348,7 +348,7 @@ static int write_pages(const group_run *gr, const char *dir, int per, char *err,
     fputs(" — study table</title>\n<link rel=\"stylesheet\" href=\"../style.css\">\n"
           "<style>table.study{border-collapse:collapse;font-size:0.85em}"
           "table.study th,table.study td{padding:2px 6px;border-bottom:1px solid #ddd;text-align:right}"
-          "table.study td:first-child,table.study th:first-child{text-align:left}"
+          "table.study td:first-child,table.study th:first-child{text-align:left;white-space:nowrap}"
           "table.study th{cursor:pointer;position:sticky;top:0;background:#f4f4f4}"
           "td.failed{color:#b00}nav.pages{margin:0.5em 0}</style>\n</head>\n<body>\n<main>\n", fp);
     fprintf(fp, "<p><a href=\"../%s.html\">&larr; the study's page</a> &middot; <a href=\"study.csv\">study.csv</a> "

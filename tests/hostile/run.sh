@@ -107,12 +107,18 @@ seq -s, 0 65535 > "$t/l"
 { printf 'parameters: {mu: 0.1, alpha: 15, K: 0.9, c1: [%s], c2: [%s]}\n' "$(cat "$t/l")" "$(cat "$t/l")"; } > "$t/sq.yaml"
 run_case "a 65536 x 65536 sweep" 2 "$t/sq.yaml:1" "more than 100000 YAML nodes" "$t/sq.yaml"
 printf 'parameters: {mu: 0.1, alpha: 15, K: 0.9, c1: [%s]}\n' "$(seq -s, 0 299)" > "$t/s300.yaml"
-for i in $(seq 1 20); do
-  printf 'name: g%d\nparameters: {mu: 0.1, alpha: 15, K: 0.9, c1: [%s]}\n' "$i" "$(seq -s, 0 255)" > "$t/g$i.yaml"
+for i in $(seq 1 3); do
+  printf 'name: g%d\nparameters: {mu: 0.1, alpha: 15, K: 0.9, c1: [%s]}\n' "$i" "$(seq -s, 0 6999)" > "$t/g$i.yaml"
 done
-run_one "20 files of 256 cases (check)" 2 "$t/g17.yaml:2" "more than 4096 cases loaded at once" "$bin" -q check "$t"/g{1..20}.yaml
-for i in $(seq 1 16); do cp "$t/g$i.yaml" "$t/h$i.yaml"; sed -i "s/^name: g/name: h/" "$t/h$i.yaml"; done
-run_one "16 files of 256 cases: 4096, the cap (check)" 0 "" "" "$bin" -q check "$t"/h{1..16}.yaml
+# the case cap holds 20000 cases of ~16 KB each (case.h): these two runs
+# get four times the memory bound, every other run keeps it
+max_kb_all=$max_kb
+max_kb=$((max_kb * 4))
+run_one "3 files of 7000 cases (check)" 2 "$t/g3.yaml:2" "more than 20000 cases loaded at once" "$bin" -q check "$t"/g{1..3}.yaml
+for i in 1 2; do cp "$t/g$i.yaml" "$t/h$i.yaml"; sed -i "s/^name: g/name: h/" "$t/h$i.yaml"; done
+printf 'name: h3\nparameters: {mu: 0.1, alpha: 15, K: 0.9, c1: [%s]}\n' "$(seq -s, 0 5999)" > "$t/h3.yaml"
+run_one "7000 + 7000 + 6000 cases: 20000, the cap (check)" 0 "" "" "$bin" -q check "$t"/h{1..3}.yaml
+max_kb=$max_kb_all
 
 # 3. output folders that `run` could not use: exit 3, also from check
 good="$dir/valid/comments.yaml"
