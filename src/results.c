@@ -14,7 +14,17 @@
 #include "fs.h"
 #include "log.h"
 
-#define MAGIC "cartpend-result 1\n"
+#define MAGIC "cartpend-result 2\n"
+
+/* Every field of these is written below: a change of the structs must come
+ * with a change of res_save/res_load (and MAGIC), or a loaded result would
+ * silently lack it.  The sizes are those of x86-64 and aarch64 (LP64). */
+_Static_assert(sizeof(void *) != 8 || sizeof(analysis_out) == 176, "analysis_out changed: update results.c");
+_Static_assert(sizeof(void *) != 8 || sizeof(analysis_result) == 8120,
+               "analysis_result changed: update results.c");
+_Static_assert(sizeof(void *) != 8 || sizeof(analysis_branch) == 48, "analysis_branch changed: update results.c");
+_Static_assert(sizeof(void *) != 8 || sizeof(analysis_history) == 304, "analysis_history changed: update results.c");
+_Static_assert(sizeof(void *) != 8 || sizeof(analysis_event) == 48, "analysis_event changed: update results.c");
 #define MAX_N 200000000ULL /* no array of a case is longer */
 
 /* ---- writing ------------------------------------------------------------ */
@@ -75,6 +85,10 @@ static void w_out(FILE *fp, const analysis_out *m) {
   w_f64(fp, m->peak_sigma1);
   w_i64(fp, m->have_gamma);
   for (int i = 0; i < 4; i++) w_f64(fp, m->gamma_absmax[i]);
+  w_i64(fp, m->have_err);
+  w_f64(fp, m->err_peak_a);
+  w_f64(fp, m->err_window_a);
+  w_f64(fp, m->err_fold);
 }
 
 int res_save(const char *path, const cp_traj *t, const cp_sim_stats *st, const analysis_result *an,
@@ -272,6 +286,10 @@ static void r_out(rd *r, analysis_out *m) {
   m->peak_sigma1 = r_f64(r);
   m->have_gamma = (int)r_i64(r);
   for (int i = 0; i < 4; i++) m->gamma_absmax[i] = r_f64(r);
+  m->have_err = (int)r_i64(r);
+  m->err_peak_a = r_f64(r);
+  m->err_window_a = r_f64(r);
+  m->err_fold = r_f64(r);
 }
 
 int res_load(const char *path, cp_traj *t, cp_sim_stats *st, analysis_result *an, int *have_an) {
