@@ -2,6 +2,8 @@
  * function per figure type: run state -> plain arrays -> figures.h. */
 #include "figtypes.h"
 
+#include "fig_fold2p.h"
+
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -102,7 +104,7 @@ static int markup_escape(cp_str *out, const char *s) {
     const char *rep = *s == '&' ? "&amp;" : *s == '<' ? "&lt;" : *s == '>' ? "&gt;" : NULL;
     if (rep ? str_add(out, rep) != 0 : str_addn(out, s, 1) != 0) return -1;
   }
-  return str_add(out, "") ;
+  return str_add(out, ""); /* a label may be empty: still a string */
 }
 
 /* Temporary arrays of one figure, freed together. */
@@ -299,7 +301,8 @@ static int draw_one(const fig_type *t, const fig_opts *fo, const group_run *gr, 
   cp_str base = {0};
   fig_vars v = {0};
   int rc = -1;
-  if (fig_file(&base, t, dir, r ? r->c : &gr->g->cases[0]) != 0) { /* case rows: the case; group rows: the group */
+  /* case rows are named after their case, group rows after nothing but the row */
+  if (fig_file(&base, t, dir, r ? r->c : &gr->g->cases[0]) != 0) {
     cp_errf(err, errsz, "figures: out of memory");
     goto done;
   }
@@ -446,6 +449,15 @@ const fig_type fig_types[] = {
                 "Jacobian). Open markers: the exact periodic responses, where computed. Vertical lines: the linear "
                 "natural frequencies of (6)–(7).",
      .section = "Frequency response", .theory = 8},
+    {.id = "fold2p", .scope = FIG_CASE, .draw = fig_draw_fold2p, .title = "Folds and Neimark–Sacker points in two parameters",
+     .caption = "The {nfold} fold curve(s) (solid) and {nns} Neimark–Sacker curve(s) (long dashes) of the periodic "
+                "response, continued from the case's folds and NS points in σ₁ and {q} (harmonic balance of the full "
+                "equations, H = {H} harmonics). Inside a fold curve three periodic orbits coexist (hysteresis); "
+                "where the NS curve is crossed the orbit loses stability to amplitude modulation. {ncusp} cusp(s) "
+                "(triangles): the two folds merge and the hysteresis vanishes. Thin line: the case's {q} = {q0}, "
+                "with the folds (×) and NS points (◇) of its response. An NS curve that ends on a fold curve meets it "
+                "at a fold–Neimark–Sacker point, where the orbit it follows folds.",
+     .section = "Frequency response"},
     {.id = "mms_vs_exact", .scope = FIG_CASE, .draw = draw_mms_vs_exact, .title = "MMS vs exact",
      .caption = "The paper's second-order multiple-scales solution (eqs. 13, 18–27, A and B by reconstitution) "
                 "against CVODE's integration of the {model} equations; lower panel: |difference| on a log scale. "
