@@ -14,17 +14,20 @@
 #include "fs.h"
 #include "log.h"
 
-#define MAGIC "cartpend-result 2\n"
+#define MAGIC "cartpend-result 3\n"
 
 /* Every field of these is written below: a change of the structs must come
  * with a change of res_save/res_load (and MAGIC), or a loaded result would
  * silently lack it.  The sizes are those of x86-64 and aarch64 (LP64). */
 _Static_assert(sizeof(void *) != 8 || sizeof(analysis_out) == 176, "analysis_out changed: update results.c");
-_Static_assert(sizeof(void *) != 8 || sizeof(analysis_result) == 8120,
+_Static_assert(sizeof(void *) != 8 || sizeof(analysis_result) == 8528,
                "analysis_result changed: update results.c");
 _Static_assert(sizeof(void *) != 8 || sizeof(analysis_branch) == 48, "analysis_branch changed: update results.c");
 _Static_assert(sizeof(void *) != 8 || sizeof(analysis_history) == 304, "analysis_history changed: update results.c");
 _Static_assert(sizeof(void *) != 8 || sizeof(analysis_event) == 48, "analysis_event changed: update results.c");
+_Static_assert(sizeof(void *) != 8 || sizeof(f2p_result) == 48, "f2p_result changed: update results.c");
+_Static_assert(sizeof(void *) != 8 || sizeof(f2p_curve) == 80, "f2p_curve changed: update results.c");
+_Static_assert(sizeof(void *) != 8 || sizeof(f2p_cusp) == 40, "f2p_cusp changed: update results.c");
 #define MAX_N 200000000ULL /* no array of a case is longer */
 
 /* ---- writing ------------------------------------------------------------ */
@@ -91,6 +94,37 @@ static void w_out(FILE *fp, const analysis_out *m) {
   w_f64(fp, m->err_fold);
 }
 
+/* The fold2p curves: their points (one block, as fold2p.c allocates
+ * them), the end reasons and the cusps.  The continued branch behind a
+ * curve (br, for f2p_crossings inside the analysis) is not kept. */
+static void w_f2p(FILE *fp, const f2p_result *f) {
+  w_i64(fp, f->param);
+  w_i64(fp, f->ncurve);
+  for (int i = 0; i < f->ncurve; i++) {
+    const f2p_curve *c = &f->c[i];
+    w_i64(fp, c->kind);
+    w_i64(fp, c->param);
+    w_i64(fp, c->np);
+    size_t np = (size_t)c->np;
+    if (np) {
+      fwrite(c->sigma1, sizeof(double), 5 * np, fp);
+      fwrite(c->neutral, sizeof(int), np, fp);
+    }
+    w_i64(fp, c->stop[0]);
+    w_i64(fp, c->stop[1]);
+  }
+  w_i64(fp, f->ncusp);
+  for (int i = 0; i < f->ncusp; i++) {
+    const f2p_cusp *u = &f->cusp[i];
+    w_f64(fp, u->sigma1);
+    w_f64(fp, u->q);
+    w_f64(fp, u->amp_xi);
+    w_f64(fp, u->amp_th);
+    w_i64(fp, u->curve);
+  }
+  w_f64(fp, f->seconds);
+}
+
 int res_save(const char *path, const cp_traj *t, const cp_sim_stats *st, const analysis_result *an,
              int have_an, char *err, size_t errsz) {
   cp_ofile of;
@@ -126,6 +160,8 @@ int res_save(const char *path, const cp_traj *t, const cp_sim_stats *st, const a
     }
     w_i64(fp, ANALYSIS_NMETHOD);
     for (int m = 0; m < ANALYSIS_NMETHOD; m++) w_out(fp, &an->out[m]);
+    w_i64(fp, an->hb_H);
+    w_f2p(fp, &an->fold2p);
     w_i64(fp, an->nwarn);
     for (int i = 0; i < an->nwarn && i < ANALYSIS_MAX_WARN; i++) w_str(fp, an->warn[i]);
     w_f64(fp, an->seconds);
@@ -292,6 +328,48 @@ static void r_out(rd *r, analysis_out *m) {
   m->err_fold = r_f64(r);
 }
 
+static void r_f2p(rd *r, f2p_result *f) {
+  f->param = (f2p_param)r_i64(r);
+  int nc = r_count(r, 100000);
+  if (nc > 0 && !(f->c = calloc((size_t)nc, sizeof *f->c))) r->bad = 1;
+  if (f->c) f->ncurve = nc;
+  for (int i = 0; i < f->ncurve && !r->bad; i++) {
+    f2p_curve *c = &f->c[i];
+    c->kind = (f2p_kind)r_i64(r);
+    c->param = (f2p_param)r_i64(r);
+    int np = r_count(r, 100000000);
+    size_t n = (size_t)np;
+    c->sigma1 = malloc(sizeof(double) * 5 * (n ? n : 1) + sizeof(int) * (n ? n : 1));
+    if (!c->sigma1) {
+      r->bad = 1;
+      break;
+    }
+    c->np = np;
+    c->q = c->sigma1 + n;
+    c->amp_xi = c->q + n;
+    c->amp_th = c->amp_xi + n;
+    c->angle = c->amp_th + n;
+    c->neutral = (int *)(void *)(c->angle + n);
+    if (n && (fread(c->sigma1, sizeof(double), 5 * n, r->fp) != 5 * n ||
+              fread(c->neutral, sizeof(int), n, r->fp) != n))
+      r->bad = 1;
+    c->stop[0] = (cont_stop)r_i64(r);
+    c->stop[1] = (cont_stop)r_i64(r);
+  }
+  int nu = r_count(r, 100000);
+  if (nu > 0 && !(f->cusp = calloc((size_t)nu, sizeof *f->cusp))) r->bad = 1;
+  if (f->cusp) f->ncusp = nu, f->cuspcap = (size_t)nu;
+  for (int i = 0; i < f->ncusp && !r->bad; i++) {
+    f2p_cusp *u = &f->cusp[i];
+    u->sigma1 = r_f64(r);
+    u->q = r_f64(r);
+    u->amp_xi = r_f64(r);
+    u->amp_th = r_f64(r);
+    u->curve = (int)r_i64(r);
+  }
+  f->seconds = r_f64(r);
+}
+
 int res_load(const char *path, cp_traj *t, cp_sim_stats *st, analysis_result *an, int *have_an) {
   memset(t, 0, sizeof *t);
   memset(st, 0, sizeof *st);
@@ -335,6 +413,8 @@ int res_load(const char *path, cp_traj *t, cp_sim_stats *st, analysis_result *an
     }
     if (r_i64(&r) != ANALYSIS_NMETHOD) r.bad = 1; /* another program's method list */
     for (int m = 0; m < ANALYSIS_NMETHOD && !r.bad; m++) r_out(&r, &an->out[m]);
+    an->hb_H = (int)r_i64(&r);
+    if (!r.bad) r_f2p(&r, &an->fold2p);
     an->nwarn = r_count(&r, ANALYSIS_MAX_WARN);
     for (int i = 0; i < an->nwarn && !r.bad; i++) r_str(&r, an->warn[i], sizeof an->warn[i]);
     an->seconds = r_f64(&r);
