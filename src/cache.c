@@ -140,15 +140,38 @@ int cache_add_tree(cache_entry *e, const char *root, const char *rel, char *err,
   return rc;
 }
 
+int cache_add_dir(cache_entry *e, const char *root, char *err, size_t errsz) {
+  DIR *d = opendir(root);
+  if (!d) {
+    cp_errf(err, errsz, "cache: %s: %s", root, strerror(errno));
+    return -1;
+  }
+  int rc = 0;
+  struct dirent *de;
+  while (rc == 0 && (de = readdir(d)) != NULL)
+    if (strcmp(de->d_name, ".") != 0 && strcmp(de->d_name, "..") != 0) rc = cache_add_tree(e, root, de->d_name, err, errsz);
+  closedir(d);
+  return rc;
+}
+
 /* Manifest: "key <hex>" then one "file <size> <sha256> <path>" per line (the
  * path last: it may hold spaces, never a newline). */
+static int by_path(const void *a, const void *b) {
+  return strcmp((*(const cache_file *const *)a)->path, (*(const cache_file *const *)b)->path);
+}
+
 int cache_store(const cache_entry *e, const char *root, const char *manifest, char *err, size_t errsz) {
   cp_str t = {0}, p = {0};
-  int rc = str_addf(&t, "key %s\n", e->key);
+  /* sorted by path: the same files give the same bytes, whatever readdir's order */
+  const cache_file **ord = calloc(e->nfile + 1, sizeof *ord);
+  int rc = ord ? str_addf(&t, "key %s\n", e->key) : -1;
+  for (size_t i = 0; ord && i < e->nfile; i++) ord[i] = &e->files[i];
+  if (ord) qsort(ord, e->nfile, sizeof *ord, by_path);
   for (size_t i = 0; i < e->nfile && rc == 0; i++) {
-    if (!strcmp(e->files[i].path, manifest)) continue;
-    rc = str_addf(&t, "file %" PRIu64 " %s %s\n", e->files[i].size, e->files[i].sha256, e->files[i].path);
+    if (!strcmp(ord[i]->path, manifest)) continue;
+    rc = str_addf(&t, "file %" PRIu64 " %s %s\n", ord[i]->size, ord[i]->sha256, ord[i]->path);
   }
+  free(ord);
   if (rc == 0) rc = str_path(&p, root, manifest);
   if (rc != 0)
     cp_errf(err, errsz, "cache: out of memory");
@@ -187,8 +210,53 @@ int cache_lookup(const char *root, const char *manifest, const char *key, cache_
   return ok;
 }
 
-int cache_link(const cache_entry *e, const char *old_root, const char *new_root, char *err, size_t errsz) {
+int cache_verify(const cache_entry *e, const char *root, char *err, size_t errsz) {
+  /* hard links of one file (data and page folder) are read once */
+  struct { uint64_t dev, ino; } *seen = calloc(e->nfile + 1, sizeof *seen);
+  if (!seen) {
+    cp_errf(err, errsz, "cache: out of memory");
+    return -1;
+  }
   int rc = 0;
+  for (size_t i = 0; i < e->nfile && rc == 0; i++) {
+    const cache_file *f = &e->files[i];
+    cp_str p = {0};
+    struct stat st;
+    char sha[CACHE_HEX];
+    uint64_t size = 0;
+    size_t k = 0;
+    if (str_path(&p, root, f->path) != 0) {
+      cp_errf(err, errsz, "cache: out of memory");
+      rc = -1;
+    } else if (lstat(p.s, &st) != 0 || !S_ISREG(st.st_mode)) {
+      cp_errf(err, errsz, "cache: %s is missing", f->path);
+      rc = -1;
+    } else if ((uint64_t)st.st_size != f->size) {
+      cp_errf(err, errsz, "cache: %s has %" PRIu64 " bytes, %" PRIu64 " when it was stored", f->path,
+              (uint64_t)st.st_size, f->size);
+      rc = -1;
+    } else {
+      seen[i].dev = (uint64_t)st.st_dev;
+      seen[i].ino = (uint64_t)st.st_ino;
+      while (k < i && !(seen[k].dev == seen[i].dev && seen[k].ino == seen[i].ino)) k++;
+      if (k < i && strcmp(e->files[k].sha256, f->sha256) == 0) {
+        /* a link of a file verified above */
+      } else if (sha256_file(p.s, &size, sha, err, errsz) != 0) {
+        rc = -1;
+      } else if (size != f->size || strcmp(sha, f->sha256) != 0) {
+        cp_errf(err, errsz, "cache: %s differs from the checksum recorded when it was stored", f->path);
+        rc = -1;
+      }
+    }
+    str_free(&p);
+  }
+  free(seen);
+  return rc;
+}
+
+int cache_link(const cache_entry *e, const char *old_root, const char *new_root, char *err, size_t errsz) {
+  /* everything checked before anything is linked: a bad entry leaves nothing staged */
+  int rc = cache_verify(e, old_root, err, errsz);
   for (size_t i = 0; i < e->nfile && rc == 0; i++) {
     cp_str src = {0}, dst = {0};
     struct stat st;
