@@ -259,10 +259,10 @@ static void test_enum_sweep(void) {
 }
 
 /* outpath: equal and nested folders found, neighbours that only share a
- * prefix ("a", "a-b") not; the most cases one run may load
- * (CP_RUN_MAX_CASES) checked in a few milliseconds. */
+ * prefix ("a", "a-b") not; 4096 folders checked in a few milliseconds
+ * (~65 MB of cases: kept below the run cap to keep the test light). */
 static void test_outpath(void) {
-  enum { NG = 16, NC = CP_RUN_MAX_CASES / 16 };
+  enum { NG = 16, NC = 256 };
   cp_group *g = calloc(NG, sizeof *g);
   char err[1024];
   CHECK(g != NULL);
