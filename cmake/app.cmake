@@ -33,7 +33,7 @@ set_tests_properties(test_pipeline PROPERTIES TIMEOUT 600
 # cache corruption, links inside OUT (issue 10's run-side classes)
 add_test(NAME test_faults COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_faults.sh
   $<TARGET_FILE:cartpend> ${CMAKE_SOURCE_DIR})
-set_tests_properties(test_faults PROPERTIES TIMEOUT 300
+set_tests_properties(test_faults PROPERTIES TIMEOUT 600
   ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_SOURCE_DIR}/tests/test_render_lsan.supp")
 
 # hostile case files: exit status, file:line:col, nothing written, time and memory bounds

@@ -295,12 +295,14 @@ static int manifest_name(cp_str *s, const cp_group *g) { return str_addf(s, "%s/
  * part of the entry too, or a reused report would lose them. */
 static int group_figures_dir(cache_entry *e, const char *root, const cp_group *g, char *err, size_t errsz) {
   cp_str rel = {0}, full = {0};
-  int rc = str_addf(&rel, "data/%s/figures", g->name) != 0 || str_path(&full, root, rel.s) != 0 ? -1 : 0;
-  int listed = 0;
+  int rc = 0, listed = 0;
+  if (str_addf(&rel, "data/%s/figures", g->name) != 0 || str_path(&full, root, rel.s) != 0) {
+    cp_errf(err, errsz, "cache: out of memory");
+    rc = -1;
+  }
   for (size_t i = 0; rc == 0 && i < e->nfile && !listed; i++)
     listed = !strncmp(e->files[i].path, rel.s, rel.len) && e->files[i].path[rel.len] == '/';
   if (rc == 0 && !listed && fs_exists(full.s)) rc = cache_add_tree(e, root, rel.s, err, errsz);
-  if (rc != 0 && !err[0]) cp_errf(err, errsz, "cache: out of memory");
   str_free(&rel);
   str_free(&full);
   return rc;
@@ -389,7 +391,8 @@ static int run_shard(const pipe_opts *o, cp_group *groups, int npaths, int nrun)
   case_run *runs = calloc((size_t)nrun + 1, sizeof *runs);
   case_run **queue = calloc((size_t)nrun + 1, sizeof *queue);
   cp_str store = {0};
-  if (!cost || !owner || !runs || !queue || str_addf(&store, "%s/" RES_DIR, o->outdir) != 0) {
+  if (!cost || !owner || !runs || !queue || str_addf(&store, "%s/" RES_DIR, o->outdir) != 0 ||
+      fs_confine(o->outdir) != 0) { /* no write through a link inside OUT */
     rc = 2;
     goto done;
   }
@@ -427,7 +430,7 @@ static int run_shard(const pipe_opts *o, cp_group *groups, int npaths, int nrun)
   for (int q = 0; q < nq; q++) nfail += queue[q]->failed;
   log_info("shard", "%d/%d: %d of %d case(s) are this shard's: %d computed, %d already stored, %d failed",
            o->shard_i, o->shard_n, mine, nrun, nq - nfail, have, nfail);
-  rc = nfail ? 1 : 0;
+  rc = fs_output_failed(NULL, 0) ? 3 : nfail ? 1 : 0; /* a file that could not be written: 3 (README) */
 done:
   if (runs)
     for (int i = 0; i < nrun; i++) {

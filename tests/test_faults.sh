@@ -240,6 +240,9 @@ check "#13 file size limit: the log does not say nothing was committed" 'grep -q
 snap "$E" > "$t/e_after"
 check "#13 file size limit: the previous report changed" 'cmp -s "$t/e_before" "$t/e_after"'
 check "#13 file size limit: staging folder left" '[ -z "$(ls -d "$E".tmp.* 2> /dev/null)" ]'
+prlimit --fsize=12000 "$bin" -q run --shard 1/1 "$T" -o "$t/E2" > "$t/e2.log" 2>&1
+rc=$?
+check "#13 file size limit: a shard's exit status $rc, expected 3: $(grep -i error "$t/e2.log" | head -2)" '[ $rc = 3 ]'
 
 # ---------------------------------------------------------------- #13, #16 tmpfs: full, read-only
 ns=""
