@@ -57,21 +57,22 @@ static int plot(const fig_job *j, const f2p_result *r, const analysis_out *resp,
       slo = fmin(slo, cv->sigma1[i]);
       shi = fmax(shi, cv->sigma1[i]);
     }
-    const char *lab = first[k] ? (k ? "Neimark–Sacker" : "fold (hysteresis inside)") : NULL;
+    if (first[k] && pl_figure_add_legend(f, k ? "Neimark–Sacker" : "fold (hysteresis inside)", k ? &sn : &sf)) goto nomem;
     first[k] = 0;
-    if (pl_axes_add_series(a, cv->sigma1, cv->q, flag, (size_t)cv->np, k ? &sn : &sf, lab, err, errsz)) goto done;
+    if (pl_axes_add_series(a, cv->sigma1, cv->q, flag, (size_t)cv->np, k ? &sn : &sf, NULL, err, errsz)) goto done;
   }
   if (any_neutral) {
     pl_style sd = sn;
     sd.dash = PL_DASH_DOTTED;
-    if (pl_axes_add_legend(a, "neutral saddle (no bifurcation)", &sd)) goto nomem;
+    if (pl_figure_add_legend(f, "neutral saddle (no bifurcation)", &sd)) goto nomem;
   }
   if (r->ncusp > 0) {
     double *xs = malloc(sizeof(double) * 2 * (size_t)r->ncusp);
     if (!xs) goto nomem;
     for (int u = 0; u < r->ncusp; u++) xs[u] = r->cusp[u].sigma1, xs[r->ncusp + u] = r->cusp[u].q;
     pl_style sc = style(o, 2, 0.0, PL_DASH_SOLID, PL_MARK_TRIANGLE);
-    int bad = pl_axes_add_series(a, xs, xs + r->ncusp, NULL, (size_t)r->ncusp, &sc, "cusp", err, errsz);
+    int bad = pl_figure_add_legend(f, "cusp", &sc) ||
+              pl_axes_add_series(a, xs, xs + r->ncusp, NULL, (size_t)r->ncusp, &sc, NULL, err, errsz);
     free(xs);
     if (bad) goto done;
   }
@@ -82,7 +83,7 @@ static int plot(const fig_job *j, const f2p_result *r, const analysis_out *resp,
     sl.color = (pl_rgb){0.45, 0.45, 0.45};
     char lab[96];
     snprintf(lab, sizeof lab, "the case: %s = %g", q_markup(r->param), q0);
-    if (pl_axes_add_series(a, lx, ly, NULL, 2, &sl, lab, err, errsz)) goto done;
+    if (pl_figure_add_legend(f, lab, &sl) || pl_axes_add_series(a, lx, ly, NULL, 2, &sl, NULL, err, errsz)) goto done;
   }
   for (int k = 0; resp && k < 2; k++) {
     double ex[64], ey[64];
@@ -90,8 +91,8 @@ static int plot(const fig_job *j, const f2p_result *r, const analysis_out *resp,
     for (int e = 0; e < resp->nevent && ne < 64; e++)
       if (strcmp(resp->ev[e].kind, k ? "Neimark-Sacker" : "fold") == 0) ex[ne] = resp->ev[e].sigma1, ey[ne++] = q0;
     pl_style se = style(o, k ? 1 : 0, 0.0, PL_DASH_SOLID, k ? PL_MARK_DIAMOND : PL_MARK_CROSS);
-    if (ne && pl_axes_add_series(a, ex, ey, NULL, ne, &se, k ? "NS point of the response" : "fold of the response",
-                                 err, errsz))
+    if (ne && (pl_figure_add_legend(f, k ? "NS point of the response" : "fold of the response", &se) ||
+               pl_axes_add_series(a, ex, ey, NULL, ne, &se, NULL, err, errsz)))
       goto done;
   }
   if (pl_axes_set_labels(a, "<i>σ</i><sub>1</sub>", q_markup(r->param))) goto nomem;
