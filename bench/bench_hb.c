@@ -6,10 +6,10 @@
  * (hb_frc_trace) with the same arclength steps, each the best of `reps` runs,
  * the speed-up, the events of both, and the largest amplitude difference
  * (every harmonic-balance point re-solved by shooting at its sigma1).
- * Times are process CPU seconds (the machine is shared: wall time would
+ * Times are CPU seconds of the calling thread (the machine is shared: wall time would
  * count other jobs), wall time printed beside.
  * Usage: bench_hb [case.yaml] [reps] */
-#define _POSIX_C_SOURCE 200809L /* clock_gettime(CLOCK_PROCESS_CPUTIME_ID) */
+#define _POSIX_C_SOURCE 200809L /* clock_gettime(CLOCK_THREAD_CPUTIME_ID) */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -28,7 +28,7 @@ static void events(const char *what, const shoot_frc *fr) {
 
 static double cpu_now(void) {
   struct timespec ts;
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 

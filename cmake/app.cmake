@@ -14,7 +14,7 @@ install(DIRECTORY cases/ DESTINATION share/cartpend/cases)
 # benchmarks: `cmake --build build --target bench` builds and runs every bench_*
 add_executable(bench_sim bench/bench_sim.c)
 target_link_libraries(bench_sim PRIVATE cp_core cp_warnings)
-set(CP_BENCHES bench_sim bench_steady bench_exact bench_plot bench_render)
+set(CP_BENCHES bench_sim bench_steady bench_exact bench_hb bench_plot bench_render)
 set(CP_BENCH_CMDS)
 foreach(b ${CP_BENCHES})
   if(TARGET ${b})

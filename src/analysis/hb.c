@@ -54,7 +54,7 @@ void hb_opts_default(hb_opts *o) {
   o->symmetric = 1;
   o->nfft = 0;
   o->stab_steps = 512;
-  o->newton_tol = 1e-12;
+  o->newton_tol = 1e-10;
 }
 
 int hb_size(const hb *h) { return h->n; }
@@ -105,9 +105,10 @@ int hb_create(const cp_params *P, cp_model model, const hb_opts *o, hb **out, ch
   }
   *h = (hb){.P = *P, .model = model, .o = oo, .H = oo.H};
   h->P.p = 1.0;
-  /* 4H samples keep every product index k - m of the Jacobian unaliased;
-   * 8H keeps the aliasing of the non-polynomial terms far below the truncation */
-  h->N = h->o.nfft > 0 ? h->o.nfft : pow2_at_least(8 * h->H > 32 ? 8 * h->H : 32);
+  /* 4H samples keep every product index k - m of the Jacobian unaliased; the
+   * non-polynomial terms then alias only from harmonics beyond 3H, whose
+   * coefficients lie far below the truncation error at H */
+  h->N = h->o.nfft > 0 ? h->o.nfft : pow2_at_least(4 * h->H + 4 > 32 ? 4 * h->H + 4 : 32);
   if (h->N < 4 * h->H || (h->N & (h->N - 1)) != 0) {
     cp_errf(err, errsz, "hb_create: nfft = %d must be a power of two >= 4H = %d", h->N, 4 * h->H);
     free(h);
@@ -422,6 +423,20 @@ static void mat4_mul(const double *A, const double *B, double *D) {
     }
 }
 
+/* D = A B for A = J/p of model_jac: rows 0 and 2 are e_1/p and e_3/p
+ * (d xi/ds = xi'/p, d th/ds = th'/p), only rows 1 and 3 are full */
+static void jac_mul(const double *A, const double *B, double *D) {
+  for (int j = 0; j < 4; j++) {
+    D[j] = A[1] * B[4 + j];
+    D[8 + j] = A[11] * B[12 + j];
+    for (int i = 1; i < 4; i += 2) {
+      double acc = 0.0;
+      for (int k = 0; k < 4; k++) acc += A[i * 4 + k] * B[k * 4 + j];
+      D[i * 4 + j] = acc;
+    }
+  }
+}
+
 int hb_monodromy(hb *h, double p, const double *X, double M[16]) {
   h->P.p = p;
   fine_orbit(h, p, X);
@@ -434,13 +449,13 @@ int hb_monodromy(hb *h, double p, const double *X, double M[16]) {
   int steps = h->o.symmetric ? h->Ns / 2 : h->Ns;
   for (int j = 0; j < steps; j++) {
     if (fine_jac(h, p, 2 * j + 1, Am) != 0 || fine_jac(h, p, 2 * j + 2, A1) != 0) return -1;
-    mat4_mul(A0, Phi, k1);
+    jac_mul(A0, Phi, k1);
     for (int i = 0; i < 16; i++) Z[i] = Phi[i] + 0.5 * hs * k1[i];
-    mat4_mul(Am, Z, k2);
+    jac_mul(Am, Z, k2);
     for (int i = 0; i < 16; i++) Z[i] = Phi[i] + 0.5 * hs * k2[i];
-    mat4_mul(Am, Z, k3);
+    jac_mul(Am, Z, k3);
     for (int i = 0; i < 16; i++) Z[i] = Phi[i] + hs * k3[i];
-    mat4_mul(A1, Z, k4);
+    jac_mul(A1, Z, k4);
     for (int i = 0; i < 16; i++) Phi[i] += hs / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
     memcpy(A0, A1, sizeof A0);
   }
@@ -590,6 +605,7 @@ int hb_frc_trace(hb *h, const shoot_frc_opts *o, shoot_frc *out, char *err, size
   co.lam_min = o->sigma1_min, co.lam_max = o->sigma1_max;
   co.ds0 = o->ds0, co.ds_max = o->ds_max, co.max_points = o->max_points;
   co.detect_loop = 0;
+  if (o->turn > 0.0) co.turn_target = o->turn, co.ds_max = o->ds_max_turn; /* steps by the branch's curvature */
   cn = co;
   cn.newton_max = 30;
   int n = h->n, rc = -1;
@@ -769,7 +785,7 @@ int hb_choose_H(const cp_params *P, cp_model model, const hb_opts *base, const s
 /* ---- cross-check by shooting ------------------------------------------- */
 
 double hb_event_shoot(shooter *s, hb *h, const cont_branch *br, const cont_event *ev) {
-  int i0 = ev->index - 3 > 0 ? ev->index - 3 : 0;
+  int i0 = ev->index; /* the branch point just before the event */
   shoot_orbit o;
   char err[256];
   if (hb_describe(h, 1.0 + br->lam[i0], br->x + (size_t)i0 * (size_t)br->n, &o, err, sizeof err) != 0) return NAN;
@@ -786,7 +802,7 @@ double hb_event_shoot(shooter *s, hb *h, const cont_branch *br, const cont_event
   co.locate_tol = 1e-8;
   co.ds0 = 2e-3;
   co.ds_max = 1e-2;
-  co.max_points = 12;
+  co.max_points = 40; /* the event lies within one step of the branch (<= its ds_max) */
   co.detect_loop = 0;
   /* along the branch's own direction at i0 */
   co.dir = br->tlam[i0] >= 0.0 ? 1 : -1;

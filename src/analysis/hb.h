@@ -29,9 +29,9 @@ typedef struct {
   int symmetric;       /* 1 (default): odd harmonics only, the orbits with y(s + pi) = -y(s) that
                         * (6)-(7) force from rest (the equations are odd in y at s + pi); 0: all
                         * harmonics 0..H, asymmetric orbits too */
-  int nfft;            /* time samples of the AFT (power of two >= 4H; 0: auto = max(32, pow2 >= 8H)) */
+  int nfft;            /* time samples of the AFT (power of two >= 4H; 0: auto = max(32, pow2 >= 4H + 4)) */
   int stab_steps;      /* RK4 steps per period for the monodromy (0: default 512) */
-  double newton_tol;   /* residual |R|_inf accepted (units of the forces); default 1e-12 */
+  double newton_tol;   /* residual |R|_inf accepted (units of the forces); default 1e-10 */
 } hb_opts;
 
 /* Opaque workspace: FFTW plans and buffers for one H. */
@@ -127,9 +127,10 @@ int hb_choose_H(const cp_params *P, cp_model model, const hb_opts *base, const s
                 int Hmax, double tol, hb_hchoice *res, char *err, size_t errsz);
 
 /* The event ev of the harmonic-balance branch br (traced with h) located
- * again by shooting (s, same parameters): Newton from the orbit three points
- * before it, then a short continuation (12 points) in the branch's
- * direction.  Returns sigma1 of the first event of the same kind, or NaN. */
+ * again by shooting (s, same parameters): Newton from the branch point just
+ * before it, then a short continuation (up to 40 points, steps up to 1e-2)
+ * in the branch's direction.  Returns sigma1 of the first event of the same
+ * kind, or NaN. */
 double hb_event_shoot(shooter *s, hb *h, const cont_branch *br, const cont_event *ev);
 
 #endif
