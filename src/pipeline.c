@@ -111,6 +111,26 @@ int pipeline_set_command(pipe_opts *o, const char *w) {
 
 /* ------------------------------------------------------------ cases: the pool */
 
+/* Every file of a store entry as its manifest recorded it (sizes, SHA-256):
+ * a truncated, altered or missing file makes the case recompute, said so. */
+#define STORE_MANIFEST ".cache" /* the name of every cache manifest */
+static int store_verified(case_run *r, const cp_str *ent) {
+  cache_entry e;
+  char err[512] = "no manifest";
+  int ok = cache_lookup(str_cstr(ent), STORE_MANIFEST, r->key, &e) == 1 && cache_verify(&e, str_cstr(ent), err, sizeof err) == 0;
+  if (!ok) log_warn("store", "%s: stored result unusable (%s): recomputing", r->c->name, err);
+  cache_entry_free(&e);
+  return ok;
+}
+
+static int store_manifest(case_run *r, const char *dir) {
+  cache_entry e;
+  cache_entry_init(&e, r->key);
+  int rc = cache_add_dir(&e, dir, r->err, sizeof r->err) == 0 && cache_store(&e, dir, STORE_MANIFEST, r->err, sizeof r->err) == 0 ? 0 : -1;
+  cache_entry_free(&e);
+  return rc;
+}
+
 /* The case's results from the store (a shard's or an earlier run's):
  * its files linked into r->dir and into the new store, the arrays loaded.
  * 1 when taken, 0 when it must be computed. */
@@ -118,12 +138,14 @@ static int store_take(case_run *r) {
   if (!r->store_old) return 0;
   cp_str ent = {0}, bin = {0}, keep = {0};
   int ok = 0;
-  if (res_entry_path(&ent, r->store_old, r->key) == 0 && str_path(&bin, str_cstr(&ent), RES_FILE) == 0 &&
+  if (res_entry_path(&ent, r->store_old, r->key) == 0 && fs_exists(str_cstr(&ent)) && !store_verified(r, &ent)) {
+    /* said by store_verified: recomputed */
+  } else if (str_path(&bin, str_cstr(&ent), RES_FILE) == 0 &&
       res_load(str_cstr(&bin), &r->traj, &r->st, &r->an, &r->have_an) == 1) {
     char err[512] = "";
     str_clear(&bin);
     ok = fs_link_tree(str_cstr(&ent), r->dir.s, err, sizeof err) == 0 && str_path(&bin, r->dir.s, RES_FILE) == 0 &&
-         unlink(str_cstr(&bin)) == 0;
+         unlink(str_cstr(&bin)) == 0 && str_path(&bin, r->dir.s, STORE_MANIFEST) == 0 && unlink(str_cstr(&bin)) == 0;
     /* the store entry lives on in the new report */
     if (ok && r->store_new && res_entry_path(&keep, r->store_new, r->key) == 0 &&
         fs_link_tree(str_cstr(&ent), str_cstr(&keep), err, sizeof err) != 0)
@@ -154,7 +176,9 @@ static int store_put(case_run *r, int in_place) {
     goto done;
   }
   if (!in_place && fs_link_tree(r->dir.s, str_cstr(&tmp), r->err, sizeof r->err) != 0) goto done;
-  if (res_save(str_cstr(&bin), &r->traj, &r->st, &r->an, r->have_an, r->err, sizeof r->err) != 0) goto done;
+  if (res_save(str_cstr(&bin), &r->traj, &r->st, &r->an, r->have_an, r->err, sizeof r->err) != 0 ||
+      store_manifest(r, str_cstr(&tmp)) != 0)
+    goto done;
   rc = res_publish(str_cstr(&tmp), str_cstr(&fin), r->err, sizeof r->err);
 done:
   if (rc != 0 && !in_place) fs_remove_tree(str_cstr(&tmp));
@@ -267,6 +291,21 @@ static void group_key(const pipe_opts *o, const cp_group *g, char key[CACHE_HEX]
 
 static int manifest_name(cp_str *s, const cp_group *g) { return str_addf(s, "%s/.cache", g->name); }
 
+/* A sweep's group figures (data/<group>/figures/) lie in no case's folder:
+ * part of the entry too, or a reused report would lose them. */
+static int group_figures_dir(cache_entry *e, const char *root, const cp_group *g, char *err, size_t errsz) {
+  cp_str rel = {0}, full = {0};
+  int rc = str_addf(&rel, "data/%s/figures", g->name) != 0 || str_path(&full, root, rel.s) != 0 ? -1 : 0;
+  int listed = 0;
+  for (size_t i = 0; rc == 0 && i < e->nfile && !listed; i++)
+    listed = !strncmp(e->files[i].path, rel.s, rel.len) && e->files[i].path[rel.len] == '/';
+  if (rc == 0 && !listed && fs_exists(full.s)) rc = cache_add_tree(e, root, rel.s, err, errsz);
+  if (rc != 0 && !err[0]) cp_errf(err, errsz, "cache: out of memory");
+  str_free(&rel);
+  str_free(&full);
+  return rc;
+}
+
 /* The files of a group's entry under root. */
 static int group_files(cache_entry *e, const char *root, const cp_group *g, char *err, size_t errsz) {
   cp_str p = {0};
@@ -279,6 +318,7 @@ static int group_files(cache_entry *e, const char *root, const cp_group *g, char
     if (!rc && str_path(&full, root, p.s) == 0 && fs_exists(full.s)) rc = cache_add_tree(e, root, p.s, err, errsz);
     str_free(&full);
   }
+  if (!rc) rc = group_figures_dir(e, root, g, err, errsz);
   str_free(&p);
   return rc ? -1 : 0;
 }
@@ -486,7 +526,8 @@ int pipeline_main(pipe_opts *o, const char *const *paths, int npaths) {
     goto done;
   }
   if (o->upto == STAGE_RUN) {
-    rep = report_begin(o->outdir, NULL, err, sizeof err);
+    /* two runs on one OUT: the second waits, so each swaps in a whole report */
+    if (fs_lock_beside(o->outdir, err, sizeof err) == 0) rep = report_begin(o->outdir, NULL, err, sizeof err);
     /* first the theory document every page cites: without it there is no report */
     if (!rep || report_write_theory(rep, NULL, err, sizeof err) != 0) {
       fprintf(stderr, "cartpend: %s\n", err);
@@ -497,7 +538,8 @@ int pipeline_main(pipe_opts *o, const char *const *paths, int npaths) {
   runs = calloc((size_t)nrun + 1, sizeof(case_run));
   queue = calloc((size_t)nrun + 1, sizeof(case_run *));
   if (!runs || !queue || str_add(&base, rep ? report_staging_dir(rep) : o->outdir) != 0 ||
-      (rep && str_add(&base, "/data") != 0)) {
+      (rep && str_add(&base, "/data") != 0) ||
+      fs_confine(rep ? report_staging_dir(rep) : o->outdir) != 0) { /* no write through a link inside OUT */
     rc = 2;
     goto done;
   }
@@ -592,7 +634,8 @@ int pipeline_main(pipe_opts *o, const char *const *paths, int npaths) {
   log_info("run", "%d case(s): %d computed, %d reused, %d failed; %.2f s; output in %s", nrun, nrun - nreused,
            nreused, nfail, cp_now() - t0, o->outdir);
   if (rep) log_info("run", "report: %s/index.html", o->outdir);
-  rc = nfail ? 1 : 0;
+  /* a file that could not be written is exit 3, whichever command (README) */
+  rc = fs_output_failed(NULL, 0) ? 3 : nfail ? 1 : 0;
 
 done:
   report_destroy(rep);

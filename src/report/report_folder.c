@@ -15,14 +15,33 @@
 #include "fs.h"
 #include "log.h"
 #include "report_int.h"
+#include "sig.h"
 #include "version.h"
 
 /* ---------------------------------------------------------- begin / commit */
 
 static int pid_alive(long pid) { return pid > 0 && (kill((pid_t)pid, 0) == 0 || errno == EPERM); }
 
+/* A report folder is removed marker last: a kill half-way leaves a folder the
+ * next run still recognises (and an empty one, which rmdir takes). */
+static int remove_ours(const char *path) { return fs_remove_tree_last(path, REPORT_MARKER); }
+
+/* 1 if folder path is a cartpend report folder: no link, holding our marker
+ * as a regular file (a staging folder gets it first thing; a report swapped
+ * out of OUT carries its own). */
+static int ours(const char *path) {
+  struct stat st;
+  cp_str marker = {0};
+  int ok = lstat(path, &st) == 0 && S_ISDIR(st.st_mode) && str_path(&marker, path, REPORT_MARKER) == 0 &&
+           lstat(marker.s, &st) == 0 && S_ISREG(st.st_mode);
+  str_free(&marker);
+  return ok;
+}
+
 /* Remove <base>.tmp.<pid> and <base>.old.<pid> of dead processes; restore an
- * old report that a crash between the two renames of the fallback swap left aside. */
+ * old report that a crash between the two renames of the fallback swap left aside.
+ * Only folders that carry our marker are touched (and only of dead pids):
+ * a user's own folder of that name is left alone, and said so. */
 static void clean_leftovers(const char *parent, const char *base, const char *out) {
   DIR *d = opendir(parent);
   if (!d) return;
@@ -38,11 +57,17 @@ static void clean_leftovers(const char *parent, const char *base, const char *ou
     if (*endp != '\0' || endp == n + bl + 5 || pid_alive(pid)) continue;
     cp_str path = {0};
     if (str_path(&path, parent, n) != 0) continue;
+    if (!ours(path.s) && rmdir(path.s) != 0) { /* an empty one holds nothing of anybody's */
+      log_warn("report", "%s looks like a leftover of a cartpend run but has no %s marker: left alone", path.s,
+               REPORT_MARKER);
+      str_free(&path);
+      continue;
+    }
     if (is_old && !fs_exists(out) && rename(path.s, out) == 0)
       log_warn("report", "restored %s from %s (an earlier run was interrupted)", out, n);
     else {
       log_info("report", "removing %s left by an interrupted run", path.s);
-      fs_remove_tree(path.s);
+      remove_ours(path.s);
     }
     str_free(&path);
   }
@@ -90,16 +115,18 @@ cp_report *report_begin(const char *out_dir, const char *templates_dir, char *er
   }
   if (fs_mkdirs(parent.s, err, errsz) != 0) goto fail;
   clean_leftovers(parent.s, report_base_name(r->out.s), r->out.s);
-  fs_remove_tree(r->tmp.s);
+  if (ours(r->tmp.s)) remove_ours(r->tmp.s); /* an earlier process with our pid */
   if (mkdir(r->tmp.s, 0777) != 0) {
     cp_errf(err, errsz, "report: mkdir %s: %s", r->tmp.s, strerror(errno));
     goto fail;
   }
+  /* first thing in the folder: clean_leftovers removes only folders that hold it */
   const char *mtext = "cartpend report folder: replaced as a whole by the next run\n";
   if (fs_write_atomic(marker.s, mtext, strlen(mtext), err, errsz) != 0) {
-    fs_remove_tree(r->tmp.s);
+    remove_ours(r->tmp.s);
     goto fail;
   }
+  sig_remove_on_exit(r->tmp.s); /* SIGINT/SIGTERM: no staging folder left behind */
   str_free(&parent);
   str_free(&probe);
   str_free(&marker);
@@ -182,11 +209,29 @@ int report_claim_folder(const char *out, char *err, size_t errsz) {
   return rc;
 }
 
+static int commit_swap(cp_report *r, char *err, size_t errsz);
+
+/* The swap is one critical section against SIGINT/SIGTERM (sig.h). */
 int report_commit(cp_report *r, char *err, size_t errsz) {
   if (r->finished) {
     snprintf(err, errsz, "report: %s: already committed or aborted", r->out.s);
     return -1;
   }
+  /* a file that could not be written (disk full, read-only, size limit) means
+   * results are missing: the previous report is kept as it is */
+  char why[512];
+  if (fs_output_failed(why, sizeof why)) {
+    cp_errf(err, errsz, "report: output could not be written: %s", why);
+    return -1;
+  }
+  sig_hold();
+  int rc = commit_swap(r, err, errsz);
+  if (r->finished) sig_remove_on_exit(NULL);
+  sig_release();
+  return rc;
+}
+
+static int commit_swap(cp_report *r, char *err, size_t errsz) {
   int have = replaceable(r->out.s, err, errsz);
   if (have < 0) return -1;
   if (have == 0) {
@@ -200,7 +245,7 @@ int report_commit(cp_report *r, char *err, size_t errsz) {
   /* one atomic exchange: OUT is the old or the new report at every instant */
   if (renameat2(AT_FDCWD, r->tmp.s, AT_FDCWD, r->out.s, RENAME_EXCHANGE) == 0) {
     r->finished = 1;
-    fs_remove_tree(r->tmp.s); /* now the previous report */
+    remove_ours(r->tmp.s); /* now the previous report */
     return 0;
   }
   if (errno != EINVAL && errno != ENOSYS && errno != EOPNOTSUPP) {
@@ -215,7 +260,7 @@ int report_commit(cp_report *r, char *err, size_t errsz) {
     cp_errf(err, errsz, "report: out of memory");
     return -1;
   }
-  fs_remove_tree(old.s);
+  remove_ours(old.s);
   if (rename(r->out.s, old.s) != 0) {
     cp_errf(err, errsz, "report: rename %s -> %s: %s", r->out.s, old.s, strerror(errno));
   } else if (rename(r->tmp.s, r->out.s) != 0) {
@@ -225,7 +270,7 @@ int report_commit(cp_report *r, char *err, size_t errsz) {
                 old.s);
   } else {
     r->finished = 1;
-    fs_remove_tree(old.s);
+    remove_ours(old.s);
     rc = 0;
   }
   str_free(&old);
@@ -234,8 +279,10 @@ int report_commit(cp_report *r, char *err, size_t errsz) {
 
 void report_abort(cp_report *r) {
   if (!r || r->finished) return;
-  fs_remove_tree(r->tmp.s);
+  log_warn("report", "nothing committed: %s is unchanged", r->out.s);
+  remove_ours(r->tmp.s);
   r->finished = 1;
+  sig_remove_on_exit(NULL);
 }
 
 void report_destroy(cp_report *r) {
