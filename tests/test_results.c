@@ -125,6 +125,7 @@ static void test_roundtrip(const char *dir) {
     for (int e = 0; e < x->nevent && e < y->nevent; e++)
       CHECK(!strcmp(x->ev[e].kind, y->ev[e].kind) && x->ev[e].sigma1 == y->ev[e].sigma1);
     CHECK(x->peak_a == y->peak_a || isnan(x->peak_a));
+    CHECK(x->have_err == y->have_err && memcmp(&x->err_peak_a, &y->err_peak_a, 3 * sizeof(double)) == 0);
   }
   CHECK(branches > 0); /* the test compared real branches */
   CHECK(an2.nwarn == an.nwarn);
