@@ -40,8 +40,9 @@ rows = []          # (label, new, old, unit, goal text, met: True/False/None)
 notes = []
 
 
-def run_rss(which, argv, cwd=None):
-    """As run, with the peak RSS (MiB) of the process from wait4."""
+def run_rss(which, argv, cwd=None, cpu=False):
+    """Run one program of `which` build: (wall s, peak RSS MiB, output), and
+    with cpu=True also its CPU seconds (user + sys, all threads), from wait4."""
     path = os.path.join(PROG[which], argv[0])
     t0 = time.perf_counter()
     p = subprocess.Popen([path] + argv[1:], cwd=cwd or SRC[which], stdout=subprocess.PIPE,
@@ -63,6 +64,8 @@ def run_rss(which, argv, cwd=None):
     if p.returncode not in (0, 1):
         sys.stderr.write(text[-2000:])
         raise SystemExit(f"compare: {which}: {' '.join(argv)} exited {p.returncode}")
+    if cpu:
+        return t1 - t0, ru.ru_maxrss / 1024.0, text, ru.ru_utime + ru.ru_stime
     return t1 - t0, ru.ru_maxrss / 1024.0, text
 
 
@@ -92,7 +95,7 @@ def stage_totals(text):
     out = {}
     if m:
         for k, v in re.findall(r"([a-z]+) ([0-9.]+) s", m.group(1)):
-            out[k] = float(v)
+            out["analyse" if k == "analysis" else k] = float(v)  # the stage's two spellings
     return out
 
 
@@ -150,7 +153,9 @@ add("exact FRC hysteresis.yaml, sweeps off (analyse stage)", e_new, e_old, "s", 
 
 def events(w):
     s = json.load(open(f"{tmp}/exact-{w}/hysteresis/summary.json"))
-    txt = s["exact"]["intervals_text"]
+    if "methods" in s:  # the analysis registry's summary: events with full precision
+        return [(e["kind"], float(e["sigma1"])) for e in s["methods"]["exact"]["events"]]
+    txt = s["exact"]["intervals_text"]  # v0.1.0: the text, 8 digits
     return [(k, float(v)) for k, v in re.findall(r"(fold|Neimark-Sacker|branch point|period doubling) at sigma1 = ([-+0-9.eE]+)", txt)]
 
 
@@ -294,9 +299,25 @@ for k in ("simulate", "analyse", "figures", "frames"):
     vo = statistics.median(s.get(k, 0.0) for s in stg["old"])
     vn = statistics.median(s.get(k, 0.0) for s in stg["new"])
     add(f"  stage {k} (CPU-s summed over workers)", vn, vo, "s", "", None)
+# CPU seconds per stage (all threads): each command runs the stages before
+# it, so the differences of cumulative commands split the paper job
+cum = {}
+steps = [("simulate", ["simulate"]), ("analyse", ["analyse"]), ("figures", ["plot"]),
+         ("frames", ["render"]), ("report", ["run"])]
+for w in ("old", "new"):
+    prev = 0.0
+    for k, cmd in steps:
+        out = f"{tmp}/cum-{w}-{k}"
+        shutil.rmtree(out, ignore_errors=True)
+        _, _, _, cpu = run_rss(w, ["cartpend", "-q"] + cmd + ["-o", out], cpu=True)
+        cum[(w, k)] = cpu - prev
+        prev = cpu
+        shutil.rmtree(out, ignore_errors=True)
 w_old, w_new = statistics.median(warm["old"]), statistics.median(warm["new"])
 add("paper job warm (nothing changed)", w_new, w_old, "s", "< 0.3 s", w_new < 0.3)
 add("peak RSS, paper job cold", rss_paper["new"], rss_paper["old"], "MiB", "stated", None)
+for k, _ in steps:
+    add(f"  paper job CPU (user+sys, all threads): {k}", cum[("new", k)], cum[("old", k)], "s", "", None)
 
 # ---- frames ------------------------------------------------------------------------
 fps = {}

@@ -31,5 +31,9 @@ if [ ! -x "$bdir/build/cartpend" ]; then
 fi
 echo "compare: building the current tree into build/" >&2
 bash scripts/build.sh build
-exec python3 bench/compare.py --old "$bdir/build" --old-src "$bdir/src" --old-name "$base (${sha:0:7})" \
-  --new build --new-src . "${args[@]}"
+# measure copies: a rebuild of build/ during the run does not mix programs
+snap=$(mktemp -d /tmp/cartpend-compare-new.XXXXXX)
+trap 'rm -rf "$snap"' EXIT
+cp build/cartpend build/bench_render "$snap/"
+python3 bench/compare.py --old "$bdir/build" --old-src "$bdir/src" --old-name "$base (${sha:0:7})" \
+  --new "$snap" --new-src . "${args[@]}"
