@@ -1,8 +1,10 @@
 # app: the cartpend command.  cp_pipeline: the stage lists (pipeline.c), the
 # case stages (stages.c), the figure registry (figtypes.c), the report pages
 # (report/pages.c) and the result cache (cache.c), over every stage library.
-add_library(cp_pipeline STATIC src/pipeline.c src/stages.c src/figtypes.c src/cache.c src/report/pages.c)
+add_library(cp_pipeline STATIC src/pipeline.c src/stages.c src/figtypes.c src/fig_fold2p.c src/cache.c src/report/pages.c)
 target_include_directories(cp_pipeline PUBLIC src src/report)
+cp_add_test(test_cache cp_pipeline)
+cp_add_test(test_figtypes cp_pipeline)
 target_link_libraries(cp_pipeline PUBLIC cp_core cp_analysis cp_figures cp_report_params cp_anim cp_study)
 add_executable(cartpend src/main.c)
 target_link_libraries(cartpend PRIVATE cp_pipeline cp_figures cp_warnings)
@@ -25,6 +27,13 @@ add_custom_target(bench ${CP_BENCH_CMDS} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} U
 add_test(NAME test_pipeline COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_pipeline.sh
   $<TARGET_FILE:cartpend> ${CMAKE_SOURCE_DIR})
 set_tests_properties(test_pipeline PROPERTIES TIMEOUT 600
+  ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_SOURCE_DIR}/tests/test_render_lsan.supp")
+
+# faults during a run: disk full, read-only OUT, signals, kills, concurrent runs,
+# cache corruption, links inside OUT (issue 10's run-side classes)
+add_test(NAME test_faults COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_faults.sh
+  $<TARGET_FILE:cartpend> ${CMAKE_SOURCE_DIR})
+set_tests_properties(test_faults PROPERTIES TIMEOUT 300
   ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_SOURCE_DIR}/tests/test_render_lsan.supp")
 
 # hostile case files: exit status, file:line:col, nothing written, time and memory bounds
