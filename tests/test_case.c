@@ -3,6 +3,7 @@
 #include <stdlib.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "case.h"
@@ -279,10 +280,12 @@ static void test_outpath(void) {
       c->name_line = 2, c->name_col = 7;
     }
   }
-  double t0 = cp_now();
+  /* a gross complexity guard, in CPU time so a loaded machine cannot fail it:
+   * the old pairwise check needed minutes for 500 x 256 folders */
+  clock_t t0 = clock();
   CHECK_MSG(outpath_check_groups(g, NG, err, sizeof err) == 0, "%s", err);
-  double dt = cp_now() - t0;
-  CHECK_MSG(dt < 0.2, "%d folders took %.2f s", NG * NC, dt);
+  double dt = (double)(clock() - t0) / CLOCKS_PER_SEC;
+  CHECK_MSG(dt < 1.0, "%d folders took %.2f s of CPU", NG * NC, dt);
   /* "g000-c=1" and "g000-c=10": a shared prefix, not nested */
   snprintf(g[5].cases[7].outdir, sizeof g[5].cases[7].outdir, "g000-c=1");
   CHECK(outpath_check_groups(g, NG, err, sizeof err) != 0);

@@ -120,8 +120,7 @@ static void check_branches(void) {
   frc_result r, r2;
   if (run(&P, 5e-3, 201, &r) != 0) return;
   CHECK(r.nbranch >= 1);
-  CHECK(r.max_count == 3);
-  CHECK(r.seconds < 1.0);
+  CHECK(r.max_count == 3); /* speed is bench_exact's business, not a test's */
 
   /* equilibria of the polar flow to 1e-10; eigenvalues equal sf_jac's */
   double maxres = 0.0, maxeig = 0.0;

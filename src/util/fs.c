@@ -386,12 +386,16 @@ int fs_mkdirs(const char *path, char *err, size_t errsz) {
     cp_errf(err, errsz, "%s: out of memory", path);
     return -1;
   }
+  /* under the gate: once the signal thread holds it no folder appears, so it
+   * can remove the staging folder without a worker recreating it */
+  pthread_mutex_lock(&gate);
   for (char *p = buf + 1;; p++) {
     if (*p == '/' || *p == '\0') {
       char save = *p;
       *p = '\0';
       if (mkdir(buf, 0777) != 0 && errno != EEXIST) {
         out_fail(err, errsz, buf, "cannot create directory", errno);
+        pthread_mutex_unlock(&gate);
         free(buf);
         return -1;
       }
@@ -400,8 +404,10 @@ int fs_mkdirs(const char *path, char *err, size_t errsz) {
     }
   }
   free(buf);
-  if (!rel) return 0;
-  pthread_mutex_lock(&gate);
+  if (!rel) {
+    pthread_mutex_unlock(&gate);
+    return 0;
+  }
   int fd = open_dir(path, 1, err, errsz);
   pthread_mutex_unlock(&gate);
   if (fd < 0) return -1;

@@ -6,6 +6,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "fs.h"
@@ -36,8 +37,13 @@ static void *watch(void *arg) {
   int n = fs_abandon_temporaries();
   int left = 0;
   if (doomed) {
-    /* a worker may still add a file between two passes (links, mkdir): retry */
-    for (int pass = 0; pass < 5 && fs_exists(doomed); pass++) fs_remove_tree(doomed);
+    /* folders are made under the gate (held now), but a worker may still add
+     * a file to a folder that exists (a hard link, a rename): retry for up to
+     * half a second, by then every such operation in flight has ended */
+    for (int pass = 0; pass < 50 && fs_exists(doomed); pass++) {
+      fs_remove_tree(doomed);
+      if (fs_exists(doomed)) nanosleep(&(struct timespec){0, 10000000L}, NULL);
+    }
     left = fs_exists(doomed);
   }
   log_error("run", "interrupted by %s: %d open temporary file(s) removed%s%s%s; exit status %d", name, n,
