@@ -29,6 +29,7 @@ ap.add_argument("--new", required=True)
 ap.add_argument("--new-src", required=True)
 ap.add_argument("--quick", action="store_true")
 ap.add_argument("--keep")
+ap.add_argument("--stages", action="store_true", help="also the paper job's CPU per stage (5 more runs each)")
 args = ap.parse_args()
 
 PROG = {"old": os.path.abspath(args.old), "new": os.path.abspath(args.new)}
@@ -83,6 +84,9 @@ def paired(argv_fn, n, rss=False):
 
 def add(label, new, old, unit, goal, met):
     rows.append((label, new, old, unit, goal, met))
+    # as it comes, for long runs; the table follows at the end
+    print(f"row: {label}: new {new:.4g} old {old:.4g} {unit} ({goal or '-'}: "
+          f"{'-' if met is None else ('met' if met else 'MISSED')})", flush=True)
 
 
 def write(path, text):
@@ -304,7 +308,7 @@ for k in ("simulate", "analyse", "figures", "frames"):
 cum = {}
 steps = [("simulate", ["simulate"]), ("analyse", ["analyse"]), ("figures", ["plot"]),
          ("frames", ["render"]), ("report", ["run"])]
-for w in ("old", "new"):
+for w in (("old", "new") if args.stages else ()):
     prev = 0.0
     for k, cmd in steps:
         out = f"{tmp}/cum-{w}-{k}"
@@ -316,7 +320,7 @@ for w in ("old", "new"):
 w_old, w_new = statistics.median(warm["old"]), statistics.median(warm["new"])
 add("paper job warm (nothing changed)", w_new, w_old, "s", "< 0.3 s", w_new < 0.3)
 add("peak RSS, paper job cold", rss_paper["new"], rss_paper["old"], "MiB", "stated", None)
-for k, _ in steps:
+for k, _ in (steps if args.stages else ()):
     add(f"  paper job CPU (user+sys, all threads): {k}", cum[("new", k)], cum[("old", k)], "s", "", None)
 
 # ---- frames ------------------------------------------------------------------------
