@@ -104,7 +104,9 @@ def stage_totals(text):
 
 
 # ---- inputs shared by both programs ---------------------------------------
-hyst_src = os.path.join(SRC["new"], "cases/examples/hysteresis.yaml")
+# the release's own example file: both programs read it (later keys, e.g.
+# analysis.hb, would be unknown to the old one)
+hyst_src = os.path.join(SRC["old"], "cases/examples/hysteresis.yaml")
 hyst = open(hyst_src).read()
 hyst_nosweep = hyst.replace("sweeps: true", "sweeps: false")
 assert hyst_nosweep != hyst, "hysteresis.yaml: 'sweeps: true' not found"
@@ -125,7 +127,7 @@ time: {tau_end: 200, dtau: 0.05}
 analysis: {exact: false}
 animation: {width: 1280, height: 720, time_unit: tau, start: 0, end: 99.9, fps: 10}
 """)
-fig02 = os.path.join(SRC["new"], "cases/paper/fig02.yaml")
+fig02 = os.path.join(SRC["old"], "cases/paper/fig02.yaml")  # as hyst_src
 # the figure row times simulation + figures: the exact response left out
 write(f"{tmp}/fig02_plot.yaml", open(fig02).read().rstrip("\n") + "\nanalysis: {exact: false, sweeps: false}\n")
 
