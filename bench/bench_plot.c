@@ -100,7 +100,7 @@ int main(int argc, char **argv) {
     size_t me = frc_branch(6.5 + 1.5 * c, 0.0026, 0.025, NE, es[c], ea[c], eb[c], est[c]);
     ex[c] = (fig_branch){me, es[c], ea[c], eb[c], est[c]};
     vl[c][0] = -0.085 + 0.03 * c;
-    fc[c] = (fig_frc_case){labels[c], 1, &br[c], 1, &ex[c], 1, vl[c], vlab};
+    fc[c] = (fig_frc_case){labels[c], 1, &br[c], 1, &ex[c], 1, vl[c], vlab, 0, NULL, 0, NULL};
   }
 
   /* MMS vs exact: a slow phase drift */

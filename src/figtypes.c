@@ -211,6 +211,49 @@ static int plot_branch(scratch *sc, const analysis_branch *ab, fig_branch *out) 
   return 0;
 }
 
+/* Where event e lies on its branch when the method did not record it: the
+ * segment that brackets its sigma1 (one whose stability changes first: a
+ * fold or NS point is where it does), linearly interpolated; else the
+ * nearest point. */
+static void event_point(const analysis_branch *br, const analysis_event *e, double *a, double *b) {
+  *a = e->a, *b = e->b;
+  if (isfinite(*a) && isfinite(*b)) return;
+  int best[2] = {-1, -1}; /* nearest segment: any, one whose stability changes */
+  double dist[2] = {INFINITY, INFINITY};
+  for (int q = 0; q + 1 < br->n; q++) {
+    double lo = fmin(br->sigma1[q], br->sigma1[q + 1]), hi = fmax(br->sigma1[q], br->sigma1[q + 1]);
+    double d = e->sigma1 < lo ? lo - e->sigma1 : e->sigma1 > hi ? e->sigma1 - hi : 0.0;
+    int change = (br->stable[q] >= 0) != (br->stable[q + 1] >= 0);
+    for (int k = 0; k <= change; k++)
+      if (d < dist[k]) dist[k] = d, best[k] = q;
+  }
+  int q = best[1] >= 0 && dist[1] <= 1e-9 + dist[0] ? best[1] : best[0];
+  if (q < 0) {
+    *a = *b = NAN;
+    return;
+  }
+  double s0 = br->sigma1[q], s1 = br->sigma1[q + 1];
+  double t = s1 != s0 ? (e->sigma1 - s0) / (s1 - s0) : 0.5;
+  t = t < 0 ? 0 : t > 1 ? 1 : t;
+  *a = br->a[q] + t * (br->a[q + 1] - br->a[q]);
+  *b = br->b[q] + t * (br->b[q + 1] - br->b[q]);
+}
+
+/* The folds (x) and Neimark-Sacker points (diamonds; a slow flow's Hopf
+ * points are the orbit's NS points) of method m into ev (n so far). */
+static void frc_events(const analysis_out *m, int exact, fig_event *ev, int *n) {
+  for (int q = 0; q < m->nevent; q++) {
+    const analysis_event *e = &m->ev[q];
+    int fold = !strcmp(e->kind, "fold"), ns = !strcmp(e->kind, "Neimark-Sacker") || !strcmp(e->kind, "hopf");
+    if (!(fold || ns) || e->branch < 0 || e->branch >= m->nbranch) continue;
+    fig_event *f = &ev[(*n)++];
+    f->kind = fold ? FIG_EV_FOLD : FIG_EV_NS;
+    f->exact = exact;
+    f->sigma1 = e->sigma1;
+    event_point(&m->br[e->branch], e, &f->a, &f->b);
+  }
+}
+
 /* frequency responses (the paper's Figs 10-13) of method m, each case with its exact response */
 static int draw_frc(const fig_job *j, int m, char *err, size_t errsz) {
   static const char *vlab[2] = {"linear ω<sub>a</sub>", "linear ω<sub>b</sub>"};
@@ -224,12 +267,18 @@ static int draw_frc(const fig_job *j, int m, char *err, size_t errsz) {
     if (r->failed || !r->have_an) continue;
     const analysis_out *mm = &r->an.out[m];
     const analysis_out *ex = r->an.out[ANALYSIS_EXACT].done ? &r->an.out[ANALYSIS_EXACT] : NULL;
-    int nb = mm->nbranch, ne = ex ? ex->nbranch : 0;
-    fig_branch *b = scratch_alloc(&sc, sizeof *b * (size_t)(nb + ne));
+    const analysis_out *sw = r->an.out[ANALYSIS_SWEEPS].done ? &r->an.out[ANALYSIS_SWEEPS] : NULL;
+    int nb = mm->nbranch, ne = ex ? ex->nbranch : 0, ns = sw ? (sw->nbranch < 2 ? sw->nbranch : 2) : 0;
+    fig_branch *b = scratch_alloc(&sc, sizeof *b * (size_t)(nb + ne + ns));
+    fig_event *ev = scratch_alloc(&sc, sizeof *ev * (size_t)(mm->nevent + (ex ? ex->nevent : 0)));
     double *vl = scratch_alloc(&sc, sizeof(double) * 2);
-    if (!b || !vl) goto nomem;
-    for (int q = 0; q < nb + ne; q++)
-      if (plot_branch(&sc, q < nb ? &mm->br[q] : &ex->br[q - nb], &b[q]) != 0) goto nomem;
+    if (!b || !ev || !vl) goto nomem;
+    for (int q = 0; q < nb + ne + ns; q++)
+      if (plot_branch(&sc, q < nb ? &mm->br[q] : q < nb + ne ? &ex->br[q - nb] : &sw->br[q - nb - ne], &b[q]) != 0)
+        goto nomem;
+    int nev = 0;
+    frc_events(mm, 0, ev, &nev);
+    if (ex) frc_events(ex, 1, ev, &nev);
     /* the linear natural frequencies that fall in the range */
     cp_scalings s;
     case_scalings(r->c, &s);
@@ -238,7 +287,7 @@ static int draw_frc(const fig_job *j, int m, char *err, size_t errsz) {
       double s1 = s.w_lin[q] - 1.0;
       if (isfinite(s1) && s1 >= r->c->analysis.sigma1_min && s1 <= r->c->analysis.sigma1_max) vl[nv++] = s1;
     }
-    fc[k++] = (fig_frc_case){j->labels[i], nb, b, ne, b + nb, nv, vl, nv ? vlab : NULL};
+    fc[k++] = (fig_frc_case){j->labels[i], nb, b, ne, b + nb, nv, vl, nv ? vlab : NULL, nev, ev, ns, b + nb + ne};
     any += nb + ne;
   }
   rc = 1;
@@ -381,9 +430,15 @@ static const char *paper_frc(const cp_case *c) { return c->pfig_frc; }
 
 #define FRC_CAPTION_TAIL                                                                                            \
   " Steady amplitudes a (of ξ) and b (of θ) against σ₁ (p = 1 + σ₁, σ₂ = {sigma2}): solid = not unstable, "         \
-  "dashed = unstable (eigenvalues of the 4×4 Jacobian). Open markers: the exact periodic responses of the full "     \
-  "equations (shooting + continuation; first-harmonic amplitudes), where computed. Vertical lines: the linear "     \
-  "natural frequencies of (6)–(7)."
+  "dashed = unstable (eigenvalues of the 4×4 Jacobian). Open circles: the exact periodic responses of the full "     \
+  "equations (shooting + continuation; first-harmonic amplitudes; solid/dashed by their Floquet multipliers), "     \
+  "where computed. " FRC_CAPTION_MARKS
+
+/* the markers every frequency response shares */
+#define FRC_CAPTION_MARKS                                                                                           \
+  "×: folds, ◇: Neimark–Sacker points (of a slow flow: its Hopf points), of either curve. Filled triangles and "   \
+  "squares: the up- and down-sweeps in time, arrows at their jumps (where the sweep does not settle, the largest "   \
+  "amplitude of the modulated motion). Vertical lines: the linear natural frequencies of (6)–(7)."
 
 const fig_type fig_types[] = {
     /* made by stage_frames (the renderer), not drawn here */
@@ -421,8 +476,7 @@ const fig_type fig_types[] = {
                 "quintic, the other mode slaved; states with θ amplitude above 1 rad left out. Its errors against "
                 "the exact response are in the accuracy table. Steady amplitudes a (of ξ) and b (of θ) against σ₁ "
                 "(p = 1 + σ₁): solid = not unstable, dashed = unstable (eigenvalues of the slow flow's 2×2 "
-                "Jacobian). Open markers: the exact periodic responses, where computed. Vertical lines: the linear "
-                "natural frequencies of (6)–(7).",
+                "Jacobian). Open circles: the exact periodic responses, where computed. " FRC_CAPTION_MARKS,
      .section = "Frequency response", .theory = 8},
     {.id = "fold2p", .scope = FIG_CASE, .draw = fig_draw_fold2p, .title = "Folds and Neimark–Sacker points in two parameters",
      .caption = "The {nfold} fold curve(s) (solid) and {nns} Neimark–Sacker curve(s) (long dashes) of the periodic "

@@ -104,10 +104,19 @@ static void csv_str(FILE *fp, const char *s) {
   fputc('"', fp);
 }
 
+/* A number at full precision: the shortest of %.15g..%.17g that reads back
+ * as the same double. */
 static void csv_num(FILE *fp, double v) {
   if (isnan(v)) fputs("nan", fp);
   else if (isinf(v)) fputs(v > 0 ? "inf" : "-inf", fp);
-  else fprintf(fp, "%.12g", v);
+  else {
+    char b[40];
+    for (int prec = 15; prec <= 17; prec++) {
+      snprintf(b, sizeof b, "%.*g", prec, v);
+      if (strtod(b, NULL) == v) break;
+    }
+    fputs(b, fp);
+  }
 }
 
 static int csv_open(cp_ofile *of, const char *outbase, char *err, size_t errsz) {
@@ -320,33 +329,105 @@ static int check_branches(const fig_branch *b, int n, int ci, const char *what, 
   return 0;
 }
 
+/* The colour of case i's exact response: its own colour beside several
+ * cases, the palette's next one beside a single case (not the slow flow's). */
+static pl_rgb exact_color(const fig_opts *o, int ncase, int i) {
+  return pl_palette_color(o->palette, ncase == 1 ? 1 : i);
+}
+
+/* Arrows at the jumps of a sweep in panel p (y = a or b): a step between
+ * neighbours larger than a fifth of the sweep's range, from the last point
+ * before it to the first after it. */
+static int sweep_arrows(pl_axes *ax, const fig_branch *w, const double *y, const pl_style *st, char *err,
+                        size_t errsz) {
+  double lo = INFINITY, hi = -INFINITY;
+  for (size_t j = 0; j < w->n; j++)
+    if (isfinite(y[j])) lo = fmin(lo, y[j]), hi = fmax(hi, y[j]);
+  if (!(hi > lo)) return 0;
+  for (size_t j = 0; j + 1 < w->n; j++) {
+    if (!isfinite(y[j]) || !isfinite(y[j + 1]) || fabs(y[j + 1] - y[j]) <= 0.2 * (hi - lo)) continue;
+    if (pl_axes_add_arrow(ax, w->sigma1[j], y[j], w->sigma1[j + 1], y[j + 1], st, err, errsz)) return -1;
+  }
+  return 0;
+}
+
+/* Is x one of the first n values of v (to a millionth of the scale)? */
+static int seen_before(const double *v, int n, double x) {
+  for (int k = 0; k < n; k++)
+    if (fabs(v[k] - x) <= 1e-6 * fmax(1.0, fabs(x))) return 1;
+  return 0;
+}
+
+static void csv_point(FILE *fp, const char *plain, const char *curve, int branch, double s, double a, double b,
+                      int stable) {
+  csv_str(fp, plain);
+  fprintf(fp, ",%s,%d,", curve, branch);
+  csv_num(fp, s);
+  fputc(',', fp);
+  csv_num(fp, a);
+  fputc(',', fp);
+  csv_num(fp, b);
+  fprintf(fp, ",%d\n", stable);
+}
+
 int fig_frc(const fig_frc_case *c, int ncase, const char *flow, const fig_opts *o,
             const char *outbase, char *err, size_t errsz) {
   if (!c || ncase < 1 || !o || !outbase) {
     cp_errf(err, errsz, "fig_frc: no cases");
     return -1;
   }
-  int any_exact = 0, any_unstable = 0;
+  int any_exact = 0, any_unstable = 0, any_ev[2] = {0, 0}, any_sweep[2] = {0, 0};
   for (int i = 0; i < ncase; i++) {
     if (check_branches(c[i].branch, c[i].nbranch, i, "slow-flow", err, errsz) ||
-        check_branches(c[i].exact, c[i].nexact, i, "exact", err, errsz))
+        check_branches(c[i].exact, c[i].nexact, i, "exact", err, errsz) ||
+        check_branches(c[i].sweep, c[i].nsweep, i, "sweep", err, errsz))
       return -1;
-    if (c[i].nvline > 0 && !c[i].vline) {
-      cp_errf(err, errsz, "fig_frc: case %d: %d marker lines but no array", i + 1, c[i].nvline);
+    if ((c[i].nvline > 0 && !c[i].vline) || (c[i].nevent > 0 && !c[i].event) || c[i].nsweep > 2) {
+      cp_errf(err, errsz, "fig_frc: case %d: marker lines or events without an array, or more than 2 sweeps", i + 1);
       return -1;
     }
     for (int k = 0; k < c[i].nexact; k++) any_exact |= c[i].exact[k].n > 0;
-    for (int k = 0; k < c[i].nbranch; k++)
-      for (size_t j = 0; c[i].branch[k].stable && j < c[i].branch[k].n; j++)
-        any_unstable |= c[i].branch[k].stable[j] == 0;
+    for (int pass = 0; pass < 2; pass++) {
+      const fig_branch *br = pass ? c[i].exact : c[i].branch;
+      for (int k = 0; k < (pass ? c[i].nexact : c[i].nbranch); k++)
+        for (size_t j = 0; br[k].stable && j < br[k].n; j++) any_unstable |= br[k].stable[j] == 0;
+    }
+    for (int k = 0; k < c[i].nevent; k++) any_ev[c[i].event[k].kind == FIG_EV_NS] = 1;
+    for (int k = 0; k < c[i].nsweep; k++) any_sweep[k] |= c[i].sweep[k].n > 0;
   }
   int rc = -1;
+  double *vseen = NULL;
+  int nvseen = 0;
   pl_figure *f = make_figure(o, 1, 2, 0.40, err, errsz);
   if (!f) return -1;
   char title[256];
   snprintf(title, sizeof title, "Frequency response: %s", flow && *flow ? flow : "slow flow");
   if (pl_figure_set_title(f, title)) goto oom;
   pl_axes *ax[2] = {pl_figure_axes(f, 0, 0), pl_figure_axes(f, 0, 1)};
+  int nvl = 0;
+  for (int i = 0; i < ncase; i++) nvl += c[i].nvline;
+  vseen = malloc(sizeof *vseen * (size_t)(nvl > 0 ? nvl : 1));
+  if (!vseen) goto oom;
+  /* the time sweeps (under the curves), the slow flow, the exact response, the events on top */
+  static const pl_marker sweep_mark[2] = {PL_MARK_TRIANGLE, PL_MARK_SQUARE};
+  static const int sweep_col[2] = {2, 5}; /* green, purple: clear of the curves' blue and red */
+  for (int i = 0; i < ncase; i++) {
+    pl_style ws = pl_style_for(o->palette, 0);
+    ws.width_pt = 0.0;
+    ws.marker_every = 1;
+    ws.marker_pt = 2.6;
+    for (int k = 0; k < c[i].nsweep; k++) {
+      ws.color = pl_palette_color(o->palette, ncase == 1 ? sweep_col[k] : i);
+      ws.marker = sweep_mark[k];
+      pl_style arrow = ws;
+      arrow.width_pt = 0.8;
+      for (int p = 0; p < 2; p++)
+        if (pl_axes_add_series(ax[p], c[i].sweep[k].sigma1, p ? c[i].sweep[k].b : c[i].sweep[k].a, NULL,
+                               c[i].sweep[k].n, &ws, NULL, err, errsz) ||
+            sweep_arrows(ax[p], &c[i].sweep[k], p ? c[i].sweep[k].b : c[i].sweep[k].a, &arrow, err, errsz))
+          goto done;
+    }
+  }
   for (int i = 0; i < ncase; i++) {
     char lb[32];
     pl_style st = pl_style_for(o->palette, i);
@@ -355,11 +436,11 @@ int fig_frc(const fig_frc_case *c, int ncase, const char *flow, const fig_opts *
     st.width_pt = 1.1;
     if (pl_figure_add_legend(f, label_or(c[i].label, i, lb, sizeof lb), &st)) goto oom;
     pl_style ex = st;
-    ex.width_pt = 0.5;
-    ex.dash_unstable = PL_DASH_DOTTED;
+    ex.color = exact_color(o, ncase, i);
+    ex.width_pt = 0.7;
     ex.marker = PL_MARK_CIRCLE;
     ex.marker_open = 1;
-    ex.marker_pt = 3.2;
+    ex.marker_pt = 2.8;
     for (int pass = 0; pass < 2; pass++) {
       const fig_branch *br = pass == 0 ? c[i].branch : c[i].exact;
       int nb = pass == 0 ? c[i].nbranch : c[i].nexact;
@@ -374,13 +455,30 @@ int fig_frc(const fig_frc_case *c, int ncase, const char *flow, const fig_opts *
         if (e) goto done;
       }
     }
+    /* one marker line per distinct frequency over all cases, labelled once */
     pl_style vs = st;
     vs.width_pt = 0.6;
     vs.dash = PL_DASH_DOTTED;
     for (int k = 0; k < c[i].nvline; k++) {
+      if (seen_before(vseen, nvseen, c[i].vline[k])) continue;
+      vseen[nvseen++] = c[i].vline[k];
       const char *l = c[i].vline_label ? c[i].vline_label[k] : NULL;
       for (int p = 0; p < 2; p++)
         if (pl_axes_add_vline(ax[p], c[i].vline[k], l, &vs, err, errsz)) goto done;
+    }
+  }
+  pl_style evs = pl_style_for(o->palette, 0);
+  evs.color = (pl_rgb){0, 0, 0};
+  evs.width_pt = 0.0;
+  evs.marker_every = 1;
+  evs.marker_pt = 5.0;
+  evs.marker_open = 1;
+  for (int i = 0; i < ncase; i++) {
+    for (int k = 0; k < c[i].nevent; k++) {
+      const fig_event *e = &c[i].event[k];
+      evs.marker = e->kind == FIG_EV_NS ? PL_MARK_DIAMOND : PL_MARK_CROSS;
+      for (int p = 0; p < 2; p++)
+        if (pl_axes_add_series(ax[p], &e->sigma1, p ? &e->b : &e->a, NULL, 1, &evs, NULL, err, errsz)) goto done;
     }
   }
   /* style key: what solid, dashed and the markers mean */
@@ -395,14 +493,32 @@ int fig_frc(const fig_frc_case *c, int ncase, const char *flow, const fig_opts *
   }
   if (any_exact) {
     key.dash = PL_DASH_SOLID;
-    key.width_pt = 0.5;
+    key.width_pt = 0.7;
     key.marker = PL_MARK_CIRCLE;
     key.marker_open = 1;
-    key.marker_pt = 3.2;
-    if (pl_figure_add_legend(f, "full equations (6)–(7)", &key)) goto oom;
+    key.marker_pt = 2.8;
+    if (ncase == 1) key.color = exact_color(o, 1, 0);
+    if (pl_figure_add_legend(f, "exact, full equations (6)–(7)", &key)) goto oom;
+  }
+  static const char *const sweep_name[2] = {"up-sweep in time", "down-sweep in time"};
+  for (int k = 0; k < 2; k++) {
+    if (!any_sweep[k]) continue;
+    pl_style ws = pl_style_for(o->palette, 0);
+    ws.color = ncase == 1 ? pl_palette_color(o->palette, sweep_col[k]) : (pl_rgb){0.25, 0.25, 0.25};
+    ws.width_pt = 0.0;
+    ws.marker = sweep_mark[k];
+    ws.marker_pt = 2.6;
+    if (pl_figure_add_legend(f, sweep_name[k], &ws)) goto oom;
+  }
+  static const char *const ev_name[2] = {"fold", "Neimark–Sacker (slow flow: Hopf)"};
+  for (int k = 0; k < 2; k++) {
+    if (!any_ev[k]) continue;
+    evs.marker = k ? PL_MARK_DIAMOND : PL_MARK_CROSS;
+    if (pl_figure_add_legend(f, ev_name[k], &evs)) goto oom;
   }
   for (int p = 0; p < 2; p++) {
     pl_axes_set_grid(ax[p], o->grid);
+    pl_axes_set_legend(ax[p], PL_LEGEND_NONE); /* the key is the row above: never over the data */
     if (pl_axes_set_labels(ax[p], SIGMA1, p == 0 ? "<i>a</i>" : "<i>b</i>")) goto oom;
   }
   if (save_all(f, o, outbase, err, errsz)) goto done;
@@ -413,21 +529,20 @@ int fig_frc(const fig_frc_case *c, int ncase, const char *flow, const fig_opts *
   for (int i = 0; i < ncase; i++) {
     char lb[32], plain[512];
     plain_text(label_or(c[i].label, i, lb, sizeof lb), plain, sizeof plain);
-    for (int pass = 0; pass < 2; pass++) {
-      const fig_branch *br = pass == 0 ? c[i].branch : c[i].exact;
-      int nb = pass == 0 ? c[i].nbranch : c[i].nexact;
-      for (int k = 0; k < nb; k++) {
-        for (size_t j = 0; j < br[k].n; j++) {
-          csv_str(of.fp, plain);
-          fprintf(of.fp, ",%s,%d,", pass ? "exact" : "slow_flow", k + 1);
-          csv_num(of.fp, br[k].sigma1[j]);
-          fputc(',', of.fp);
-          csv_num(of.fp, br[k].a[j]);
-          fputc(',', of.fp);
-          csv_num(of.fp, br[k].b[j]);
-          fprintf(of.fp, ",%d\n", br[k].stable ? br[k].stable[j] != 0 : 1);
-        }
-      }
+    for (int pass = 0; pass < 3; pass++) {
+      static const char *const curve[3] = {"slow_flow", "exact", NULL};
+      const fig_branch *br = pass == 0 ? c[i].branch : pass == 1 ? c[i].exact : c[i].sweep;
+      int nb = pass == 0 ? c[i].nbranch : pass == 1 ? c[i].nexact : c[i].nsweep;
+      for (int k = 0; k < nb; k++)
+        for (size_t j = 0; j < br[k].n; j++)
+          csv_point(of.fp, plain, curve[pass] ? curve[pass] : k ? "sweep_down" : "sweep_up", pass == 2 ? 1 : k + 1,
+                    br[k].sigma1[j], br[k].a[j], br[k].b[j], br[k].stable ? br[k].stable[j] != 0 : 1);
+    }
+    /* events: the curve names the kind and whose (branch 0, stable -1: not applicable) */
+    for (int k = 0; k < c[i].nevent; k++) {
+      const fig_event *e = &c[i].event[k];
+      static const char *const evc[2][2] = {{"slow_flow_fold", "slow_flow_ns"}, {"exact_fold", "exact_ns"}};
+      csv_point(of.fp, plain, evc[e->exact != 0][e->kind == FIG_EV_NS], 0, e->sigma1, e->a, e->b, -1);
     }
   }
   if (csv_close(&of, err, errsz)) goto done;
@@ -436,6 +551,7 @@ int fig_frc(const fig_frc_case *c, int ncase, const char *flow, const fig_opts *
 oom:
   cp_errf(err, errsz, "fig_frc: out of memory");
 done:
+  free(vseen);
   pl_figure_destroy(f);
   return rc;
 }

@@ -76,6 +76,16 @@ typedef struct {
   const unsigned char *stable;  /* n: 1 not unstable (solid), 0 unstable (dashed); NULL: all 1 */
 } fig_branch;
 
+/* A bifurcation marked on a response: a fold (x) or a Neimark-Sacker point
+ * (diamond; a Hopf point of a slow flow is one of the orbit it averages). */
+typedef enum { FIG_EV_FOLD = 0, FIG_EV_NS = 1 } fig_event_kind;
+
+typedef struct {
+  fig_event_kind kind;
+  int exact;                    /* 1: of the exact response, 0: of the slow flow */
+  double sigma1, a, b;          /* where (NaN a or b: not drawn in that panel) */
+} fig_event;
+
 /* One case of a frequency response. */
 typedef struct {
   const char *label;
@@ -86,11 +96,21 @@ typedef struct {
   int nvline;
   const double *vline;          /* sigma1 of the linear natural frequencies */
   const char *const *vline_label; /* nvline labels (markup) or NULL */
+  int nevent;
+  const fig_event *event;       /* folds and NS points of either curve (may be 0) */
+  int nsweep;
+  const fig_branch *sweep;      /* time sweeps in their order: [0] up, [1] down (may be 0) */
 } fig_frc_case;
 
 /* Frequency response a(sigma1), b(sigma1) in two panels: stable solid,
- * unstable dashed, the exact response overlaid with open markers, marker
- * lines at the linear natural frequencies.  Returns 0 or -1 + err. */
+ * unstable dashed (slow flow thick, exact response thin with open circles),
+ * folds (x) and Neimark-Sacker points (diamonds), the time sweeps as filled
+ * markers with an arrow at each jump, marker lines at the linear natural
+ * frequencies (one label per distinct frequency, placed clear of the other
+ * labels and the curves).  The legend row above the panels says what each
+ * style means.  The CSV has a row per plotted point, its curve slow_flow,
+ * exact, sweep_up, sweep_down, or for an event slow_flow_fold, slow_flow_ns,
+ * exact_fold, exact_ns (branch 0, stable -1).  Returns 0 or -1 + err. */
 int fig_frc(const fig_frc_case *c, int ncase, const char *flow, const fig_opts *o,
             const char *outbase, char *err, size_t errsz);
 

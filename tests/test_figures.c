@@ -50,6 +50,23 @@ static void check_outputs(const char *name, const char *header, int rows) {
   free(csv);
 }
 
+/* Stroked paths of the SVG in colour c: solid ones and dashed ones. */
+static void count_paths(const char *svg, pl_rgb c, int *solid, int *dashed) {
+  for (const char *p = strstr(svg, "<path"); p; p = strstr(p + 1, "<path")) {
+    const char *end = strchr(p, '>');
+    const char *sty = strstr(p, "style=\"");
+    if (!end || !sty || sty > end) continue;
+    const char *col = strstr(sty, "stroke:rgb(");
+    if (!col || col > end) continue;
+    double r, g, b;
+    if (sscanf(col, "stroke:rgb(%lf%%,%lf%%,%lf%%)", &r, &g, &b) != 3) continue;
+    if (fabs(r / 100 - c.r) > 0.01 || fabs(g / 100 - c.g) > 0.01 || fabs(b / 100 - c.b) > 0.01) continue;
+    const char *da = strstr(sty, "stroke-dasharray");
+    if (da && da < end) (*dashed)++;
+    else (*solid)++;
+  }
+}
+
 int main(void) {
   char err[1024];
   snprintf(outdir, sizeof outdir, "%s/test_figures_out", CP_BINARY_DIR);
@@ -79,6 +96,7 @@ int main(void) {
   CHECK_STR_CONTAINS(csv, "\nω1 = 2.5 s−1,0,0.05,"); /* markup flattened */
   CHECK_STR_CONTAINS(csv, "\n\"c, with comma\",");  /* quoted */
   CHECK_STR_CONTAINS(csv, "\ncase 3,");
+  CHECK_STR_CONTAINS(csv, "\ncase 3,0.30000000000000004,"); /* 0.1 * 3 at full precision */
   free(csv);
 
   /* modulation: amplitudes, phases and both */
@@ -121,7 +139,7 @@ int main(void) {
   fig_branch br = {NB, s1, a1, b1, st};
   double vl[2] = {-0.05, 0.04};
   const char *vll[2] = {"<i>ω</i><sub>I</sub>", "<i>ω</i><sub>II</sub>"};
-  fig_frc_case fc = {"<i>c</i><sub>1</sub> = 0.03", 1, &br, 1, &br, 2, vl, vll};
+  fig_frc_case fc = {"<i>c</i><sub>1</sub> = 0.03", 1, &br, 1, &br, 2, vl, vll, 0, NULL, 0, NULL};
   CHECK_MSG(fig_frc(&fc, 1, "paper eq. (34)", &o, base("frc"), err, sizeof err) == 0, "%s", err);
   check_outputs("frc", "case,curve,branch,sigma1,a,b,stable", 2 * NB);
   /* the CSV keeps the branch order (folds), not sorted by sigma1 */
@@ -142,33 +160,64 @@ int main(void) {
     CHECK_MSG(turns == 2, "CSV branch has %d turns, want 2 (not sorted)", turns);
   }
   free(csv);
-  /* solid and dashed curve paths in the case colour (slow flow and exact) */
+  /* solid and dashed curve paths: the slow flow in the case colour, the
+   * exact response in the next one (a single case) */
   svg = slurp(base("frc"), "svg", &n);
   if (svg) {
-    pl_rgb c = pl_palette_color(PL_BRIGHT, 0);
-    char want[96];
-    snprintf(want, sizeof want, "stroke:rgb(%.0f", c.r * 100.0);
-    int solid = 0, dashed = 0;
-    for (char *p = strstr(svg, "<path"); p; p = strstr(p + 1, "<path")) {
-      char *end = strchr(p, '>');
-      char *sty = strstr(p, "style=\"");
-      if (!sty || sty > end) continue;
-      char *col = strstr(sty, "stroke:rgb(");
-      if (!col || col > end) continue;
-      double r, g, b;
-      if (sscanf(col, "stroke:rgb(%lf%%,%lf%%,%lf%%)", &r, &g, &b) != 3) continue;
-      if (fabs(r / 100 - c.r) > 0.01 || fabs(g / 100 - c.g) > 0.01 || fabs(b / 100 - c.b) > 0.01) continue;
-      char *da = strstr(sty, "stroke-dasharray");
-      if (da && da < end) dashed++;
-      else solid++;
+    for (int ci = 0; ci < 2; ci++) {
+      int solid = 0, dashed = 0;
+      count_paths(svg, pl_palette_color(PL_BRIGHT, ci), &solid, &dashed);
+      /* 2 panels give one solid and one dashed each (+ legend sample, marker lines) */
+      CHECK_MSG(dashed >= 2 && solid >= 2, "frc svg colour %d: %d solid, %d dashed", ci, solid, dashed);
     }
-    /* 2 panels x (slow flow + exact) each give one solid and one dashed;
-     * the legend sample and 2 x 2 marker lines add solid/dotted ones */
-    CHECK_MSG(dashed >= 4 && solid >= 4, "frc svg: %d solid, %d dashed", solid, dashed);
   }
   free(svg);
+
+  /* folds, NS points and the sweeps: in the CSV at full precision, the
+   * sweep's jump drawn as an arrow (a filled head in the sweep's colour) */
+  fig_event evs[3] = {{FIG_EV_FOLD, 1, -0.1234567890123456, 0.05, 0.025},
+                      {FIG_EV_NS, 1, 0.0987654321098765, 0.07, 0.035},
+                      {FIG_EV_FOLD, 0, 0.0111111111111111, 0.03, NAN}};
+  enum { NW = 40 };
+  static double ws[NW], wa[NW], wb[NW];
+  for (int i = 0; i < NW; i++) {
+    ws[i] = -0.2 + 0.01 * i;
+    wa[i] = i < 25 ? 0.02 + 0.004 * i : 0.03; /* one jump down after i = 24 */
+    wb[i] = 0.5 * wa[i];
+  }
+  fig_branch wbr[2] = {{NW, ws, wa, wb, NULL}, {NW, ws, wb, wa, NULL}};
+  fig_frc_case fe = {"events", 1, &br, 1, &br, 2, vl, vll, 3, evs, 1, wbr};
+  CHECK_MSG(fig_frc(&fe, 1, "x", &o, base("frc_ev"), err, sizeof err) == 0, "%s", err);
+  check_outputs("frc_ev", "case,curve,branch,sigma1,a,b,stable", 2 * NB + NW + 3);
+  csv = slurp(base("frc_ev"), "csv", &n);
+  if (csv) {
+    const char *kind[3] = {"exact_fold", "exact_ns", "slow_flow_fold"};
+    for (int k = 0; k < 3; k++) {
+      char key[64];
+      snprintf(key, sizeof key, "\nevents,%s,0,", kind[k]);
+      const char *p = strstr(csv, key);
+      CHECK_MSG(p != NULL, "no %s row", kind[k]);
+      if (p) CHECK_MSG(strtod(p + strlen(key), NULL) == evs[k].sigma1, "%s sigma1 not at full precision", kind[k]);
+    }
+    CHECK_STR_CONTAINS(csv, "\nevents,sweep_up,1,-0.2,");
+  }
+  free(csv);
+  svg = slurp(base("frc_ev"), "svg", &n);
+  if (svg) {
+    int solid = 0, dashed = 0, solid0 = 0, dashed0 = 0;
+    count_paths(svg, pl_palette_color(PL_BRIGHT, 2), &solid, &dashed);
+    char *plain = slurp(base("frc"), "svg", &n);
+    if (plain) count_paths(plain, pl_palette_color(PL_BRIGHT, 2), &solid0, &dashed0);
+    free(plain);
+    /* the arrow's shaft in each panel (markers only otherwise) */
+    CHECK_MSG(solid >= solid0 + 2, "sweep arrows: %d solid paths in its colour, %d without", solid, solid0);
+  }
+  free(svg);
+  fig_frc_case fbad = fe;
+  fbad.nsweep = 3;
+  CHECK(fig_frc(&fbad, 1, "x", &o, base("frc_bad3"), err, sizeof err) == -1);
   fig_branch nob = {5, NULL, a1, b1, NULL};
-  fig_frc_case bc = {"bad", 1, &nob, 0, NULL, 0, NULL, NULL};
+  fig_frc_case bc = {"bad", 1, &nob, 0, NULL, 0, NULL, NULL, 0, NULL, 0, NULL};
   CHECK(fig_frc(&bc, 1, NULL, &o, base("frc_bad"), err, sizeof err) == -1);
   CHECK_STR_CONTAINS(err, "lacks");
   CHECK(!fs_exists(base("frc_bad.png")));
@@ -176,9 +225,43 @@ int main(void) {
   /* empty and all-NaN branches: a sensible figure, not an error */
   static double nanv[4] = {NAN, NAN, NAN, NAN};
   fig_branch eb[2] = {{0, s1, a1, b1, NULL}, {4, nanv, nanv, nanv, NULL}};
-  fig_frc_case ec = {"empty", 2, eb, 0, NULL, 0, NULL, NULL};
+  fig_frc_case ec = {"empty", 2, eb, 0, NULL, 0, NULL, NULL, 0, NULL, 0, NULL};
   CHECK_MSG(fig_frc(&ec, 1, NULL, &o, base("frc_empty"), err, sizeof err) == 0, "%s", err);
   check_outputs("frc_empty", "case,curve,branch,sigma1,a,b,stable", 4);
+
+  /* marker-line labels: two lines 0.002 apart and a curve across the top of
+   * the panel (where a label goes first) -> both labelled, their boxes
+   * apart and clear of the curve */
+  {
+    pl_figure_opts po = pl_figure_defaults();
+    po.width_mm = 90;
+    po.height_mm = 60;
+    pl_figure *pf = pl_figure_create(&po, err, sizeof err);
+    CHECK_MSG(pf != NULL, "%s", err);
+    pl_axes *pa = pf ? pl_figure_axes(pf, 0, 0) : NULL;
+    if (pa) {
+      double lx[2] = {0.0, 1.0}, ly[2] = {0.93, 0.93};
+      pl_style ls = pl_style_for(PL_BRIGHT, 0);
+      pl_axes_set_xlim(pa, 0.0, 1.0);
+      pl_axes_set_ylim(pa, 0.0, 1.0);
+      CHECK(pl_axes_add_series(pa, lx, ly, NULL, 2, &ls, NULL, err, sizeof err) == 0);
+      CHECK(pl_axes_add_vline(pa, 0.5, "linear <i>ω</i><sub>a</sub>", &ls, err, sizeof err) == 0);
+      CHECK(pl_axes_add_vline(pa, 0.502, "linear <i>ω</i><sub>b</sub>", &ls, err, sizeof err) == 0);
+      CHECK_MSG(pl_figure_save(pf, base("vlabels.svg"), PL_SVG, 100, err, sizeof err) == 0, "%s", err);
+      double bx[4][4], fr[4];
+      int nb = pl_axes_vline_label_boxes(pa, bx, 4);
+      CHECK_MSG(nb == 2, "%d labels drawn, want 2", nb);
+      CHECK(pl_axes_frame(pa, fr) == 0);
+      double Yc = fr[1] + fr[3] * (1.0 - 0.93);
+      for (int q = 0; q < nb; q++)
+        CHECK_MSG(bx[q][1] > Yc + 0.5 || bx[q][3] < Yc - 0.5, "label %d [%g, %g] crosses the curve at y = %g", q,
+                  bx[q][1], bx[q][3], Yc);
+      if (nb == 2)
+        CHECK_MSG(bx[0][2] <= bx[1][0] || bx[1][2] <= bx[0][0] || bx[0][3] <= bx[1][1] || bx[1][3] <= bx[0][1],
+                  "label boxes overlap");
+    }
+    pl_figure_destroy(pf);
+  }
 
   /* MMS vs exact, log and linear differences */
   static double xm[N], tm[N];

@@ -45,6 +45,12 @@ typedef struct {
   pl_style st;
 } legend_entry;
 
+/* An arrow from (x0, y0) to (x1, y1) in data units (a sweep's jump). */
+typedef struct {
+  double x0, y0, x1, y1;
+  pl_style st;
+} arrow;
+
 /* Tick positions and labels given by the caller (a heat map's swept values). */
 typedef struct {
   double *v;
@@ -76,6 +82,8 @@ struct pl_axes {
   int ns, scap;
   vline *v;
   int nv, vcap;
+  arrow *arr;
+  size_t narr, arrcap;
   legend_list leg;
   char *title;            /* above the frame (small multiples) */
   int hidden;             /* an unused cell of the grid: not drawn */
@@ -88,6 +96,8 @@ struct pl_axes {
   double px, py, pw, ph;  /* plot rectangle (pt, origin top left) */
   double ml, mr, mt, mb;  /* margins (pt) */
   double lx, ly, lw, lh;  /* legend box (pt); lw == 0: none */
+  double lab[PL_MAX_VLABELS][4]; /* marker-line label boxes {x0, y0, x1, y1} (pt) */
+  int nlab;
 };
 
 struct pl_figure {
@@ -298,6 +308,7 @@ void pl_figure_destroy(pl_figure *f) {
     free(a->s);
     for (int k = 0; k < a->nv; k++) free(a->v[k].label);
     free(a->v);
+    free(a->arr);
     legend_free(&a->leg);
     free(a->title);
     fixed_ticks_free(&a->fxt);
@@ -459,6 +470,21 @@ int pl_axes_add_vline(pl_axes *a, double x, const char *label, const pl_style *s
     return -1;
   }
   a->v[a->nv++] = v;
+  return 0;
+}
+
+int pl_axes_add_arrow(pl_axes *a, double x0, double y0, double x1, double y1, const pl_style *st, char *err,
+                      size_t errsz) {
+  if (style_ok(st, err, errsz)) return -1;
+  if (!isfinite(x0) || !isfinite(y0) || !isfinite(x1) || !isfinite(y1)) {
+    cp_errf(err, errsz, "pl_axes_add_arrow: an end is not finite");
+    return -1;
+  }
+  if (buf_grow((void **)&a->arr, &a->arrcap, a->narr + 1, sizeof *a->arr) != 0) {
+    cp_errf(err, errsz, "pl_axes_add_arrow: out of memory");
+    return -1;
+  }
+  a->arr[a->narr++] = (arrow){x0, y0, x1, y1, *st};
   return 0;
 }
 
@@ -1655,6 +1681,28 @@ static int draw_axes(textctx *tc, cairo_t *cr, pl_axes *a, int index, double col
       }
     }
   }
+  /* arrows: a line that stops short of both ends (the markers there) and a filled head */
+  for (size_t k = 0; k < a->narr; k++) {
+    const arrow *w = &a->arr[k];
+    if (!valid_y(a, w->y0) || !valid_y(a, w->y1)) continue;
+    double X0 = map_x(a, w->x0), Y0 = map_y(a, w->y0), X1 = map_x(a, w->x1), Y1 = map_y(a, w->y1);
+    double len = hypot(X1 - X0, Y1 - Y0), gap = 0.6 * w->st.marker_pt + 0.5, head = 2.5 + 1.5 * w->st.width_pt;
+    if (len <= 2.0 * gap + head) continue;
+    double ux = (X1 - X0) / len, uy = (Y1 - Y0) / len;
+    double tx = X1 - gap * ux, ty = Y1 - gap * uy; /* the tip */
+    cairo_new_path(cr);
+    cairo_set_dash(cr, NULL, 0, 0.0);
+    stroke_line(cr, X0 + gap * ux, Y0 + gap * uy, tx - head * ux, ty - head * uy);
+    cairo_set_source_rgb(cr, w->st.color.r, w->st.color.g, w->st.color.b);
+    cairo_set_line_width(cr, w->st.width_pt > 0 ? w->st.width_pt : 0.6);
+    cairo_stroke(cr);
+    cairo_new_path(cr);
+    cairo_move_to(cr, tx, ty);
+    cairo_line_to(cr, tx - head * ux - 0.45 * head * uy, ty - head * uy + 0.45 * head * ux);
+    cairo_line_to(cr, tx - head * ux + 0.45 * head * uy, ty - head * uy - 0.45 * head * ux);
+    cairo_close_path(cr);
+    cairo_fill(cr);
+  }
   cairo_restore(cr);
 
   /* frame and inward ticks on all four sides */
@@ -1719,37 +1767,43 @@ static int draw_axes(textctx *tc, cairo_t *cr, pl_axes *a, int index, double col
     if (text_put(tc, cr, letter, fs, 0, L - a->ml + 1.0, T - PAD, 0.0, 1.0, 0.0)) return -1;
   }
 
-  /* marker-line labels, reading upwards beside their line; a label that
-   * would overlap an earlier one moves down, or is left out */
-  double boxes[16][4];
-  int nbox = 0;
+  /* marker-line labels, reading upwards beside their line, each where it
+   * overlaps no earlier label and crosses the least data (collision test
+   * over both sides of its line and every height); left out if no place */
+  a->nlab = 0;
   for (int k = 0; k < a->nv; k++) {
     const vline *v = &a->v[k];
-    if (!v->label || v->x < a->x0 || v->x > a->x1) continue;
+    if (!v->label || v->x < a->x0 || v->x > a->x1 || a->nlab >= PL_MAX_VLABELS) continue;
     text t;
     if (text_make(tc, v->label, 0.8 * fs, 0, &t)) return -1;
-    double X = map_x(a, v->x);
-    double x0 = X - 1.0 - t.h;
-    if (x0 < L + 1.0) x0 = X + 1.0; /* no room on the left: put it right */
-    double y0 = T + 3.0;
-    for (int b = 0; b < nbox; b++) {
-      if (x0 < boxes[b][2] && x0 + t.h > boxes[b][0] && y0 < boxes[b][3] && y0 + t.w > boxes[b][1]) {
-        y0 = boxes[b][3] + 2.0;
-        b = -1; /* recheck against all */
+    double X = map_x(a, v->x), best[4] = {0, 0, 0, 0};
+    long best_hits = -1;
+    for (double y0 = T + 3.0; y0 + t.w <= B - 2.0 && best_hits != 0; y0 += 2.0) {
+      for (int side = 0; side < 2 && best_hits != 0; side++) {
+        double x0 = side ? X + 1.0 : X - 1.0 - t.h;
+        double b[4] = {x0, y0, x0 + t.h, y0 + t.w};
+        if (b[0] < L + 1.0 || b[2] > Rr - 1.0) continue;
+        int clash = 0;
+        for (int q = 0; q < a->nlab && !clash; q++)
+          clash = b[0] < a->lab[q][2] + 1.0 && b[2] > a->lab[q][0] - 1.0 && b[1] < a->lab[q][3] + 1.0 &&
+                  b[3] > a->lab[q][1] - 1.0;
+        if (clash) continue;
+        long hits = legend_hits(a, b, colw);
+        for (int q = 0; q < a->nv; q++) { /* legend_hits counts the marker lines: not this one's */
+          double Xq = map_x(a, a->v[q].x);
+          if (Xq >= b[0] - 2 && Xq <= b[2] + 2 && fabs(Xq - X) < 0.5) hits -= 5;
+        }
+        if (best_hits < 0 || hits < best_hits) best_hits = hits, memcpy(best, b, sizeof best);
       }
     }
-    if (y0 + t.w <= B - 2.0 && nbox < 16) {
-      boxes[nbox][0] = x0;
-      boxes[nbox][1] = y0;
-      boxes[nbox][2] = x0 + t.h;
-      boxes[nbox][3] = y0 + t.w;
-      nbox++;
+    if (best_hits >= 0) {
+      memcpy(a->lab[a->nlab++], best, sizeof best);
       cairo_new_path(cr);
-      cairo_rectangle(cr, x0, y0, t.h, t.w);
+      cairo_rectangle(cr, best[0], best[1], t.h, t.w);
       cairo_set_source_rgba(cr, 1, 1, 1, 0.8);
       cairo_fill(cr);
       cairo_set_source_rgb(cr, v->st.color.r, v->st.color.g, v->st.color.b);
-      text_draw(cr, &t, x0, y0 + t.w, 0.0, 0.0, -0.5 * M_PI);
+      text_draw(cr, &t, best[0], best[1] + t.w, 0.0, 0.0, -0.5 * M_PI);
     }
     text_free(&t);
   }
@@ -1955,6 +2009,12 @@ int pl_axes_frame(const pl_axes *a, double r[4]) {
   r[2] = a->pw;
   r[3] = a->ph;
   return 0;
+}
+
+int pl_axes_vline_label_boxes(const pl_axes *a, double (*r)[4], int max) {
+  int n = 0;
+  for (; a && n < a->nlab && n < max; n++) memcpy(r[n], a->lab[n], sizeof r[n]);
+  return n;
 }
 
 int pl_axes_legend_box(const pl_axes *a, double r[4]) {

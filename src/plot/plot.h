@@ -18,6 +18,7 @@
 #define PL_WIDTH_DOUBLE_MM 175.0 /* journal double column */
 #define PL_MAX_ROWS 4
 #define PL_MAX_COLS 4
+#define PL_MAX_VLABELS 16 /* marker-line labels per panel */
 
 typedef enum { PL_PNG = 1, PL_SVG = 2, PL_PDF = 4 } pl_format;
 
@@ -150,6 +151,12 @@ int pl_axes_add_legend(pl_axes *a, const char *markup, const pl_style *st);
 int pl_axes_add_vline(pl_axes *a, double x, const char *label, const pl_style *st, char *err,
                       size_t errsz);
 
+/* An arrow from (x0, y0) to (x1, y1) (data units) in st's colour and line
+ * width, stopping st->marker_pt short of both ends (e.g. a sweep's jump
+ * between two of its markers).  Returns 0 or -1 + err. */
+int pl_axes_add_arrow(pl_axes *a, double x0, double y0, double x1, double y1, const pl_style *st, char *err,
+                      size_t errsz);
+
 /* Leave this panel of the grid empty (not drawn). */
 void pl_axes_hide(pl_axes *a);
 
@@ -202,6 +209,10 @@ int pl_axes_frame(const pl_axes *a, double r[4]);
 /* The panel legend's box from the last save ({x, y, w, h}, pt).  Returns 0,
  * or -1 when the panel drew no legend. */
 int pl_axes_legend_box(const pl_axes *a, double r[4]);
+
+/* The boxes ({x0, y0, x1, y1}, pt) of the marker-line labels the last save
+ * drew, at most max of them.  Returns how many. */
+int pl_axes_vline_label_boxes(const pl_axes *a, double (*r)[4], int max);
 
 /* Release the private font set (end of program; optional). */
 void pl_shutdown(void);
