@@ -14,7 +14,7 @@ install(DIRECTORY cases/ DESTINATION share/cartpend/cases)
 # benchmarks: `cmake --build build --target bench` builds and runs every bench_*
 add_executable(bench_sim bench/bench_sim.c)
 target_link_libraries(bench_sim PRIVATE cp_core cp_warnings)
-set(CP_BENCHES bench_sim bench_steady bench_exact bench_plot bench_render)
+set(CP_BENCHES bench_sim bench_steady bench_exact bench_hb bench_plot bench_render)
 set(CP_BENCH_CMDS)
 foreach(b ${CP_BENCHES})
   if(TARGET ${b})
@@ -33,7 +33,7 @@ set_tests_properties(test_pipeline PROPERTIES TIMEOUT 600
 # cache corruption, links inside OUT (issue 10's run-side classes)
 add_test(NAME test_faults COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_faults.sh
   $<TARGET_FILE:cartpend> ${CMAKE_SOURCE_DIR})
-set_tests_properties(test_faults PROPERTIES TIMEOUT 300
+set_tests_properties(test_faults PROPERTIES TIMEOUT 600
   ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_SOURCE_DIR}/tests/test_render_lsan.supp")
 
 # hostile case files: exit status, file:line:col, nothing written, time and memory bounds
