@@ -378,6 +378,10 @@ int fig_frc(const fig_frc_case *c, int ncase, const char *flow, const fig_opts *
   }
   int any_exact = 0, any_unstable = 0, any_ev[2] = {0, 0}, any_sweep[2] = {0, 0};
   for (int i = 0; i < ncase; i++) {
+    if (c[i].nsweep > 2) { /* before the sweeps are read */
+      cp_errf(err, errsz, "fig_frc: case %d: %d sweeps, at most 2 (up, down)", i + 1, c[i].nsweep);
+      return -1;
+    }
     if (check_branches(c[i].branch, c[i].nbranch, i, "slow-flow", err, errsz) ||
         check_branches(c[i].exact, c[i].nexact, i, "exact", err, errsz) ||
         check_branches(c[i].sweep, c[i].nsweep, i, "sweep", err, errsz))
