@@ -44,3 +44,8 @@ if(CARTPEND_SANITIZE)
   set_tests_properties(test_hostile PROPERTIES ENVIRONMENT "CP_HOSTILE_SANITIZED=1")
 endif()
 include(${CMAKE_SOURCE_DIR}/tests/fuzz/fuzz.cmake)
+
+# the project explains itself: nothing cites the reading notes or a file outside the repository
+add_test(NAME test_citations COMMAND bash -c
+  "! grep -rnE 'NOTES(\\.md)? ?§|NOTES\\.md|\\.\\./shared|shared/paper' src templates docs README.md cases scripts"
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})

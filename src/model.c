@@ -123,7 +123,7 @@ double model_power(const cp_params *P, cp_model model, double tau, const double 
     return qx * y[1] + qth * y[3];
   }
   /* small-angle: the kept mu th'^2 th term is not derived from a potential
-   * (NOTES.md s6), so it appears as a power term mu th th'^2 xi'. */
+   * (docs/theory.md §6), so it appears as a power term mu th th'^2 xi'. */
   double qth = (force * P->alpha - P->c2 * y[3]) / P->alpha;
   return qx * y[1] + qth * y[3] + P->mu * y[2] * y[3] * y[3] * y[1];
 }

@@ -53,7 +53,7 @@ static void test_energy(void) {
 }
 
 /* Small-angle model: not conservative; E(tau) - E(0) = integral of
- * mu th th'^2 xi' (NOTES.md s6), checked with Simpson's rule on dense output. */
+ * mu th th'^2 xi' (docs/theory.md §6), checked with Simpson's rule on dense output. */
 static void test_energy_balance_small(void) {
   cp_case c = dimless(0.1, 15, 0.9, 0, 0, 0, 1);
   c.model = CP_MODEL_SMALL;

@@ -46,7 +46,7 @@ int main(void) {
       CHECK_MSG(e < 1e-7, "flow %d state %d: Jacobian mismatch %.3g", k, s, e);
     }
 
-  /* (34): zero trace wherever sin th1 = 0 and cos th2 = 0 (NOTES §3) */
+  /* (34): zero trace wherever sin th1 = 0 and cos th2 = 0 (docs/theory.md §3) */
   {
     double u[4] = {0.4, 0.3, M_PI, -M_PI / 2}, J[16];
     CHECK(sf_jac(SF_PAPER34, &P, u, J) == 0);

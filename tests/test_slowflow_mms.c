@@ -4,7 +4,7 @@
  * mu = eps mu^, c = eps c^, f = eps f^, alpha = 1, over tau in [0, 4/eps],
  * eps = 0.04, 0.02, 0.01: the corrected flow's error shrinks like eps (fitted
  * slope ~1.0: a first-order flow's O(eps^2) rate error accumulated over
- * tau ~ 1/eps; NOTES §7 says eps^2, which this test does not reproduce),
+ * tau ~ 1/eps; docs/theory.md §7 says eps^2, which this test does not reproduce),
  * while (34)'s error stays O(1) (slope ~0) and is more than ten times larger. */
 #include <math.h>
 #include <stdio.h>

@@ -16,7 +16,7 @@ static sf_params multi(void) {
   return P;
 }
 
-/* relative residual of NOTES §3's two equations, written out independently */
+/* relative residual of docs/theory.md §3's two equations, written out independently */
 static double notes_resid(const sf_params *P, const double u[4]) {
   double a = u[0], b = u[1], K2 = P->K * P->K, D = K2 - 1.0, m2a = P->mu * P->mu * P->alpha;
   double c1 = cos(u[2]), s2 = sin(u[3]);

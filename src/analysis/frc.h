@@ -1,4 +1,4 @@
-/* frc.h: corrected slow flow (NOTES §7) + sigma1 range -> equilibrium branches with stability, folds, Hopf points.
+/* frc.h: corrected slow flow (docs/theory.md §7) + sigma1 range -> equilibrium branches with stability, folds, Hopf points.
  *
  * The polar slow flow u = (a, b, theta1, theta2) is singular at a = 0 and
  * b = 0, so the branches are continued in Cartesian coordinates

@@ -6,7 +6,7 @@
  * from eqs. (18), (19), (22), (23), (26), (27), written in unscaled parameters
  * (eps mu^ = mu, eps c^ = c, eps^2 f^ = f, so eps itself drops out).  A and B
  * are evolved by reconstitution, dA/dtau = eps D1 A + eps^2 D2 A from (20),
- * (24) and likewise B from (21), (25) (NOTES §2):
+ * (24) and likewise B from (21), (25) (docs/theory.md §2):
  *   dA/dtau = -(c1/2) A - i [c1^2/8 + mu^2 alpha (1 + 2 K^2 |B|^2)/(2(K^2-1))] A
  *   dB/dtau = -(c2/2) B - i [c2^2/(8K) - mu^2 K^3 alpha (1 + |B|^2)/(2(K^2-1))] B
  * which integrate in closed form (|B|^2 = |B0|^2 e^{-c2 tau}), so no ODE

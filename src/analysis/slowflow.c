@@ -1,5 +1,5 @@
 /* slowflow.c: the paper's modulation equations (34) and the corrected slow flow
- * (NOTES §7), their analytic Jacobians, and CVODE integration over tau. */
+ * (docs/theory.md §7), their analytic Jacobians, and CVODE integration over tau. */
 #include "slowflow.h"
 
 #include <math.h>
@@ -11,7 +11,7 @@
 #include "ode.h"
 
 const char *sf_name(sf_kind k) {
-  return k == SF_PAPER34 ? "paper eq. (34)" : "corrected slow flow (NOTES §7)";
+  return k == SF_PAPER34 ? "paper eq. (34)" : "corrected slow flow (docs/theory.md §7)";
 }
 
 static int amp_ok(const double u[4]) {
@@ -53,7 +53,7 @@ static void jac_paper34(const sf_params *P, const double u[4], double J[16]) {
   J[3 * 4 + 3] += c * a * G * cos(t2) / b;
 }
 
-/* NOTES §7, re-derived from the first-order solvability conditions with
+/* docs/theory.md §7, re-derived from the first-order solvability conditions with
  * A = a/2 e^{i delta}, B = b/2 e^{i gamma}, theta1 = sigma1 tau - delta,
  * theta2 = sigma2 tau + delta - gamma. */
 static void rhs_corrected(const sf_params *P, const double u[4], double du[4]) {

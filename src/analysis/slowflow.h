@@ -4,8 +4,8 @@
  * K = 1 + eps*sigma2 of the damped cart-pendulum (paper eq. 32 polar form):
  *   SF_PAPER34   the paper's eq. (34) exactly as printed (the theta1' equation
  *                substituted into the b*theta2' equation); undamped in b, its
- *                Jacobian has zero trace at every steady state (NOTES §3);
- *   SF_CORRECTED the corrected first-order slow flow of NOTES §7 (damping c1, c2,
+ *                Jacobian has zero trace at every steady state (docs/theory.md §3);
+ *   SF_CORRECTED the corrected first-order slow flow of docs/theory.md §7 (damping c1, c2,
  *                coupling and forcing restored).
  * State u = (a, b, theta1, theta2): a, b the amplitudes of xi and of the angle
  * theta; theta1, theta2 the modified phases of (32) (the figures call the phases
@@ -19,7 +19,7 @@
 
 typedef enum { SF_PAPER34 = 0, SF_CORRECTED = 1 } sf_kind;
 
-/* unscaled parameters, as in (34) and NOTES §7 */
+/* unscaled parameters, as in (34) and docs/theory.md §7 */
 typedef struct {
   double mu;     /* mass ratio m2/(m1+m2) (1) */
   double alpha;  /* length ratio (1) */
@@ -31,7 +31,7 @@ typedef struct {
   double sigma2; /* detuning K - 1 (1, unscaled) */
 } sf_params;
 
-/* Human-readable label of a flow: "paper eq. (34)" / "corrected slow flow (NOTES §7)". */
+/* Human-readable label of a flow: "paper eq. (34)" / "corrected slow flow (docs/theory.md §7)". */
 const char *sf_name(sf_kind k);
 
 /* u = (a, b, theta1, theta2): amplitudes and modified phases of (32); du = d/dtau.

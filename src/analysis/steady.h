@@ -2,7 +2,7 @@
  *
  * Steady states of the paper's (34): sin theta1 = 0, cos theta2 = 0 and, with
  * s1 = cos theta1, s2 = sin theta2 (each +-1), the corrected (35)-(36) of
- * NOTES §3
+ * docs/theory.md §3
  *   f s1 + a P(b) = 0,        P(b) = 2 sigma1 + c1^2/4 + mu^2 alpha (2 + K^2 b^2)/(2(K^2-1))
  *   alpha mu a (c2 - K^2 c1) s2 / (2(K^2-1)) = b Q(b),
  *                             Q(b) = mu^2 alpha K^4 (b^2+4)/(8(K^2-1)) - c2^2/8 - (sigma1+sigma2)
@@ -17,7 +17,7 @@
  * characteristic polynomial lambda^4 + G1 lambda^3 + G2 lambda^2 + G3 lambda + G4
  * (Gamma1..Gamma4 of eq. 39, by Faddeev-LeVerrier), the eigenvalues (LAPACK) and
  * the Routh-Hurwitz quantities of (40).  For (34) G1 = G3 = 0 at every steady
- * state (NOTES §3), so the states are at best neutrally stable; the values are
+ * state (docs/theory.md §3), so the states are at best neutrally stable; the values are
  * kept and reported, not hidden.
  */
 #ifndef CP_STEADY_H
