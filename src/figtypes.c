@@ -144,7 +144,7 @@ static int draw_time_history(const fig_job *j, char *err, size_t errsz) {
   if (!th) goto nomem;
   for (int i = 0; i < gr->g->ncase; i++) {
     const case_run *r = &gr->runs[i];
-    if (r->failed) continue;
+    if (r->failed || !study_curve_shown(gr->g, i)) continue;
     double *xi = scratch_alloc(&sc, sizeof(double) * r->traj.n), *t = scratch_alloc(&sc, sizeof(double) * r->traj.n);
     if (!xi || !t) goto nomem;
     for (size_t q = 0; q < r->traj.n; q++) xi[q] = r->traj.y[4 * q], t[q] = r->traj.y[4 * q + 2];
@@ -177,7 +177,7 @@ static int draw_modulation(const fig_job *j, sf_kind fl, char *err, size_t errsz
   if (!mc) goto nomem;
   for (int i = 0; i < gr->g->ncase; i++) {
     const case_run *r = &gr->runs[i];
-    if (r->failed || !r->have_an || r->an.hist[fl].n == 0) continue;
+    if (r->failed || !r->have_an || r->an.hist[fl].n == 0 || !study_curve_shown(gr->g, i)) continue;
     const analysis_history *h = &r->an.hist[fl];
     double *a = scratch_alloc(&sc, sizeof(double) * h->n), *b = scratch_alloc(&sc, sizeof(double) * h->n);
     if (!a || !b) goto nomem;
@@ -222,7 +222,7 @@ static int draw_frc(const fig_job *j, int m, char *err, size_t errsz) {
   if (!fc) goto nomem;
   for (int i = 0; i < gr->g->ncase; i++) {
     const case_run *r = &gr->runs[i];
-    if (r->failed || !r->have_an) continue;
+    if (r->failed || !r->have_an || !study_curve_shown(gr->g, i)) continue;
     const analysis_out *mm = &r->an.out[m];
     const analysis_out *ex = r->an.out[ANALYSIS_EXACT].done ? &r->an.out[ANALYSIS_EXACT] : NULL;
     int nb = mm->nbranch, ne = ex ? ex->nbranch : 0;
@@ -351,6 +351,7 @@ int stage_group_figures(const pipe_opts *o, group_run *gr, char *err, size_t err
   if (nok == 0 || !g->cases[0].plot.enabled) return 0;
   fig_opts fo;
   if (fs_mkdirs(gr->dir.s, err, errsz) != 0 || fig_options(o, &g->cases[0], &fo, err, errsz) != 0) return -1;
+  fo.palette = study_palette(g, fo.palette); /* up to 8 curves a panel, no colour twice */
   cp_str *esc = calloc((size_t)g->ncase, sizeof *esc);
   const char **labels = calloc((size_t)g->ncase, sizeof *labels);
   if (!esc || !labels) {

@@ -109,6 +109,17 @@ const size_t n_study_quantities = sizeof study_quantities / sizeof study_quantit
 
 int study_is(const cp_group *g) { return g->ncase > 0 && g->cases[0].nsweep >= 2; }
 
+int study_curve_shown(const cp_group *g, int i) {
+  int n = g->ncase, m = STUDY_MAX_CURVES;
+  if (n <= m) return 1;
+  /* the k-th shown case is round(k (n - 1) / (m - 1)) */
+  for (int k = 0; k < m; k++)
+    if (lround((double)k * (n - 1) / (m - 1)) == i) return 1;
+  return 0;
+}
+
+pl_palette study_palette(const cp_group *g, pl_palette p) { return g->ncase > 7 ? PL_MUTED : p; }
+
 /* Sorted distinct values of sweep key k over the group (caller frees). */
 static int cmp_dbl(const void *a, const void *b) {
   double x = *(const double *)a, y = *(const double *)b;

@@ -27,6 +27,19 @@ typedef struct {
 extern const study_quantity study_quantities[];
 extern const size_t n_study_quantities;
 
+/* Line figures overlay at most this many cases of a group per panel (so
+ * the 9-colour muted palette never repeats within one). */
+#define STUDY_MAX_CURVES 8
+
+/* 1 when case i of g is drawn in the group's line figures: all of them up
+ * to STUDY_MAX_CURVES, else that many evenly spread over the cases (first
+ * and last included); every case stays in the maps and the table. */
+int study_curve_shown(const cp_group *g, int i);
+
+/* The palette for a group's line figures: the muted 9-colour one when more
+ * than 7 curves are drawn, else p. */
+pl_palette study_palette(const cp_group *g, pl_palette p);
+
 /* 1 when the group is a study (its cases have two or more sweep keys). */
 int study_is(const cp_group *g);
 
