@@ -329,23 +329,44 @@ static int check_branches(const fig_branch *b, int n, int ci, const char *what, 
   return 0;
 }
 
-/* The colour of case i's exact response: its own colour beside several
- * cases, the palette's next one beside a single case (not the slow flow's). */
-static pl_rgb exact_color(const fig_opts *o, int ncase, int i) {
-  return pl_palette_color(o->palette, ncase == 1 ? 1 : i);
+/* Does any case have slow-flow points?  Without them (an exact response
+ * alone) the exact response takes its case's colour and legend entry. */
+static int any_slow_flow(const fig_frc_case *c, int ncase) {
+  for (int i = 0; i < ncase; i++)
+    for (int k = 0; k < c[i].nbranch; k++)
+      if (c[i].branch[k].n > 0) return 1;
+  return 0;
 }
 
-/* Arrows at the jumps of a sweep in panel p (y = a or b): a step between
- * neighbours larger than a fifth of the sweep's range, from the last point
- * before it to the first after it. */
+/* The colour of case i's exact response: its own colour beside several
+ * cases or alone, the palette's next one beside a single case's slow flow. */
+static pl_rgb exact_color(const fig_opts *o, const fig_frc_case *c, int ncase, int i) {
+  return pl_palette_color(o->palette, ncase == 1 && any_slow_flow(c, ncase) ? 1 : i);
+}
+
+pl_rgb fig_frc_event_color(const fig_opts *o, const fig_frc_case *c, int ncase, int i, int exact) {
+  return exact ? exact_color(o, c, ncase, i) : pl_palette_color(o->palette, i);
+}
+
+/* Is step j -> j + 1 of sweep w a jump: larger than a fifth of the sweep's
+ * range in a or in b?  Judged on both, so both panels arrow the same steps. */
+static int sweep_jump(const fig_branch *w, size_t j) {
+  for (int q = 0; q < 2; q++) {
+    const double *y = q ? w->b : w->a;
+    double lo = INFINITY, hi = -INFINITY;
+    for (size_t k = 0; k < w->n; k++)
+      if (isfinite(y[k])) lo = fmin(lo, y[k]), hi = fmax(hi, y[k]);
+    if (hi > lo && isfinite(y[j]) && isfinite(y[j + 1]) && fabs(y[j + 1] - y[j]) > 0.2 * (hi - lo)) return 1;
+  }
+  return 0;
+}
+
+/* Arrows at the jumps of sweep w in the panel of y (= w->a or w->b), from
+ * the last point before each jump to the first after it. */
 static int sweep_arrows(pl_axes *ax, const fig_branch *w, const double *y, const pl_style *st, char *err,
                         size_t errsz) {
-  double lo = INFINITY, hi = -INFINITY;
-  for (size_t j = 0; j < w->n; j++)
-    if (isfinite(y[j])) lo = fmin(lo, y[j]), hi = fmax(hi, y[j]);
-  if (!(hi > lo)) return 0;
   for (size_t j = 0; j + 1 < w->n; j++) {
-    if (!isfinite(y[j]) || !isfinite(y[j + 1]) || fabs(y[j + 1] - y[j]) <= 0.2 * (hi - lo)) continue;
+    if (!sweep_jump(w, j) || !isfinite(y[j]) || !isfinite(y[j + 1])) continue;
     if (pl_axes_add_arrow(ax, w->sigma1[j], y[j], w->sigma1[j + 1], y[j + 1], st, err, errsz)) return -1;
   }
   return 0;
@@ -399,8 +420,9 @@ int fig_frc(const fig_frc_case *c, int ncase, const char *flow, const fig_opts *
     for (int k = 0; k < c[i].nevent; k++) any_ev[c[i].event[k].kind == FIG_EV_NS] = 1;
     for (int k = 0; k < c[i].nsweep; k++) any_sweep[k] |= c[i].sweep[k].n > 0;
   }
-  int rc = -1;
+  int rc = -1, slow = any_slow_flow(c, ncase);
   double *vseen = NULL;
+  unsigned char *vlabelled = NULL;
   int nvseen = 0;
   pl_figure *f = make_figure(o, 1, 2, 0.40, err, errsz);
   if (!f) return -1;
@@ -411,7 +433,8 @@ int fig_frc(const fig_frc_case *c, int ncase, const char *flow, const fig_opts *
   int nvl = 0;
   for (int i = 0; i < ncase; i++) nvl += c[i].nvline;
   vseen = malloc(sizeof *vseen * (size_t)(nvl > 0 ? nvl : 1));
-  if (!vseen) goto oom;
+  vlabelled = malloc((size_t)(nvl > 0 ? nvl : 1));
+  if (!vseen || !vlabelled) goto oom;
   /* the time sweeps (under the curves), the slow flow, the exact response, the events on top */
   static const pl_marker sweep_mark[2] = {PL_MARK_TRIANGLE, PL_MARK_SQUARE};
   static const int sweep_col[2] = {2, 5}; /* green, purple: clear of the curves' blue and red */
@@ -438,13 +461,13 @@ int fig_frc(const fig_frc_case *c, int ncase, const char *flow, const fig_opts *
     st.dash = PL_DASH_SOLID; /* dashes mean "unstable" here */
     st.dash_unstable = PL_DASH_DASHED;
     st.width_pt = 1.1;
-    if (pl_figure_add_legend(f, label_or(c[i].label, i, lb, sizeof lb), &st)) goto oom;
     pl_style ex = st;
-    ex.color = exact_color(o, ncase, i);
+    ex.color = exact_color(o, c, ncase, i);
     ex.width_pt = 0.7;
     ex.marker = PL_MARK_CIRCLE;
     ex.marker_open = 1;
     ex.marker_pt = 2.8;
+    if (pl_figure_add_legend(f, label_or(c[i].label, i, lb, sizeof lb), slow ? &st : &ex)) goto oom;
     for (int pass = 0; pass < 2; pass++) {
       const fig_branch *br = pass == 0 ? c[i].branch : c[i].exact;
       int nb = pass == 0 ? c[i].nbranch : c[i].nexact;
@@ -465,14 +488,15 @@ int fig_frc(const fig_frc_case *c, int ncase, const char *flow, const fig_opts *
     vs.dash = PL_DASH_DOTTED;
     for (int k = 0; k < c[i].nvline; k++) {
       if (seen_before(vseen, nvseen, c[i].vline[k])) continue;
-      vseen[nvseen++] = c[i].vline[k];
       const char *l = c[i].vline_label ? c[i].vline_label[k] : NULL;
+      vlabelled[nvseen] = l != NULL;
+      vseen[nvseen++] = c[i].vline[k];
       for (int p = 0; p < 2; p++)
         if (pl_axes_add_vline(ax[p], c[i].vline[k], l, &vs, err, errsz)) goto done;
     }
   }
+  /* the events on top, each in its curve's colour (case i's slow flow or exact response) */
   pl_style evs = pl_style_for(o->palette, 0);
-  evs.color = (pl_rgb){0, 0, 0};
   evs.width_pt = 0.0;
   evs.marker_every = 1;
   evs.marker_pt = 5.0;
@@ -480,11 +504,22 @@ int fig_frc(const fig_frc_case *c, int ncase, const char *flow, const fig_opts *
   for (int i = 0; i < ncase; i++) {
     for (int k = 0; k < c[i].nevent; k++) {
       const fig_event *e = &c[i].event[k];
+      /* a cross sits on a white disc: on a curve of its own colour it would vanish */
+      pl_style disc = evs;
+      disc.marker = PL_MARK_CIRCLE;
+      disc.marker_open = 0;
+      disc.marker_pt = 4.6;
+      disc.color = (pl_rgb){1, 1, 1};
       evs.marker = e->kind == FIG_EV_NS ? PL_MARK_DIAMOND : PL_MARK_CROSS;
+      evs.color = fig_frc_event_color(o, c, ncase, i, e->exact);
       for (int p = 0; p < 2; p++)
-        if (pl_axes_add_series(ax[p], &e->sigma1, p ? &e->b : &e->a, NULL, 1, &evs, NULL, err, errsz)) goto done;
+        if ((e->kind == FIG_EV_FOLD &&
+             pl_axes_add_series(ax[p], &e->sigma1, p ? &e->b : &e->a, NULL, 1, &disc, NULL, err, errsz)) ||
+            pl_axes_add_series(ax[p], &e->sigma1, p ? &e->b : &e->a, NULL, 1, &evs, NULL, err, errsz))
+          goto done;
     }
   }
+  evs.color = (pl_rgb){0.25, 0.25, 0.25}; /* the key: the shape says the kind, the colour the curve */
   /* style key: what solid, dashed and the markers mean */
   pl_style key = pl_style_for(o->palette, 0);
   key.color = (pl_rgb){0.25, 0.25, 0.25};
@@ -495,13 +530,13 @@ int fig_frc(const fig_frc_case *c, int ncase, const char *flow, const fig_opts *
     key.dash = PL_DASH_DASHED;
     if (pl_figure_add_legend(f, "unstable", &key)) goto oom;
   }
-  if (any_exact) {
+  if (any_exact && slow) { /* an exact response alone: the title says what it is */
     key.dash = PL_DASH_SOLID;
     key.width_pt = 0.7;
     key.marker = PL_MARK_CIRCLE;
     key.marker_open = 1;
     key.marker_pt = 2.8;
-    if (ncase == 1) key.color = exact_color(o, 1, 0);
+    if (ncase == 1) key.color = exact_color(o, c, 1, 0);
     if (pl_figure_add_legend(f, "exact, full equations (6)–(7)", &key)) goto oom;
   }
   static const char *const sweep_name[2] = {"up-sweep in time", "down-sweep in time"};
@@ -526,6 +561,11 @@ int fig_frc(const fig_frc_case *c, int ncase, const char *flow, const fig_opts *
     if (pl_axes_set_labels(ax[p], SIGMA1, p == 0 ? "<i>a</i>" : "<i>b</i>")) goto oom;
   }
   if (save_all(f, o, outbase, err, errsz)) goto done;
+  /* each distinct frequency is labelled in a panel where its label covers nothing (plot.h) */
+  for (int k = 0; k < nvseen; k++)
+    if (vlabelled[k] && !pl_axes_vline_labelled(ax[0], k) && !pl_axes_vline_labelled(ax[1], k))
+      log_warn("figures", "%s: the marker line at sigma1 = %g has no place for its label clear of the curves", outbase,
+               vseen[k]);
 
   cp_ofile of;
   if (csv_open(&of, outbase, err, errsz)) goto done;
@@ -556,6 +596,7 @@ oom:
   cp_errf(err, errsz, "fig_frc: out of memory");
 done:
   free(vseen);
+  free(vlabelled);
   pl_figure_destroy(f);
   return rc;
 }

@@ -104,7 +104,7 @@ typedef struct {
 
 /* Frequency response a(sigma1), b(sigma1) in two panels: stable solid,
  * unstable dashed (slow flow thick, exact response thin with open circles),
- * folds (x) and Neimark-Sacker points (diamonds), the time sweeps as filled
+ * folds (x) and Neimark-Sacker points (diamonds) in their curve's colour, the time sweeps as filled
  * markers with an arrow at each jump, marker lines at the linear natural
  * frequencies (one label per distinct frequency, placed clear of the other
  * labels and the curves).  The legend row above the panels says what each
@@ -113,6 +113,10 @@ typedef struct {
  * exact_fold, exact_ns (branch 0, stable -1).  Returns 0 or -1 + err. */
 int fig_frc(const fig_frc_case *c, int ncase, const char *flow, const fig_opts *o,
             const char *outbase, char *err, size_t errsz);
+
+/* The colour fig_frc draws case i's events in: that of the curve they lie
+ * on (exact: its exact response, else its slow flow). */
+pl_rgb fig_frc_event_color(const fig_opts *o, const fig_frc_case *c, int ncase, int i, int exact);
 
 /* MMS reconstruction against the exact (numerical) solution on one grid. */
 typedef struct {

@@ -67,6 +67,47 @@ static void count_paths(const char *svg, pl_rgb c, int *solid, int *dashed) {
   }
 }
 
+
+/* Does segment (x0,y0)-(x1,y1) meet rectangle r = {x0, y0, x1, y1}?  (Its
+ * own Liang-Barsky, independent of the plot module's.) */
+static int seg_meets_box(const double r[4], double x0, double y0, double x1, double y1) {
+  double t0 = 0.0, t1 = 1.0, dx = x1 - x0, dy = y1 - y0;
+  double p[4] = {-dx, dx, -dy, dy}, q[4] = {x0 - r[0], r[2] - x0, y0 - r[1], r[3] - y0};
+  for (int i = 0; i < 4; i++) {
+    if (p[i] == 0.0) {
+      if (q[i] < 0.0) return 0;
+      continue;
+    }
+    double t = q[i] / p[i];
+    if (p[i] < 0.0) t0 = t > t0 ? t : t0;
+    else t1 = t < t1 ? t : t1;
+    if (t0 > t1) return 0;
+  }
+  return 1;
+}
+
+static int boxes_meet(const double a[4], const double b[4]) {
+  return a[0] < b[2] && b[0] < a[2] && a[1] < b[3] && b[1] < a[3];
+}
+
+/* Stroked paths of the SVG in colour c (any dash). */
+static int paths_in(const char *svg, pl_rgb c) {
+  int solid = 0, dashed = 0;
+  count_paths(svg, c, &solid, &dashed);
+  return solid + dashed;
+}
+
+/* A 90 x 60 mm figure of one panel (NULL after a failed CHECK). */
+static pl_figure *small_figure(void) {
+  char err[256];
+  pl_figure_opts po = pl_figure_defaults();
+  po.width_mm = 90;
+  po.height_mm = 60;
+  pl_figure *pf = pl_figure_create(&po, err, sizeof err);
+  CHECK_MSG(pf != NULL, "%s", err);
+  return pf;
+}
+
 int main(void) {
   char err[1024];
   snprintf(outdir, sizeof outdir, "%s/test_figures_out", CP_BINARY_DIR);
@@ -233,11 +274,7 @@ int main(void) {
    * the panel (where a label goes first) -> both labelled, their boxes
    * apart and clear of the curve */
   {
-    pl_figure_opts po = pl_figure_defaults();
-    po.width_mm = 90;
-    po.height_mm = 60;
-    pl_figure *pf = pl_figure_create(&po, err, sizeof err);
-    CHECK_MSG(pf != NULL, "%s", err);
+    pl_figure *pf = small_figure();
     pl_axes *pa = pf ? pl_figure_axes(pf, 0, 0) : NULL;
     if (pa) {
       double lx[2] = {0.0, 1.0}, ly[2] = {0.93, 0.93};
@@ -259,6 +296,113 @@ int main(void) {
       if (nb == 2)
         CHECK_MSG(bx[0][2] <= bx[1][0] || bx[1][2] <= bx[0][0] || bx[0][3] <= bx[1][1] || bx[1][3] <= bx[0][1],
                   "label boxes overlap");
+    }
+    pl_figure_destroy(pf);
+  }
+
+
+  /* folds and NS points in their curve's colour: two cases, each with events
+   * on its slow flow and its exact response -> each case's colour gains two
+   * stroked markers per event (both panels), black gains nothing */
+  {
+    fig_branch br2 = br;
+    fig_event e0[2] = {{FIG_EV_FOLD, 0, -0.02, 0.05, 0.025}, {FIG_EV_NS, 1, 0.03, 0.06, 0.03}};
+    fig_event e1[1] = {{FIG_EV_FOLD, 1, 0.01, 0.04, 0.02}};
+    fig_frc_case two[2] = {{"one", 1, &br, 1, &br, 0, NULL, NULL, 2, e0, 0, NULL},
+                           {"two", 1, &br2, 1, &br2, 0, NULL, NULL, 1, e1, 0, NULL}};
+    fig_frc_case none[2] = {two[0], two[1]};
+    none[0].nevent = none[1].nevent = 0;
+    CHECK_MSG(fig_frc(two, 2, "x", &o, base("frc_evcol"), err, sizeof err) == 0, "%s", err);
+    CHECK_MSG(fig_frc(none, 2, "x", &o, base("frc_evnone"), err, sizeof err) == 0, "%s", err);
+    char *sv = slurp(base("frc_evcol"), "svg", &n), *s0 = slurp(base("frc_evnone"), "svg", &n);
+    CHECK(sv && s0);
+    if (sv && s0) {
+      for (int ci = 0; ci < 2; ci++) {
+        pl_rgb col = pl_palette_color(PL_BRIGHT, ci);
+        int want = 2 * (ci == 0 ? 2 : 1);
+        CHECK_MSG(paths_in(sv, col) - paths_in(s0, col) == want, "case %d: %d marker paths in its colour, want %d", ci,
+                  paths_in(sv, col) - paths_in(s0, col), want);
+        for (int k = 0; k < (ci ? 1 : 2); k++) {
+          pl_rgb evc = fig_frc_event_color(&o, two, 2, ci, (ci ? e1 : e0)[k].exact);
+          CHECK(evc.r == col.r && evc.g == col.g && evc.b == col.b);
+        }
+      }
+      pl_rgb black = {0, 0, 0};
+      CHECK_MSG(paths_in(sv, black) == paths_in(s0, black), "black paths %d with events, %d without",
+                paths_in(sv, black), paths_in(s0, black));
+    }
+    free(sv);
+    free(s0);
+    /* a single case: the exact response (and its events) in the next colour, the slow flow's in its own */
+    pl_rgb x1 = fig_frc_event_color(&o, two, 1, 0, 1), x0 = fig_frc_event_color(&o, two, 1, 0, 0);
+    pl_rgb p1 = pl_palette_color(PL_BRIGHT, 1), p0 = pl_palette_color(PL_BRIGHT, 0);
+    CHECK(x1.r == p1.r && x1.g == p1.g && x0.r == p0.r && x0.b == p0.b);
+    /* an exact response alone: in its case's colour */
+    fig_frc_case ex_only = two[0];
+    ex_only.nbranch = 0;
+    pl_rgb xe = fig_frc_event_color(&o, &ex_only, 1, 0, 1);
+    CHECK(xe.r == p0.r && xe.g == p0.g && xe.b == p0.b);
+    CHECK_MSG(fig_frc(&ex_only, 1, "exact", &o, base("frc_exonly"), err, sizeof err) == 0, "%s", err);
+  }
+
+  /* marker-line labels among curves, markers and a legend (the paper's Fig. 10
+   * crowding: three lines 0.01 apart where the curves peak): every label
+   * drawn is clear of the curves' polylines, their markers, the other
+   * labels and the legend, checked with this file's own geometry; a line
+   * whose every place is covered is left without a label */
+  {
+    pl_figure *pf = small_figure();
+    pl_axes *pa = pf ? pl_figure_axes(pf, 0, 0) : NULL;
+    enum { NC = 3, NP = 201 };
+    static double cx[NP], cy[NC][NP];
+    for (int i = 0; i < NP; i++) {
+      cx[i] = (double)i / (NP - 1);
+      for (int k = 0; k < NC; k++) /* peaks near x = 0.5, up to y = 0.55 */
+        cy[k][i] = 0.1 + 0.45 / (1.0 + 400.0 * (cx[i] - 0.48 - 0.02 * k) * (cx[i] - 0.48 - 0.02 * k));
+    }
+    double lines[5] = {0.49, 0.50, 0.51, 0.8, 0.2};
+    if (pa) {
+      pl_axes_set_xlim(pa, 0.0, 1.0);
+      pl_axes_set_ylim(pa, 0.0, 1.0);
+      for (int k = 0; k < NC; k++) {
+        pl_style cs = pl_style_for(PL_BRIGHT, k);
+        cs.marker = PL_MARK_CIRCLE;
+        cs.marker_every = 10;
+        CHECK(pl_axes_add_series(pa, cx, cy[k], NULL, NP, &cs, k == 0 ? "curve" : NULL, err, sizeof err) == 0);
+      }
+      /* a zigzag filling the top of the panel over x in [0.15, 0.25]: no clear place at 0.2 */
+      static double zx[400], zy[400];
+      for (int i = 0; i < 400; i++) zx[i] = 0.15 + 0.1 * i / 399.0, zy[i] = i % 2 ? 1.0 : 0.0;
+      pl_style zs = pl_style_for(PL_BRIGHT, 4);
+      CHECK(pl_axes_add_series(pa, zx, zy, NULL, 400, &zs, NULL, err, sizeof err) == 0);
+      pl_style ls = pl_style_for(PL_BRIGHT, 0);
+      ls.dash = PL_DASH_DOTTED;
+      for (int k = 0; k < 5; k++) CHECK(pl_axes_add_vline(pa, lines[k], "linear <i>ω</i><sub>b</sub>", &ls, err, sizeof err) == 0);
+      CHECK_MSG(pl_figure_save(pf, base("vlabels_crowd.svg"), PL_SVG, 100, err, sizeof err) == 0, "%s", err);
+      double bx[8][4], fr[4], lg[4];
+      int nb = pl_axes_vline_label_boxes(pa, bx, 8);
+      CHECK(pl_axes_frame(pa, fr) == 0);
+      int have_lg = pl_axes_legend_box(pa, lg) == 0;
+      double lgb[4] = {lg[0], lg[1], lg[0] + lg[2], lg[1] + lg[3]};
+      for (int k = 0; k < 4; k++) CHECK_MSG(pl_axes_vline_labelled(pa, k), "line %d at %g unlabelled", k, lines[k]);
+      CHECK_MSG(!pl_axes_vline_labelled(pa, 4), "the line in the zigzag got a label");
+      CHECK_MSG(nb == 4, "%d labels drawn, want 4", nb);
+      for (int q = 0; q < nb; q++) {
+        for (int r = 0; r < q; r++) CHECK_MSG(!boxes_meet(bx[q], bx[r]), "labels %d and %d overlap", q, r);
+        CHECK_MSG(!have_lg || !boxes_meet(bx[q], lgb), "label %d under the legend", q);
+        for (int k = 0; k < NC; k++)
+          for (int i = 0; i < NP; i++) {
+            double X = fr[0] + fr[2] * cx[i], Y = fr[1] + fr[3] * (1.0 - cy[k][i]);
+            if (i > 0) {
+              double Xp = fr[0] + fr[2] * cx[i - 1], Yp = fr[1] + fr[3] * (1.0 - cy[k][i - 1]);
+              CHECK_MSG(!seg_meets_box(bx[q], Xp, Yp, X, Y), "label %d crosses curve %d at x = %g", q, k, cx[i]);
+            }
+            double rm = 0.5 * 3.5; /* the circle markers' radius */
+            double grown[4] = {bx[q][0] - rm, bx[q][1] - rm, bx[q][2] + rm, bx[q][3] + rm};
+            if (i % 10 == 0)
+              CHECK_MSG(!(X > grown[0] && X < grown[2] && Y > grown[1] && Y < grown[3]), "label %d covers a marker of curve %d", q, k);
+          }
+      }
     }
     pl_figure_destroy(pf);
   }

@@ -38,6 +38,7 @@ typedef struct {
   double x;
   char *label;
   pl_style st;
+  int labelled; /* the last save drew its label */
 } vline;
 
 typedef struct {
@@ -464,7 +465,7 @@ int pl_axes_add_vline(pl_axes *a, double x, const char *label, const pl_style *s
     a->v = v;
     a->vcap = cap;
   }
-  vline v = {x, NULL, *st};
+  vline v = {x, NULL, *st, 0};
   if (label && !(v.label = dup_or_null(label))) {
     cp_errf(err, errsz, "pl_axes_add_vline: out of memory");
     return -1;
@@ -1485,6 +1486,43 @@ static long legend_hits(const pl_axes *a, const double b[4], double colw) {
   return hits;
 }
 
+/* What a marker-line label at box b beside its line at X would cover: 1000
+ * per curve segment, marker or arrow within a point of b (line widths and
+ * marker sizes), 1 per other marker line it crosses. */
+static long vlabel_hits(const pl_axes *a, const double b[4], double colw, double X) {
+  double pb[4] = {b[0] - 1.0, b[1] - 1.0, b[2] + 1.0, b[3] + 1.0};
+  long hits = 0;
+  for (int k = 0; k < a->ns; k++) {
+    const series *s = &a->s[k];
+    for (int want = 0; s->st.width_pt > 0.0 && want < 2; want++) {
+      seg_sink sk;
+      memset(&sk, 0, sizeof sk);
+      memcpy(sk.box, pb, sizeof sk.box);
+      walk_series(a, s, colw, want, &sk);
+      hits += 1000 * sk.hits;
+    }
+    if (s->st.marker == PL_MARK_NONE && s->st.width_pt > 0.0) continue;
+    size_t every = s->st.marker_every > 0 ? (size_t)s->st.marker_every : (s->n + 39) / 40;
+    double r = 0.5 * (s->st.marker_pt > 0 ? s->st.marker_pt : 1.0) + 1.0;
+    for (size_t i = 0; i < s->n; i += every > 0 ? every : 1) {
+      if (!valid_x(s->x[i]) || !valid_y(a, s->y[i])) continue;
+      double Xm = map_x(a, s->x[i]), Ym = map_y(a, s->y[i]);
+      hits += 1000 * (Xm >= b[0] - r && Xm <= b[2] + r && Ym >= b[1] - r && Ym <= b[3] + r);
+    }
+  }
+  for (size_t k = 0; k < a->narr; k++) {
+    const arrow *w = &a->arr[k];
+    if (!valid_y(a, w->y0) || !valid_y(a, w->y1)) continue;
+    double x0 = map_x(a, w->x0), y0 = map_y(a, w->y0), x1 = map_x(a, w->x1), y1 = map_y(a, w->y1);
+    hits += 1000 * clip_segment(pb, &x0, &y0, &x1, &y1);
+  }
+  for (int k = 0; k < a->nv; k++) {
+    double Xq = map_x(a, a->v[k].x);
+    hits += fabs(Xq - X) >= 0.5 && Xq >= b[0] - 1.0 && Xq <= b[2] + 1.0;
+  }
+  return hits;
+}
+
 /* Put the panel legend in the corner with least data under it; if every
  * corner is covered and the y top is automatic, raise the top (grow) until
  * an upper corner is free.  Returns 1 when the y limits changed. */
@@ -1768,11 +1806,14 @@ static int draw_axes(textctx *tc, cairo_t *cr, pl_axes *a, int index, double col
   }
 
   /* marker-line labels, reading upwards beside their line, each where it
-   * overlaps no earlier label and crosses the least data (collision test
-   * over both sides of its line and every height); left out if no place */
+   * overlaps no earlier label nor the legend, and crosses no curve, marker or
+   * arrow (collision test over both sides of its line and every height;
+   * crossing another marker line only counts as a tie-break); left out
+   * where there is no such place (pl_axes_vline_labelled says so) */
   a->nlab = 0;
   for (int k = 0; k < a->nv; k++) {
-    const vline *v = &a->v[k];
+    vline *v = &a->v[k];
+    v->labelled = 0;
     if (!v->label || v->x < a->x0 || v->x > a->x1 || a->nlab >= PL_MAX_VLABELS) continue;
     text t;
     if (text_make(tc, v->label, 0.8 * fs, 0, &t)) return -1;
@@ -1783,20 +1824,17 @@ static int draw_axes(textctx *tc, cairo_t *cr, pl_axes *a, int index, double col
         double x0 = side ? X + 1.0 : X - 1.0 - t.h;
         double b[4] = {x0, y0, x0 + t.h, y0 + t.w};
         if (b[0] < L + 1.0 || b[2] > Rr - 1.0) continue;
-        int clash = 0;
+        int clash = a->lw > 0.0 && b[0] < a->lx + a->lw && b[2] > a->lx && b[1] < a->ly + a->lh && b[3] > a->ly;
         for (int q = 0; q < a->nlab && !clash; q++)
           clash = b[0] < a->lab[q][2] + 1.0 && b[2] > a->lab[q][0] - 1.0 && b[1] < a->lab[q][3] + 1.0 &&
                   b[3] > a->lab[q][1] - 1.0;
         if (clash) continue;
-        long hits = legend_hits(a, b, colw);
-        for (int q = 0; q < a->nv; q++) { /* legend_hits counts the marker lines: not this one's */
-          double Xq = map_x(a, a->v[q].x);
-          if (Xq >= b[0] - 2 && Xq <= b[2] + 2 && fabs(Xq - X) < 0.5) hits -= 5;
-        }
+        long hits = vlabel_hits(a, b, colw, X);
         if (best_hits < 0 || hits < best_hits) best_hits = hits, memcpy(best, b, sizeof best);
       }
     }
-    if (best_hits >= 0) {
+    if (best_hits >= 0 && best_hits < 1000) {
+      v->labelled = 1;
       memcpy(a->lab[a->nlab++], best, sizeof best);
       cairo_new_path(cr);
       cairo_rectangle(cr, best[0], best[1], t.h, t.w);
@@ -2016,6 +2054,8 @@ int pl_axes_vline_label_boxes(const pl_axes *a, double (*r)[4], int max) {
   for (; a && n < a->nlab && n < max; n++) memcpy(r[n], a->lab[n], sizeof r[n]);
   return n;
 }
+
+int pl_axes_vline_labelled(const pl_axes *a, int k) { return a && k >= 0 && k < a->nv && a->v[k].labelled; }
 
 int pl_axes_legend_box(const pl_axes *a, double r[4]) {
   if (!a || !(a->lw > 0.0)) return -1;

@@ -146,8 +146,8 @@ int pl_axes_add_series(pl_axes *a, const double *x, const double *y, const unsig
 /* Add a legend entry with no data (e.g. "stable" / "unstable").  0 or -1. */
 int pl_axes_add_legend(pl_axes *a, const char *markup, const pl_style *st);
 
-/* A vertical marker line at x with a small rotated label at its top
- * (e.g. a linear natural frequency).  Returns 0 or -1 + err. */
+/* A vertical marker line at x with a small rotated label beside it, where
+ * it covers nothing (e.g. a linear natural frequency).  Returns 0 or -1 + err. */
 int pl_axes_add_vline(pl_axes *a, double x, const char *label, const pl_style *st, char *err,
                       size_t errsz);
 
@@ -213,6 +213,12 @@ int pl_axes_legend_box(const pl_axes *a, double r[4]);
 /* The boxes ({x0, y0, x1, y1}, pt) of the marker-line labels the last save
  * drew, at most max of them.  Returns how many. */
 int pl_axes_vline_label_boxes(const pl_axes *a, double (*r)[4], int max);
+
+/* Whether the last save drew the label of the panel's k-th marker line (in
+ * the order added): 0 when it has none, lies outside the x range, or found
+ * no place clear of the other labels, the legend, the curves, markers and
+ * arrows. */
+int pl_axes_vline_labelled(const pl_axes *a, int k);
 
 /* Release the private font set (end of program; optional). */
 void pl_shutdown(void);
