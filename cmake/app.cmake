@@ -1,7 +1,8 @@
 # app: the cartpend command.  cp_pipeline: the stage lists (pipeline.c), the
 # case stages (stages.c), the figure registry (figtypes.c), the report pages
-# (report/pages.c) and the result cache (cache.c), over every stage library.
-add_library(cp_pipeline STATIC src/pipeline.c src/stages.c src/figtypes.c src/fig_fold2p.c src/cache.c src/report/pages.c src/study.c)
+# (report/pages.c), the result cache (cache.c, cache_run.c) and the shard run
+# (shard.c), over every stage library.
+add_library(cp_pipeline STATIC src/pipeline.c src/stages.c src/figtypes.c src/fig_fold2p.c src/cache.c src/cache_run.c src/shard.c src/report/pages.c src/study.c)
 target_include_directories(cp_pipeline PUBLIC src src/report)
 cp_add_test(test_cache cp_pipeline)
 cp_add_test(test_figtypes cp_pipeline)

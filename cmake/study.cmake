@@ -5,11 +5,11 @@ cp_add_test(test_heatmap cp_plot PkgConfig::LIBXML2)
 set_tests_properties(test_heatmap PROPERTIES
   ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_SOURCE_DIR}/tests/lsan_plot.supp")
 
-# sharded runs: the cost-balanced split and the per-case result store
-add_library(cp_study STATIC src/shard.c src/results.c)
+# sharded runs: the per-case result store (the split and the shard run, shard.c, are in cp_pipeline)
+add_library(cp_study STATIC src/results.c)
 target_include_directories(cp_study PUBLIC src)
 target_link_libraries(cp_study PUBLIC cp_analysis cp_core)
-cp_add_test(test_results cp_study)
+cp_add_test(test_results cp_pipeline)
 
 # sharded == unsharded (three shards at once into one OUT), and the same on
 # a one-node Slurm cluster started by the test (label "slurm")

@@ -5,12 +5,13 @@
  *   once:                       index, then the report folder swapped in
  *
  * Only the order lives here; each stage is a function of its own module
- * (stages.c, figtypes.c, report/pages.c) over the run state of run.h.
+ * (stages.c, figtypes.c, report/pages.c, study.c, cache_run.c) over the run
+ * state of run.h; a shard's run (shard.c) uses the same pool.
  * `cartpend run` builds everything in the report's staging folder beside OUT
  * (raw results under OUT/data/) and swaps it in at the end, so a failed or
  * interrupted run leaves the previous report untouched.  A group whose case
  * file, program and options are unchanged is reused from the previous report
- * (cache.h) instead of being recomputed. */
+ * (cache_run.h) instead of being recomputed. */
 #include "pipeline.h"
 
 #include <glob.h>
@@ -22,14 +23,13 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "cache.h"
+#include "cache_run.h"
 #include "figtypes.h"
 #include "fs.h"
 #include "log.h"
 #include "outpath.h"
 #include "pages.h"
 #include "plot.h"
-#include "results.h"
 #include "run.h"
 #include "shard.h"
 #include "study.h"
@@ -75,14 +75,13 @@ typedef struct {
 
 static int group_figures(const pipe_opts *o, cp_report *rep, group_run *gr, char *err, size_t errsz);
 static int group_page(const pipe_opts *o, cp_report *rep, group_run *gr, char *err, size_t errsz);
-static int group_store(const pipe_opts *o, cp_report *rep, group_run *gr, char *err, size_t errsz);
 static int group_study(const pipe_opts *o, cp_report *rep, group_run *gr, char *err, size_t errsz);
 
 static const group_stage group_stages[] = {
     {"plot", STAGE_PLOT, group_figures, G_FAIL_GO_ON},
     {"report", STAGE_RUN, group_page, G_FAIL_STOP},
     {"study", STAGE_RUN, group_study, G_FAIL_GO_ON},
-    {"cache", STAGE_RUN, group_store, G_WARN},
+    {"cache", STAGE_RUN, stage_group_cache, G_WARN},
 };
 
 const char *pipeline_stage_name(int slot) { return case_stages[slot].name; }
@@ -114,113 +113,21 @@ int pipeline_set_command(pipe_opts *o, const char *w) {
 
 /* ------------------------------------------------------------ cases: the pool */
 
-/* Every file of a store entry as its manifest recorded it (sizes, SHA-256):
- * a truncated, altered or missing file makes the case recompute, said so. */
-#define STORE_MANIFEST ".cache" /* the name of every cache manifest */
-static int store_verified(case_run *r, const cp_str *ent) {
-  cache_entry e;
-  char err[512] = "no manifest";
-  int ok = cache_lookup(str_cstr(ent), STORE_MANIFEST, r->key, &e) == 1 && cache_verify(&e, str_cstr(ent), err, sizeof err) == 0;
-  if (!ok) log_warn("store", "%s: stored result unusable (%s): recomputing", r->c->name, err);
-  cache_entry_free(&e);
-  return ok;
-}
-
-static int store_manifest(case_run *r, const char *dir) {
-  cache_entry e;
-  cache_entry_init(&e, r->key);
-  int rc = cache_add_dir(&e, dir, r->err, sizeof r->err) == 0 && cache_store(&e, dir, STORE_MANIFEST, r->err, sizeof r->err) == 0 ? 0 : -1;
-  cache_entry_free(&e);
-  return rc;
-}
-
-/* The case's results from the store (a shard's or an earlier run's):
- * its files linked into r->dir and into the new store, the arrays loaded.
- * 1 when taken, 0 when it must be computed. */
-static int store_take(case_run *r) {
-  if (!r->store_old) return 0;
-  cp_str ent = {0}, bin = {0}, keep = {0};
-  int ok = 0;
-  if (res_entry_path(&ent, r->store_old, r->key) == 0 && fs_exists(str_cstr(&ent)) && !store_verified(r, &ent)) {
-    /* said by store_verified: recomputed */
-  } else if (str_path(&bin, str_cstr(&ent), RES_FILE) == 0 &&
-      res_load(str_cstr(&bin), &r->traj, &r->st, &r->an, &r->have_an) == 1) {
-    char err[512] = "";
-    str_clear(&bin);
-    ok = fs_link_tree(str_cstr(&ent), r->dir.s, err, sizeof err) == 0 && str_path(&bin, r->dir.s, RES_FILE) == 0 &&
-         unlink(str_cstr(&bin)) == 0 && str_path(&bin, r->dir.s, STORE_MANIFEST) == 0 && unlink(str_cstr(&bin)) == 0;
-    /* the store entry lives on in the new report */
-    if (ok && r->store_new && res_entry_path(&keep, r->store_new, r->key) == 0 &&
-        fs_link_tree(str_cstr(&ent), str_cstr(&keep), err, sizeof err) != 0)
-      log_warn("store", "%s: %s", r->c->name, err);
-    if (!ok) {
-      log_warn("store", "%s: stored result unusable (%s): recomputing", r->c->name, err);
-      traj_free(&r->traj);
-      analysis_result_free(&r->an);
-      r->have_an = 0;
-    }
-  }
-  str_free(&ent);
-  str_free(&bin);
-  str_free(&keep);
-  if (ok) log_info("store", "%s: taken from the result store", r->c->name);
-  return ok;
-}
-
-/* Put the freshly computed case into the new store: its files (linked, or
- * in place for a shard) and result.bin in a private folder, published by
- * one rename.  0 or -1 + r->err. */
-static int store_put(case_run *r, int in_place) {
-  cp_str tmp = {0}, fin = {0}, bin = {0};
-  int rc = -1;
-  if ((in_place ? str_add(&tmp, r->dir.s) : res_tmp_path(&tmp, r->store_new)) != 0 ||
-      res_entry_path(&fin, r->store_new, r->key) != 0 || str_path(&bin, str_cstr(&tmp), RES_FILE) != 0) {
-    cp_errf(r->err, sizeof r->err, "store: out of memory");
-    goto done;
-  }
-  if (!in_place && fs_link_tree(r->dir.s, str_cstr(&tmp), r->err, sizeof r->err) != 0) goto done;
-  if (res_save(str_cstr(&bin), &r->traj, &r->st, &r->an, r->have_an, r->err, sizeof r->err) != 0 ||
-      store_manifest(r, str_cstr(&tmp)) != 0)
-    goto done;
-  rc = res_publish(str_cstr(&tmp), str_cstr(&fin), r->err, sizeof r->err);
-done:
-  if (rc != 0 && !in_place) fs_remove_tree(str_cstr(&tmp));
-  str_free(&tmp);
-  str_free(&fin);
-  str_free(&bin);
-  return rc;
-}
-
-/* A shard's case: computed into a private folder of the store, published. */
-static void run_shard_case(const pipe_opts *o, case_run *r) {
-  if (res_tmp_path(&r->dir, r->store_new) != 0 || fs_mkdirs(r->dir.s, r->err, sizeof r->err) != 0) goto failed;
-  for (int s = RUN_T_SIMULATE; s <= RUN_T_ANALYSIS; s++) {
-    const case_stage *st = &case_stages[s];
-    if (!st->wanted(r->c)) continue;
-    double t0 = cp_now();
-    if (st->run(o, r) != 0) goto failed;
-    r->t[s] = cp_now() - t0;
-  }
-  if (store_put(r, 1) == 0) return;
-failed:
-  r->failed = 1;
-  fs_remove_tree(r->dir.s);
-  log_error("shard", "%s: %s", r->c->name, r->err);
-}
-
+/* The case stages in order.  A case found in the result store (cache_run.h)
+ * skips simulate and analysis; a fresh one is stored before its figures.
+ * A shard's case runs simulate and analysis in a private folder of the
+ * store and is published there (shard.h). */
 static void run_case(const pipe_opts *o, case_run *r) {
+  const int shard = o->shard_n > 0;
+  int stored = 0;
   for (int s = 0; s < RUN_NT; s++) r->t[s] = -1;
-  if (o->shard_n > 0) {
-    run_shard_case(o, r);
-    return;
-  }
-  if (fs_mkdirs(r->dir.s, r->err, sizeof r->err) != 0) goto failed;
-  int stored = store_take(r);
+  if (shard ? cache_case_private_dir(r) != 0 : fs_mkdirs(r->dir.s, r->err, sizeof r->err) != 0) goto failed;
+  if (!shard) stored = cache_case_take(r);
   for (int s = 0; s < RUN_NT; s++) {
     const case_stage *st = &case_stages[s];
-    if (o->upto < st->upto || !st->wanted(r->c)) continue;
+    if (o->upto < st->upto || !st->wanted(r->c) || (shard && s > RUN_T_ANALYSIS)) continue;
     if (stored && s <= RUN_T_ANALYSIS) continue; /* taken from the store */
-    if (!stored && s == RUN_T_FIGURES && r->store_new && store_put(r, 0) != 0) {
+    if (!stored && s == RUN_T_FIGURES && r->store_new && cache_case_put(r, 0) != 0) {
       log_warn("store", "%s: %s (the next run recomputes it)", r->c->name, r->err);
       r->err[0] = '\0';
     }
@@ -229,11 +136,13 @@ static void run_case(const pipe_opts *o, case_run *r) {
     if (st->run(o, r) != 0) goto failed;
     r->t[s] = cp_now() - t0 - r->t_wait;
   }
+  if (shard && cache_case_put(r, 1) != 0) goto failed;
   return;
 failed:
   r->failed = 1;
-  rmdir(r->dir.s); /* a case that failed before writing anything leaves no empty folder */
-  log_error("run", "%s: %s", r->c->name, r->err);
+  if (shard) fs_remove_tree(r->dir.s);
+  else rmdir(r->dir.s); /* a case that failed before writing anything leaves no empty folder */
+  log_error(shard ? "shard" : "run", "%s: %s", r->c->name, r->err);
 }
 
 typedef struct {
@@ -253,7 +162,7 @@ static void *worker(void *arg) {
   return NULL;
 }
 
-static void run_pool(const pipe_opts *o, case_run **runs, int nrun) {
+void pipeline_run_cases(const pipe_opts *o, case_run **runs, int nrun) {
   pool p = {o, runs, nrun, 0};
   int nthreads = o->jobs < nrun ? o->jobs : nrun;
   pthread_t *th = calloc((size_t)(nthreads > 0 ? nthreads : 1), sizeof *th);
@@ -294,172 +203,6 @@ static int group_study(const pipe_opts *o, cp_report *rep, group_run *gr, char *
   int rc = study_write_table(gr, dir.s, 500, err, errsz);
   str_free(&dir);
   return rc < 0 ? -1 : 0;
-}
-
-/* The cache entry of a group: its page, its page folder and its cases' data. */
-static void group_key(const pipe_opts *o, const cp_group *g, char key[CACHE_HEX]) {
-  cp_str in = {0};
-  str_addf(&in, "%s|%s|%g|%g|%s|%d|%d", g->sha256, o->formats, o->dpi, o->width_mm, o->backend, o->no_frames,
-           (int)o->upto);
-  cache_key(str_cstr(&in), key);
-  str_free(&in);
-}
-
-static int manifest_name(cp_str *s, const cp_group *g) { return str_addf(s, "%s/.cache", g->name); }
-
-/* A sweep's group figures (data/<group>/figures/) lie in no case's folder:
- * part of the entry too, or a reused report would lose them. */
-static int group_figures_dir(cache_entry *e, const char *root, const cp_group *g, char *err, size_t errsz) {
-  cp_str rel = {0}, full = {0};
-  int rc = 0, listed = 0;
-  if (str_addf(&rel, "data/%s/figures", g->name) != 0 || str_path(&full, root, rel.s) != 0) {
-    cp_errf(err, errsz, "cache: out of memory");
-    rc = -1;
-  }
-  for (size_t i = 0; rc == 0 && i < e->nfile && !listed; i++)
-    listed = !strncmp(e->files[i].path, rel.s, rel.len) && e->files[i].path[rel.len] == '/';
-  if (rc == 0 && !listed && fs_exists(full.s)) rc = cache_add_tree(e, root, rel.s, err, errsz);
-  str_free(&rel);
-  str_free(&full);
-  return rc;
-}
-
-/* The files of a group's entry under root. */
-static int group_files(cache_entry *e, const char *root, const cp_group *g, char *err, size_t errsz) {
-  cp_str p = {0};
-  int rc = str_addf(&p, "%s.html", g->name) != 0 || cache_add_file(e, root, p.s, err, errsz) != 0 ||
-           cache_add_tree(e, root, g->name, err, errsz) != 0;
-  for (int i = 0; i < g->ncase && !rc; i++) {
-    str_clear(&p);
-    rc = str_addf(&p, "data/%s", g->cases[i].outdir) != 0;
-    cp_str full = {0};
-    if (!rc && str_path(&full, root, p.s) == 0 && fs_exists(full.s)) rc = cache_add_tree(e, root, p.s, err, errsz);
-    str_free(&full);
-  }
-  if (!rc) rc = group_figures_dir(e, root, g, err, errsz);
-  str_free(&p);
-  return rc ? -1 : 0;
-}
-
-static int group_store(const pipe_opts *o, cp_report *rep, group_run *gr, char *err, size_t errsz) {
-  const char *stage = report_staging_dir(rep);
-  const cp_group *g = gr->g;
-  cp_str p = {0}, man = {0};
-  cache_entry e;
-  char key[CACHE_HEX];
-  group_key(o, g, key);
-  cache_entry_init(&e, key);
-  int rc = -1;
-  if (str_path(&p, stage, g->name) != 0 || fs_mkdirs(p.s, err, errsz) != 0 || str_add(&p, "/.entry") != 0 ||
-      report_save_entry(rep, g->name, p.s, err, errsz) != 0)
-    goto done;
-  /* a group with a failed case is not cached: the next run retries it */
-  rc = 0;
-  for (int i = 0; i < g->ncase; i++)
-    if (gr->runs[i].failed) goto done;
-  rc = manifest_name(&man, g) != 0 || group_files(&e, stage, g, err, errsz) != 0 ||
-       cache_store(&e, stage, man.s, err, errsz) != 0 ? -1 : 0;
-done:
-  cache_entry_free(&e);
-  str_free(&p);
-  str_free(&man);
-  return rc;
-}
-
-/* Take the group over from the previous report: 1 reused, 0 recompute. */
-static int cache_reuse(const pipe_opts *o, cp_report *rep, group_run *gr) {
-  const cp_group *g = gr->g;
-  const char *stage = report_staging_dir(rep);
-  char key[CACHE_HEX], err[1024] = "";
-  cache_entry e;
-  cp_str man = {0}, p = {0};
-  group_key(o, g, key);
-  int ok = manifest_name(&man, g) == 0 && cache_lookup(o->outdir, man.s, key, &e) == 1;
-  if (!ok) goto done;
-  ok = cache_link(&e, o->outdir, stage, err, sizeof err) == 0 && cache_store(&e, stage, man.s, err, sizeof err) == 0 &&
-       str_addf(&p, "%s/%s/.entry", stage, g->name) == 0 && report_load_entry(rep, p.s, err, sizeof err) == 0;
-  if (!ok) {
-    log_warn("cache", "%s: %s: recomputing", g->name, err);
-    /* nothing half-linked may stay: the page's files are placed afresh */
-    for (size_t i = 0; i < e.nfile; i++) {
-      str_clear(&p);
-      if (str_path(&p, stage, e.files[i].path) == 0) unlink(p.s);
-    }
-  }
-done:
-  cache_entry_free(&e);
-  str_free(&man);
-  str_free(&p);
-  return ok;
-}
-
-/* ------------------------------------------------------------ shards */
-
-/* cartpend run --shard I/N: this shard's part of the cases (shard.h),
- * each computed and published into OUT/.results (results.h); no figures,
- * no pages.  Cases already in the store are skipped, so a shard that was
- * stopped can simply be run again.  Returns the exit status. */
-static int run_shard(const pipe_opts *o, cp_group *groups, int npaths, int nrun) {
-  char err[1024];
-  int rc = 0;
-  double *cost = calloc((size_t)nrun + 1, sizeof *cost);
-  int *owner = calloc((size_t)nrun + 1, sizeof *owner);
-  case_run *runs = calloc((size_t)nrun + 1, sizeof *runs);
-  case_run **queue = calloc((size_t)nrun + 1, sizeof *queue);
-  cp_str store = {0};
-  if (!cost || !owner || !runs || !queue || str_addf(&store, "%s/" RES_DIR, o->outdir) != 0 ||
-      fs_confine(o->outdir) != 0) { /* no write through a link inside OUT */
-    rc = 2;
-    goto done;
-  }
-  int n = 0;
-  for (int i = 0; i < npaths; i++)
-    for (int k = 0; k < groups[i].ncase; k++) cost[n++] = shard_cost(&groups[i].cases[k]);
-  if (shard_assign(cost, (size_t)nrun, o->shard_n, owner) != 0) {
-    rc = 2;
-    goto done;
-  }
-  /* OUT may not exist yet: claim it as a report folder so the report run may replace it */
-  if (report_claim_folder(o->outdir, err, sizeof err) != 0 || fs_mkdirs(str_cstr(&store), err, sizeof err) != 0) {
-    log_error("shard", "%s", err);
-    rc = 3;
-    goto done;
-  }
-  int mine = 0, nq = 0, have = 0;
-  n = 0;
-  for (int i = 0; i < npaths; i++)
-    for (int k = 0; k < groups[i].ncase; k++, n++) {
-      if (owner[n] != o->shard_i - 1) continue;
-      mine++;
-      case_run *r = &runs[n];
-      r->c = &groups[i].cases[k];
-      res_case_key(cache_program_id(), &groups[i], r->c, r->key);
-      r->store_new = o->outdir;
-      cp_str ent = {0};
-      int exists = res_entry_path(&ent, o->outdir, r->key) == 0 && fs_exists(str_cstr(&ent));
-      str_free(&ent);
-      if (exists) have++;
-      else queue[nq++] = r;
-    }
-  run_pool(o, queue, nq);
-  int nfail = 0;
-  for (int q = 0; q < nq; q++) nfail += queue[q]->failed;
-  log_info("shard", "%d/%d: %d of %d case(s) are this shard's: %d computed, %d already stored, %d failed",
-           o->shard_i, o->shard_n, mine, nrun, nq - nfail, have, nfail);
-  rc = fs_output_failed(NULL, 0) ? 3 : nfail ? 1 : 0; /* a file that could not be written: 3 (README) */
-done:
-  if (runs)
-    for (int i = 0; i < nrun; i++) {
-      traj_free(&runs[i].traj);
-      analysis_result_free(&runs[i].an);
-      str_free(&runs[i].dir);
-    }
-  free(runs);
-  free(queue);
-  free(cost);
-  free(owner);
-  str_free(&store);
-  return rc;
 }
 
 /* ------------------------------------------------------------ main */
@@ -541,7 +284,7 @@ int pipeline_main(pipe_opts *o, const char *const *paths, int npaths) {
 
   double t0 = cp_now();
   if (o->shard_n > 0) {
-    rc = run_shard(o, groups, npaths, nrun);
+    rc = shard_run(o, groups, npaths, nrun);
     goto done;
   }
   if (o->upto == STAGE_RUN) {
@@ -570,7 +313,6 @@ int pipeline_main(pipe_opts *o, const char *const *paths, int npaths) {
     gr->g = &groups[i];
     gr->runs = runs + n;
     int nomem = str_addf(&gr->dir, "%s/%s/figures", base.s, groups[i].name) != 0;
-    gr->reused = !nomem && rep && !o->force && cache_reuse(o, rep, gr);
     for (int k = 0; k < groups[i].ncase; k++, n++) {
       case_run *r = &runs[n];
       r->c = &groups[i].cases[k];
@@ -578,33 +320,22 @@ int pipeline_main(pipe_opts *o, const char *const *paths, int npaths) {
       nomem |= str_path(&r->dir, base.s, r->c->outdir) != 0;
       if (rep) {
         /* per-case results: a shard's or the previous report's, when current */
-        res_case_key(cache_program_id(), &groups[i], r->c, r->key);
-        r->store_old = o->force ? NULL : o->outdir;
-        r->store_new = report_staging_dir(rep);
+        cache_case_setup(r, &groups[i], o->force ? NULL : o->outdir, report_staging_dir(rep));
       }
-      if (!gr->reused) queue[nqueued++] = r;
     }
     if (nomem) {
       rc = 2;
       goto done;
     }
+    gr->reused = rep && !o->force && cache_group_reuse(o, rep, gr);
     if (gr->reused) {
-      /* the reused cases' stored results stay in the new report */
-      for (int k = 0; k < groups[i].ncase; k++) {
-        case_run *r = &gr->runs[k];
-        cp_str a = {0}, b = {0};
-        char lerr[256];
-        if (res_entry_path(&a, o->outdir, r->key) == 0 && res_entry_path(&b, r->store_new, r->key) == 0 &&
-            fs_exists(str_cstr(&a)) && fs_link_tree(str_cstr(&a), str_cstr(&b), lerr, sizeof lerr) != 0)
-          log_warn("store", "%s: %s", r->c->name, lerr);
-        str_free(&a);
-        str_free(&b);
-      }
       nreused += groups[i].ncase;
       log_info("cache", "%s: unchanged, reusing %d case(s)", groups[i].name, groups[i].ncase);
+    } else {
+      for (int k = 0; k < groups[i].ncase; k++) queue[nqueued++] = &gr->runs[k];
     }
   }
-  run_pool(o, queue, nqueued);
+  pipeline_run_cases(o, queue, nqueued);
 
   /* the group stages, group by group */
   int nfail = 0;

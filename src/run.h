@@ -68,6 +68,10 @@ typedef struct {
 const char *pipeline_stage_name(int slot);
 int pipeline_stage_ran(const pipe_opts *o, int slot);
 
+/* Run the case stages of runs[0..n-1] on the pool (o->jobs worker threads;
+ * a shard's cases stop after the analysis, into the result store). */
+void pipeline_run_cases(const pipe_opts *o, case_run **runs, int n);
+
 /* Add a figure to a list; NULL when out of memory. */
 fig_made *fig_list_add(fig_list *l, const struct fig_type *t, int ci);
 void fig_list_free(fig_list *l);
