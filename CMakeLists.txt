@@ -43,14 +43,16 @@ add_library(cp_sundials INTERFACE)
 target_link_libraries(cp_sundials INTERFACE ${SUNDIALS_CVODES}
   ${SUNDIALS_SUNLS} ${SUNDIALS_SUNMAT} ${SUNDIALS_NLS} ${SUNDIALS_NLSFP} ${SUNDIALS_NVEC} m)
 
-# Version and git commit, baked in for provenance.
-execute_process(COMMAND git rev-parse --short=12 HEAD
-  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE CP_GIT_COMMIT
-  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT CP_GIT_COMMIT)
-  set(CP_GIT_COMMIT "unknown")
-endif()
-configure_file(src/version.h.in ${CMAKE_BINARY_DIR}/generated/version.h @ONLY)
+# Version and git commit, baked in for provenance (cmake/version.cmake):
+# written now, and again at every build so a later pull is not misreported.
+set(CP_VERSION_ARGS -DSRC=${CMAKE_SOURCE_DIR} -DBIN=${CMAKE_BINARY_DIR}
+  -DVERSION=${PROJECT_VERSION} -DOUT=${CMAKE_BINARY_DIR}/generated/version.h)
+execute_process(COMMAND ${CMAKE_COMMAND} ${CP_VERSION_ARGS}
+  -P ${CMAKE_SOURCE_DIR}/cmake/version.cmake)
+add_custom_target(cp_version
+  COMMAND ${CMAKE_COMMAND} ${CP_VERSION_ARGS} -P ${CMAKE_SOURCE_DIR}/cmake/version.cmake
+  BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/version.h
+  COMMENT "" VERBATIM)
 
 enable_testing()
 set(CP_TEST_DATA ${CMAKE_SOURCE_DIR}/tests/data)
@@ -65,3 +67,10 @@ foreach(stage exact analysis plot render report study)
   endif()
 endforeach()
 include(cmake/app.cmake)
+
+# every target whose sources include version.h waits for cp_version
+foreach(t cp_util cp_core cp_report cp_pipeline cp_render cp_study cartpend)
+  if(TARGET ${t})
+    add_dependencies(${t} cp_version)
+  endif()
+endforeach()
