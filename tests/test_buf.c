@@ -1,6 +1,7 @@
 /* test_buf.c: growable arrays and strings: growth, contents kept, overflow refused. */
 #include <stdint.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "buf.h"
 #include "check.h"
@@ -23,6 +24,24 @@ int main(void) {
   CHECK(cap2 == cap && v[999] == 999 * 999);
   free(v);
 
+  /* int capacities (the analysis' branch arrays): parallel arrays grown from
+   * copies of one capacity get the same one; a negative need is refused */
+  double *xa = NULL, *ya = NULL;
+  int icap = 0, n = 0;
+  for (; n < 300; n++) {
+    int ca = icap, cb = icap;
+    CHECK(buf_grow_int((void **)&xa, &ca, n + 1, sizeof *xa) == 0 && buf_grow_int((void **)&ya, &cb, n + 1, sizeof *ya) == 0);
+    CHECK(ca == cb && ca >= n + 1);
+    icap = ca;
+    xa[n] = n;
+    ya[n] = -n;
+  }
+  CHECK(icap >= 300 && icap < 600 && xa[299] == 299 && ya[299] == -299);
+  int icap2 = icap;
+  CHECK(buf_grow_int((void **)&xa, &icap2, -1, sizeof *xa) == -1 && icap2 == icap);
+  free(xa);
+  free(ya);
+
   /* strings */
   cp_str s = {0};
   CHECK(!strcmp(str_cstr(&s), ""));
@@ -37,5 +56,15 @@ int main(void) {
   CHECK(str_path(&s, "", "x") == 0 && !strcmp(s.s, "x"));
   str_free(&s);
   CHECK(s.s == NULL && s.len == 0);
+  /* a formatted path of any length (no [1024] buffer truncates it) */
+  char *deep = str_newf("%s", "");
+  CHECK(deep && deep[0] == '\0');
+  free(deep);
+  cp_str want = {0};
+  for (int i = 0; i < 400; i++) CHECK(str_add(&want, "nested/") == 0);
+  deep = str_newf("%s%s.tmp.%d", want.s, "a.csv", 7);
+  CHECK(deep && strlen(deep) == want.len + 11 && !strcmp(deep + want.len, "a.csv.tmp.7"));
+  free(deep);
+  str_free(&want);
   CHECK_DONE();
 }

@@ -19,6 +19,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "buf.h"
 #include "linalg.h"
 #include "log.h"
 
@@ -343,38 +344,33 @@ void cont_branch_destroy(cont_branch *b) {
   free(b);
 }
 
-static int grow(void **p, size_t elem, int cap) {
-  void *q = realloc(*p, elem * (size_t)(cap > 0 ? cap : 1));
-  if (!q) return -1;
-  *p = q;
-  return 0;
-}
-
+/* Room for need points in every per-point array (they share b->cap). */
 static int branch_reserve(cont_branch *b, int need) {
   if (need <= b->cap) return 0;
-  int cap = b->cap ? 2 * b->cap : 64;
-  while (cap < need) cap *= 2;
-  size_t n = (size_t)b->n, ne = (size_t)b->neig, na = (size_t)b->naux;
-  if (grow((void **)&b->lam, sizeof(double), cap) || grow((void **)&b->x, sizeof(double) * n, cap) ||
-      grow((void **)&b->s, sizeof(double), cap) || grow((void **)&b->tlam, sizeof(double), cap) ||
-      grow((void **)&b->nunst, sizeof(int), cap) || grow((void **)&b->stable, sizeof(int), cap) ||
-      grow((void **)&b->wr, sizeof(double) * (ne ? ne : 1), cap) ||
-      grow((void **)&b->wi, sizeof(double) * (ne ? ne : 1), cap) ||
-      grow((void **)&b->aux, sizeof(double) * (na ? na : 1), cap))
-    return -1;
+  size_t n = (size_t)b->n, ne = (size_t)(b->neig ? b->neig : 1), na = (size_t)(b->naux ? b->naux : 1);
+  struct {
+    void **p;
+    size_t elem;  /* bytes per point */
+  } arr[] = {
+      {(void **)&b->lam, sizeof(double)},     {(void **)&b->x, sizeof(double) * n},
+      {(void **)&b->s, sizeof(double)},       {(void **)&b->tlam, sizeof(double)},
+      {(void **)&b->nunst, sizeof(int)},      {(void **)&b->stable, sizeof(int)},
+      {(void **)&b->wr, sizeof(double) * ne}, {(void **)&b->wi, sizeof(double) * ne},
+      {(void **)&b->aux, sizeof(double) * na},
+  };
+  int cap = b->cap;
+  for (size_t i = 0; i < sizeof arr / sizeof arr[0]; i++) {
+    int c = b->cap; /* each from the old capacity: the same rule, the same new one */
+    if (buf_grow_int(arr[i].p, &c, need, arr[i].elem) != 0) return -1;
+    cap = c;
+  }
   b->cap = cap;
   return 0;
 }
 
 static int branch_add_event(cont_branch *b, cont_event_kind kind, int index, const double *x, double lam,
                             double omega, int located) {
-  if (b->nev == b->evcap) {
-    int cap = b->evcap ? 2 * b->evcap : 8;
-    cont_event *e = realloc(b->ev, sizeof(*e) * (size_t)cap);
-    if (!e) return -1;
-    b->ev = e;
-    b->evcap = cap;
-  }
+  if (buf_grow_int((void **)&b->ev, &b->evcap, b->nev + 1, sizeof *b->ev) != 0) return -1;
   cont_event *e = &b->ev[b->nev];
   e->x = malloc(sizeof(double) * (size_t)b->n);
   if (!e->x) return -1;

@@ -9,6 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "buf.h"
 #include "linalg.h"
 #include "log.h"
 
@@ -224,24 +225,22 @@ int frc_count_at(const frc_result *r, double s) {
   return c;
 }
 
-static int add_branch(frc_result *r, cont_branch *b) {
-  cont_branch **q = realloc(r->br, sizeof(*q) * (size_t)(r->nbranch + 1));
-  if (!q) return -1;
-  r->br = q;
+static int add_branch(frc_result *r, size_t *cap, cont_branch *b) {
+  if (buf_grow((void **)&r->br, cap, (size_t)r->nbranch + 1, sizeof *r->br) != 0) return -1;
   r->br[r->nbranch++] = b;
   return 0;
 }
 
 /* trace from (z, s) in direction dir and keep the branch */
 static int trace_from(sf_params *P, const cont_opts *co0, const double z[4], double s, int dir, frc_result *r,
-                      char *err, size_t errsz) {
+                      size_t *brcap, char *err, size_t errsz) {
   cont_problem pb;
   frc_problem(P, &pb);
   cont_opts co = *co0;
   co.dir = dir;
   cont_branch *b = NULL;
   if (cont_trace(&pb, &co, z, s, &b, err, errsz) != 0) return -1;
-  if (add_branch(r, b) != 0) {
+  if (add_branch(r, brcap, b) != 0) {
     cont_branch_destroy(b);
     cp_errf(err, errsz, "frc_trace: out of memory");
     return -1;
@@ -266,6 +265,7 @@ static int small_state(const sf_params *P0, double s, double z[4], int *count) {
 
 int frc_trace(const sf_params *P0, const frc_opts *o, frc_result *out, char *err, size_t errsz) {
   memset(out, 0, sizeof(*out));
+  size_t brcap = 0; /* of out->br */
   double t0 = cp_now();
   sf_params P = *P0;
   cont_opts co;
@@ -290,8 +290,8 @@ int frc_trace(const sf_params *P0, const frc_opts *o, frc_result *out, char *err
   if (nlo > 1 || nhi > 1)
     log_warn("analysis", "corrected slow flow: %d / %d equilibria at the range ends: the end states are not unique",
              nlo, nhi);
-  if (trace_from(&P, &co, zlo, o->sigma1_min, +1, out, err, errsz) != 0) goto fail;
-  if (!covered(out, zhi, o->sigma1_max) && trace_from(&P, &co, zhi, o->sigma1_max, -1, out, err, errsz) != 0)
+  if (trace_from(&P, &co, zlo, o->sigma1_min, +1, out, &brcap, err, errsz) != 0) goto fail;
+  if (!covered(out, zhi, o->sigma1_max) && trace_from(&P, &co, zhi, o->sigma1_max, -1, out, &brcap, err, errsz) != 0)
     goto fail;
 
   /* 2. polar multistart: a, b log-spaced, phases spread over the circle */
@@ -315,7 +315,7 @@ int frc_trace(const sf_params *P0, const frc_opts *o, frc_result *out, char *err
             int it;
             if (cont_newton(&pb, &cn, z, s, &it, NULL, 0) != 0) continue;
             if (covered(out, z, s)) continue;
-            if (trace_from(&P, &co, z, s, 0, out, err, errsz) != 0) goto fail;
+            if (trace_from(&P, &co, z, s, 0, out, &brcap, err, errsz) != 0) goto fail;
           }
   }
 
@@ -331,7 +331,7 @@ int frc_trace(const sf_params *P0, const frc_opts *o, frc_result *out, char *err
     for (int k = 0; k < n; k++) {
       if (covered(out, e[k], s)) continue;
       out->added_by_check++;
-      if (trace_from(&P, &co, e[k], s, 0, out, err, errsz) != 0) goto fail;
+      if (trace_from(&P, &co, e[k], s, 0, out, &brcap, err, errsz) != 0) goto fail;
     }
   }
   out->seconds = cp_now() - t0;

@@ -10,6 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "buf.h"
 #include "linalg.h"
 #include "log.h"
 #include "ode.h"
@@ -367,10 +368,8 @@ void shoot_frc_free(shoot_frc *out) {
   out->nbranch = 0;
 }
 
-static int frc_add(shoot_frc *out, cont_branch *b) {
-  cont_branch **q = realloc(out->br, sizeof(*q) * (size_t)(out->nbranch + 1));
-  if (!q) return -1;
-  out->br = q;
+static int frc_add(shoot_frc *out, size_t *cap, cont_branch *b) {
+  if (buf_grow((void **)&out->br, cap, (size_t)out->nbranch + 1, sizeof *out->br) != 0) return -1;
   out->br[out->nbranch++] = b;
   return 0;
 }
@@ -395,6 +394,7 @@ static int settle(shooter *s, double p, double y[4]) {
 
 int shoot_frc_trace(shooter *s, const shoot_frc_opts *o, shoot_frc *out, char *err, size_t errsz) {
   memset(out, 0, sizeof(*out));
+  size_t brcap = 0; /* of out->br */
   double t0 = cp_now();
   long np0 = s->nperiods;
   cont_problem pb;
@@ -457,7 +457,7 @@ int shoot_frc_trace(shooter *s, const shoot_frc_opts *o, shoot_frc *out, char *e
   int reached = 0;
   if (ok_lo) {
     co.dir = 1;
-    if (cont_trace(&pb, &co, ylo, o->sigma1_min, &b, err, errsz) != 0 || frc_add(out, b) != 0) {
+    if (cont_trace(&pb, &co, ylo, o->sigma1_min, &b, err, errsz) != 0 || frc_add(out, &brcap, b) != 0) {
       if (b) cp_errf(err, errsz, "shoot_frc_trace: out of memory");
       else if (s->err[0]) cp_errf(err, errsz, "shoot_frc_trace: %s", s->err);
       cont_branch_destroy(b);
@@ -484,7 +484,7 @@ int shoot_frc_trace(shooter *s, const shoot_frc_opts *o, shoot_frc *out, char *e
   if (!reached && ok_hi) {
     cont_branch *b2 = NULL;
     co.dir = -1;
-    if (cont_trace(&pb, &co, yhi, o->sigma1_max, &b2, err, errsz) != 0 || frc_add(out, b2) != 0) {
+    if (cont_trace(&pb, &co, yhi, o->sigma1_max, &b2, err, errsz) != 0 || frc_add(out, &brcap, b2) != 0) {
       cont_branch_destroy(b2);
       shoot_frc_free(out);
       return -1;

@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "buf.h"
 #include "linalg.h"
 
 const char *st_class_name(st_class c) {
@@ -358,13 +359,7 @@ void st_diagram_free(st_diagram *d) {
 }
 
 int st_diagram_new_branch(st_diagram *d, int sign) {
-  if (d->nbranch == d->capb) {
-    int cap = d->capb ? 2 * d->capb : 8;
-    st_branch *nb = realloc(d->br, (size_t)cap * sizeof *nb);
-    if (!nb) return -1;
-    d->br = nb;
-    d->capb = cap;
-  }
+  if (buf_grow_int((void **)&d->br, &d->capb, d->nbranch + 1, sizeof *d->br) != 0) return -1;
   st_branch *b = &d->br[d->nbranch];
   memset(b, 0, sizeof *b);
   b->sign = sign;
@@ -373,25 +368,13 @@ int st_diagram_new_branch(st_diagram *d, int sign) {
 
 int st_diagram_push(st_diagram *d, int ib, const st_point *pt) {
   st_branch *b = &d->br[ib];
-  if (b->n == b->cap) {
-    int cap = b->cap ? 2 * b->cap : 64;
-    st_point *np = realloc(b->pt, (size_t)cap * sizeof *np);
-    if (!np) return -1;
-    b->pt = np;
-    b->cap = cap;
-  }
+  if (buf_grow_int((void **)&b->pt, &b->cap, b->n + 1, sizeof *b->pt) != 0) return -1;
   b->pt[b->n++] = *pt;
   return 0;
 }
 
 static int push_event(st_diagram *d, const st_event *e) {
-  if (d->nevent == d->cape) {
-    int cap = d->cape ? 2 * d->cape : 16;
-    st_event *ne = realloc(d->ev, (size_t)cap * sizeof *ne);
-    if (!ne) return -1;
-    d->ev = ne;
-    d->cape = cap;
-  }
+  if (buf_grow_int((void **)&d->ev, &d->cape, d->nevent + 1, sizeof *d->ev) != 0) return -1;
   d->ev[d->nevent++] = *e;
   return 0;
 }
@@ -413,15 +396,9 @@ typedef struct {
 } seglist;
 
 static int seg_new(seglist *L) {
-  if (L->n == L->cap) {
-    int cap = L->cap ? 2 * L->cap : 16;
-    seg *ns = realloc(L->s, (size_t)cap * sizeof *ns);
-    if (!ns) {
-      L->fail = 1;
-      return -1;
-    }
-    L->s = ns;
-    L->cap = cap;
+  if (buf_grow_int((void **)&L->s, &L->cap, L->n + 1, sizeof *L->s) != 0) {
+    L->fail = 1;
+    return -1;
   }
   seg *g = &L->s[L->n];
   memset(g, 0, sizeof *g);
@@ -432,22 +409,13 @@ static int seg_new(seglist *L) {
 static void seg_push(seglist *L, int id, double sg, double b) {
   if (id < 0) return;
   seg *g = &L->s[id];
-  if (g->n == g->cap) {
-    int cap = g->cap ? 2 * g->cap : 64;
-    double *ns = realloc(g->sg, (size_t)cap * sizeof *ns);
-    if (!ns) {
-      L->fail = 1;
-      return;
-    }
-    g->sg = ns;
-    double *nb = realloc(g->b, (size_t)cap * sizeof *nb);
-    if (!nb) {
-      L->fail = 1;
-      return;
-    }
-    g->b = nb;
-    g->cap = cap;
+  int csg = g->cap, cb = g->cap; /* sg and b share the capacity */
+  if (buf_grow_int((void **)&g->sg, &csg, g->n + 1, sizeof *g->sg) != 0 ||
+      buf_grow_int((void **)&g->b, &cb, g->n + 1, sizeof *g->b) != 0) {
+    L->fail = 1;
+    return;
   }
+  g->cap = csg;
   g->sg[g->n] = sg;
   g->b[g->n] = b;
   g->n++;

@@ -5,6 +5,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "buf.h"
+
 void mesh_free(cp_mesh *m) {
   if (!m) return;
   free(m->v);
@@ -15,15 +17,9 @@ void mesh_clear(cp_mesh *m) { m->n = 0; }
 
 static void put(cp_mesh *m, double x, double y, double z, double nx, double ny, double nz) {
   float *p;
-  if (m->n == m->cap) {
-    size_t cap = m->cap ? 2 * m->cap : 1024;
-    float *v = realloc(m->v, cap * 6 * sizeof *v);
-    if (!v) {
-      m->oom = 1;
-      return;
-    }
-    m->v = v;
-    m->cap = cap;
+  if (buf_grow((void **)&m->v, &m->cap, m->n + 1, 6 * sizeof *m->v) != 0) { /* 6 floats a vertex */
+    m->oom = 1;
+    return;
   }
   p = m->v + 6 * m->n++;
   p[0] = (float)x; p[1] = (float)y; p[2] = (float)z;

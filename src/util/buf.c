@@ -1,6 +1,7 @@
 /* buf.c: growable arrays and strings (see buf.h). */
 #include "buf.h"
 
+#include <limits.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -19,6 +20,14 @@ int buf_grow(void **p, size_t *cap, size_t need, size_t elem) {
   if (!q) return -1;
   *p = q;
   *cap = nc;
+  return 0;
+}
+
+int buf_grow_int(void **p, int *cap, int need, size_t elem) {
+  if (need < 0 || *cap < 0) return -1;
+  size_t c = (size_t)*cap;
+  if (buf_grow(p, &c, (size_t)need, elem) != 0) return -1;
+  *cap = c > INT_MAX ? INT_MAX : (int)c; /* at least need: room for INT_MAX is there */
   return 0;
 }
 
@@ -74,4 +83,17 @@ int str_path(cp_str *b, const char *a, const char *rest) {
   while (*rest == '/') rest++;
   if (la && a[la - 1] != '/' && str_add(b, "/") != 0) return -1;
   return str_add(b, rest);
+}
+
+char *str_newf(const char *fmt, ...) {
+  cp_str b = {0};
+  va_list ap;
+  va_start(ap, fmt);
+  int rc = str_vaddf(&b, fmt, ap);
+  va_end(ap);
+  if (rc != 0) {
+    str_free(&b);
+    return NULL;
+  }
+  return b.s;
 }

@@ -24,6 +24,11 @@
  * *cap, doubled as needed, never shrunk).  0, or -1 with *p and *cap kept. */
 int buf_grow(void **p, size_t *cap, size_t need, size_t elem);
 
+/* The same for callers that count in int (need >= 0; the capacity stops at
+ * INT_MAX).  Parallel arrays sharing one capacity grow each from a copy of
+ * it: the same rule gives each the same new capacity. */
+int buf_grow_int(void **p, int *cap, int need, size_t elem);
+
 /* A NUL-terminated string that grows; {0} is the empty string. */
 typedef struct {
   char *s;      /* NULL until the first append; then always NUL-terminated */
@@ -48,5 +53,9 @@ void str_free(cp_str *b);
 
 /* A path a/b as a new string (one '/' between them). */
 int str_path(cp_str *b, const char *a, const char *rest);
+
+/* printf into a new malloc'd string of the size it needs (asprintf); NULL
+ * when out of memory.  The caller frees it. */
+char *str_newf(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 
 #endif

@@ -192,21 +192,29 @@ static void list_remove(cp_ofile *o) {
   o->prev = o->next = NULL;
 }
 
+/* The names are freed once the file is committed or aborted. */
+static void ofile_release(cp_ofile *o) {
+  free(o->path);
+  free(o->tmp);
+  o->path = o->tmp = NULL;
+}
+
 int ofile_open(cp_ofile *o, const char *path, char *err, size_t errsz) {
   memset(o, 0, sizeof *o);
   o->dfd = -1;
-  if (strlen(path) >= sizeof o->path) {
-    cp_errf(err, errsz, "%s: path too long", path);
-    fs_note_output_failure(err);
-    return -1;
-  }
-  strcpy(o->path, path);
   const char *base;
   int dfd = open_parent(path, &base, err, errsz);
   if (dfd < 0) return -1;
   /* the temporary lives in the target's directory so rename() is atomic */
   unsigned n = atomic_fetch_add(&tmp_counter, 1u);
-  snprintf(o->tmp, sizeof o->tmp, "%.*s.%s.tmp.%ld.%u", (int)(base - path), path, base, (long)getpid(), n);
+  o->path = strdup(path);
+  o->tmp = str_newf("%.*s.%s.tmp.%ld.%u", (int)(base - path), path, base, (long)getpid(), n);
+  if (!o->path || !o->tmp) {
+    cp_errf(err, errsz, "%s: out of memory", path);
+    close(dfd);
+    ofile_release(o);
+    return -1;
+  }
   pthread_mutex_lock(&gate);
   int fd = openat(dfd, tmp_base(o), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
   if (fd >= 0) {
@@ -218,7 +226,7 @@ int ofile_open(cp_ofile *o, const char *path, char *err, size_t errsz) {
   if (fd < 0) {
     out_fail(err, errsz, o->tmp, "cannot create", errno);
     close(dfd);
-    o->tmp[0] = '\0';
+    ofile_release(o);
     return -1;
   }
   o->dfd = dfd;
@@ -236,18 +244,19 @@ void ofile_abort(cp_ofile *o) {
   if (o->fp) {
     /* a stream that failed to write is an output failure, whoever noticed */
     if (ferror(o->fp)) {
-      char msg[1200];
-      snprintf(msg, sizeof msg, "%s: write failed", o->path);
-      fs_note_output_failure(msg);
+      cp_str msg = {0};
+      str_addf(&msg, "%s: write failed", o->path ? o->path : "?");
+      fs_note_output_failure(str_cstr(&msg));
+      str_free(&msg);
     }
     fclose(o->fp);
     o->fp = NULL;
   }
   pthread_mutex_lock(&gate);
-  if (o->tmp[0] && o->dfd >= 0) unlinkat(o->dfd, tmp_base(o), 0);
+  if (o->tmp && o->dfd >= 0) unlinkat(o->dfd, tmp_base(o), 0);
   list_remove(o);
   pthread_mutex_unlock(&gate);
-  o->tmp[0] = '\0';
+  ofile_release(o);
   if (o->dfd >= 0) close(o->dfd);
   o->dfd = -1;
 }
@@ -266,13 +275,14 @@ int ofile_commit(cp_ofile *o, char *err, size_t errsz) {
   pthread_mutex_lock(&gate);
   int rc = renameat(o->dfd, tmp_base(o), o->dfd, base);
   e = errno;
-  if (rc == 0) list_remove(o), o->tmp[0] = '\0';
+  if (rc == 0) list_remove(o), free(o->tmp), o->tmp = NULL;
   pthread_mutex_unlock(&gate);
   if (rc != 0) {
     out_fail(err, errsz, o->path, "rename failed", e);
     ofile_abort(o);
     return -1;
   }
+  ofile_release(o);
   close(o->dfd);
   o->dfd = -1;
   return 0;
@@ -282,7 +292,7 @@ int fs_abandon_temporaries(void) {
   pthread_mutex_lock(&gate); /* kept: the process is about to exit */
   int n = 0;
   for (cp_ofile *o = open_files; o; o = o->next)
-    if (o->tmp[0] && o->dfd >= 0 && unlinkat(o->dfd, tmp_base(o), 0) == 0) n++;
+    if (o->tmp && o->dfd >= 0 && unlinkat(o->dfd, tmp_base(o), 0) == 0) n++;
   return n;
 }
 
@@ -305,16 +315,11 @@ int fs_read_all(const char *path, char **data, size_t *n, char *err, size_t errs
     snprintf(err, errsz, "%s: cannot open: %s", path, strerror(errno));
     return -1;
   }
-  size_t cap = 4096, len = 0;
-  char *buf = malloc(cap);
-  if (!buf) goto nomem;
+  size_t cap = 0, len = 0;
+  char *buf = NULL;
   for (;;) {
-    if (len + 1 >= cap) {
-      char *nb = realloc(buf, cap * 2);
-      if (!nb) goto nomem;
-      buf = nb;
-      cap *= 2;
-    }
+    /* room for 4 KiB more and the NUL (doubling) */
+    if (len + 1 >= cap && buf_grow((void **)&buf, &cap, len + 4096, 1) != 0) goto nomem;
     size_t got = fread(buf + len, 1, cap - len - 1, fp);
     len += got;
     if (got == 0) break;

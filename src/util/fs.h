@@ -23,8 +23,8 @@
 /* An output file being written under a temporary name beside its target. */
 typedef struct cp_ofile {
   FILE *fp;
-  char path[1024];  /* final name */
-  char tmp[1100];   /* temporary name: <dir>/.<base>.tmp.<pid>.<n> */
+  char *path;       /* final name (of any length; freed by commit or abort) */
+  char *tmp;        /* temporary name <dir>/.<base>.tmp.<pid>.<n>; NULL once renamed or removed */
   int dfd;          /* the target's folder (open while the file is) */
   struct cp_ofile *prev, *next; /* open temporaries, removed on SIGINT/SIGTERM */
 } cp_ofile;
