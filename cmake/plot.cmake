@@ -4,7 +4,8 @@ pkg_check_modules(PLOTDEPS REQUIRED IMPORTED_TARGET cairo cairo-png cairo-svg ca
   pangocairo pangoft2 fontconfig)
 pkg_check_modules(LIBXML2 REQUIRED IMPORTED_TARGET libxml-2.0)
 
-add_library(cp_plot STATIC src/plot/plot.c src/plot/ticks.c src/plot/plot_fonts.c)
+add_library(cp_plot STATIC src/plot/plot.c src/plot/plot_text.c src/plot/plot_geom.c src/plot/plot_layout.c
+  src/plot/plot_draw.c src/plot/plot_save.c src/plot/ticks.c src/plot/plot_fonts.c)
 target_include_directories(cp_plot PUBLIC src/plot)
 target_link_libraries(cp_plot PUBLIC cp_util PkgConfig::PLOTDEPS m)
 

@@ -11,7 +11,7 @@ target_include_directories(cp_png PUBLIC src)
 target_link_libraries(cp_png PUBLIC cp_util PkgConfig::PNG PRIVATE PkgConfig::DEFLATE)
 
 set(CP_SHADER_INSTALL_DIR ${CMAKE_INSTALL_PREFIX}/share/cartpend/shaders)
-add_library(cp_render STATIC src/render/render.c src/render/glfn.c src/render/glctx.c
+add_library(cp_render STATIC src/render/render.c src/render/render_scene.c src/render/render_post.c src/render/glfn.c src/render/glctx.c
   src/render/glctx_osmesa.c src/render/glctx_egl.c src/render/mesh.c src/render/shader.c
   src/render/overlay.c src/render/aa.c)
 target_include_directories(cp_render PUBLIC src/render src)

@@ -12,6 +12,7 @@
 
 #include <fontconfig/fontconfig.h>
 
+#include "buf.h"
 #include "log.h"
 
 /* One fontconfig set for the process (read-only once built), but one Pango
@@ -42,13 +43,15 @@ static void font_init(void) {
   font_ready = 1;
   FcConfig *cfg = FcConfigCreate();
   int added = 0;
+  cp_str path = {0};
   for (size_t d = 0; cfg && d < sizeof font_dirs / sizeof font_dirs[0] && !added; d++) {
     for (size_t i = 0; i < sizeof font_files / sizeof font_files[0]; i++) {
-      char path[512];
-      snprintf(path, sizeof path, "%s/%s", font_dirs[d], font_files[i]);
-      if (FcConfigAppFontAddFile(cfg, (const FcChar8 *)path)) added++;
+      str_clear(&path);
+      if (str_path(&path, font_dirs[d], font_files[i]) != 0) break; /* out of memory: system fonts */
+      if (FcConfigAppFontAddFile(cfg, (const FcChar8 *)path.s)) added++;
     }
   }
+  str_free(&path);
   if (added > 0) {
     font_cfg = cfg;
     font_private = 1;

@@ -1,18 +1,15 @@
 /* render.c: the cart-pendulum scene drawn off screen with OpenGL 3.3 core. */
-#include "render.h"
+#include "render_int.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "buf.h"
 #include "fs.h"
-#include "glctx.h"
-#include "glfn.h"
 #include "log.h"
-#include "mesh.h"
 #include "aa.h"
-#include "overlay.h"
 #include "shader.h"
 #include "version.h"
 
@@ -20,284 +17,24 @@
 #define CP_SHADER_INSTALL_DIR "/usr/local/share/cartpend/shaders"
 #endif
 
-/* Anti-aliasing: opts->msaa >= 2 multisamples on the GL side (slow on
- * llvmpipe), 1 runs FXAA on the CPU after the read-back (aa.h: the fast
- * default), 0 none (the test mode's flat colours). */
-enum { AA_NONE, AA_FXAA, AA_MSAA };
-
-/* Static shapes, ranges in the static vertex buffer. */
-enum { SH_CUBE, SH_CYL, SH_CONE, SH_COUNT, SH_HELIX = SH_COUNT };
-
-/* One thing to draw this frame. */
-typedef struct {
-  int shape;          /* SH_* */
-  cp_m4 model;        /* model -> world */
-  float rgb[3];       /* sRGB albedo */
-  unsigned id;        /* CP_ID_* colour of the test mode */
-  int shadow;         /* casts a ground shadow */
-  float shine;        /* Blinn-Phong exponent */
-} item;
-
-#define MAX_ITEMS 48
-
-/* A linked program and its uniforms (-1 where the shader has none). */
-typedef struct {
-  GLuint id;
-  GLint model, normal, viewproj, color, eye, light, shine;
-} cp_prog;
-
-struct cp_render {
-  cp_glctx ctx;
-  cp_gl gl;
-  cp_anim_opts o;
-  cp_scene s;
-  int w, h;                       /* pixels */
-  int aa;                         /* AA_NONE, AA_FXAA or AA_MSAA */
-  int samples;                    /* MSAA samples actually used (1 = none) */
-  GLuint fbo_draw, rb_color, rb_depth;  /* drawn into (multisampled with AA_MSAA) */
-  GLuint fbo_res, rb_res;         /* single-sample result of the MSAA resolve */
-  uint8_t *raw;                   /* read-back before post-processing (w*h*4 RGBA) */
-  cp_post *post;                  /* CPU anti-aliasing and overlay of render_frame */
-  cp_prog lit, flat;              /* scene.frag, flat.frag */
-  GLuint vao, vbo_static, vbo_dyn;
-  GLint first[SH_COUNT];          /* first vertex of each static shape */
-  GLsizei count[SH_COUNT];        /* vertices of each static shape */
-  size_t dyn_cap;                 /* vertices the dynamic buffer holds */
-  cp_mesh helix;                  /* rebuilt every frame */
-  cp_m4 viewproj;                 /* world -> clip, y flipped */
-  double eye[3];                  /* camera position, m */
-  double light[3];                /* unit vector towards the key light */
-  int id_mode;
-  cp_render_times times;
-  char renderer[160];
-};
-
 /* The context bound to this thread, so render_frame switches only if needed. */
 static _Thread_local const cp_render *tl_current = NULL;
 
-void render_scene_defaults(cp_scene *s, double l_m) {
-  if (!(l_m > 0)) l_m = 1.0;
-  s->l_m = l_m;
-  s->cart_w_m = 0.5 * l_m;
-  s->cart_h_m = 0.22 * l_m;
-  s->cart_d_m = 0.30 * l_m;
-  s->spring_rest_m = 1.0 * l_m;
-  s->x_scale = 1.0;
-  s->coils = 10;
-}
-
-void render_opts_defaults(cp_anim_opts *o) { case_anim_defaults(o); }
-
-int render_shader_dir(char *out, size_t outsz) {
+int render_shader_dir(cp_str *out) {
   const char *env = getenv("CARTPEND_SHADER_DIR");
   const char *cand[2] = {CP_SOURCE_DIR "/shaders", CP_SHADER_INSTALL_DIR};
-  char p[1200];
+  cp_str p = {0};
+  int rc = -1;
+  str_clear(out);
   /* an explicit directory is used as given, so a wrong one is reported */
-  if (env && env[0]) {
-    snprintf(out, outsz, "%s", env);
-    return 0;
+  if (env && env[0]) return str_add(out, env);
+  for (int i = 0; i < 2 && rc != 0; i++) {
+    str_clear(&p);
+    if (str_path(&p, cand[i], "scene.vert") == 0 && fs_exists(p.s)) rc = str_add(out, cand[i]);
   }
-  for (int i = 0; i < 2; i++) {
-    if (fs_join(p, sizeof p, cand[i], "scene.vert") == 0 && fs_exists(p)) {
-      snprintf(out, outsz, "%s", cand[i]);
-      return 0;
-    }
-  }
-  snprintf(out, outsz, "%s", cand[1]);
-  return -1;
-}
-
-/* ---- scene layout (m) ---------------------------------------------------- */
-
-/* Heights and offsets derived from the link length. */
-typedef struct {
-  double l, cw, ch, cd;
-  double beam_top, beam_h, beam_d;
-  double rail_r, wheel_r, wheel_t, wheel_z;
-  double yc;           /* cart body centre height */
-  double zl;           /* plane of the link */
-  double xw;           /* wall face (right side of the wall) */
-  double xend;         /* right end of the rail */
-  double ys, yd;       /* heights of spring and dashpot axes */
-} layout;
-
-static void get_layout(const cp_scene *s, layout *L) {
-  double l = s->l_m;
-  L->l = l;
-  L->cw = s->cart_w_m;
-  L->ch = s->cart_h_m;
-  L->cd = s->cart_d_m;
-  L->beam_top = 1.25 * l;
-  L->beam_h = 0.07 * l;
-  L->beam_d = L->cd + 0.12 * l;
-  L->rail_r = 0.012 * l;
-  L->wheel_r = 0.055 * l;
-  L->wheel_t = 0.025 * l;
-  L->wheel_z = 0.5 * L->cd + 0.02 * l;
-  L->yc = L->beam_top + 2 * L->rail_r + L->wheel_r - 0.01 * l + 0.5 * L->ch;
-  /* the link swings in front of the beam, clear of the front wheels */
-  L->zl = 0.5 * L->beam_d + 0.04 * l;
-  L->xw = -0.5 * L->cw - s->spring_rest_m;
-  L->xend = 0.5 * L->cw + 1.0 * l;
-  L->ys = L->yc + 0.045 * l;
-  L->yd = L->yc - 0.055 * l;
-}
-
-void render_hinge_pos(const cp_render *r, double X_m, double p[3]) {
-  layout L;
-  get_layout(&r->s, &L);
-  p[0] = r->s.x_scale * X_m;
-  p[1] = L.yc;
-  p[2] = L.zl;
-}
-
-void render_cart_center(const cp_render *r, double X_m, double p[3]) {
-  layout L;
-  get_layout(&r->s, &L);
-  p[0] = r->s.x_scale * X_m;
-  p[1] = L.yc;
-  p[2] = 0;
-}
-
-/* model matrix of a box centred at c with sizes sz */
-static void box_at(cp_m4 m, double cx, double cy, double cz, double sx, double sy, double sz) {
-  cp_m4 t, s;
-  m4_translate(t, cx, cy, cz);
-  m4_scale(s, sx, sy, sz);
-  m4_mul(m, t, s);
-}
-
-/* model matrix of a +x cylinder/cone from x0 (length len, radius rad) at (y, z) */
-static void xcyl_at(cp_m4 m, double x0, double len, double rad, double y, double z) {
-  cp_m4 t, s;
-  m4_translate(t, x0, y, z);
-  m4_scale(s, len, rad, rad);
-  m4_mul(m, t, s);
-}
-
-/* model matrix of a cylinder along +z from z0 (length len, radius rad) at (x, y) */
-static void zcyl_at(cp_m4 m, double x, double y, double z0, double len, double rad) {
-  cp_m4 t, rot, s, tmp;
-  m4_translate(t, x, y, z0);
-  m4_rot_y(rot, -M_PI / 2); /* +x -> +z */
-  m4_scale(s, len, rad, rad);
-  m4_mul(tmp, rot, s);
-  m4_mul(m, t, tmp);
-}
-
-static void set_rgb(float out[3], const double c[3]) {
-  for (int i = 0; i < 3; i++) out[i] = (float)c[i];
-}
-
-static item *add(item *it, int *n, int shape, unsigned id, const double rgb[3], int shadow, float shine) {
-  item *p = &it[(*n)++];
-  p->shape = shape;
-  p->id = id;
-  set_rgb(p->rgb, rgb);
-  p->shadow = shadow;
-  p->shine = shine;
-  return p;
-}
-
-/* Everything to draw for frame f; also rebuilds the spring helix. */
-static int build_items(cp_render *r, const cp_frame *f, item *it) {
-  static const double wall_c[3] = {0.74, 0.74, 0.72}, steel[3] = {0.46, 0.48, 0.52},
-                      dark[3] = {0.22, 0.22, 0.24}, housing[3] = {0.58, 0.60, 0.64},
-                      rod[3] = {0.82, 0.82, 0.84}, plate_c[3] = {0.80, 0.80, 0.78};
-  layout L;
-  int n = 0;
-  item *p;
-  double xc, xcl, th = f->theta, len;
-  get_layout(&r->s, &L);
-  xc = r->s.x_scale * f->X_m;
-  xcl = xc - 0.5 * L.cw;
-
-  /* base plate: the floor under the apparatus (a full floor would cost
-   * llvmpipe a shaded pixel over half the frame) */
-  p = add(it, &n, SH_CUBE, CP_ID_BG, plate_c, 0, 4);
-  box_at(p->model, 0.5 * (L.xw + L.xend) - 0.05 * L.l, -0.02 * L.l, 0.15 * L.l, L.xend - L.xw + 0.7 * L.l, 0.04 * L.l,
-         1.5 * L.l);
-  /* wall anchor, floor to above the cart */
-  p = add(it, &n, SH_CUBE, CP_ID_OTHER, wall_c, 0, 8);
-  box_at(p->model, L.xw - 0.04 * L.l, 0.8 * L.l, 0, 0.08 * L.l, 1.6 * L.l, 0.9 * L.l);
-  /* rail beam from the wall to its end post, two rails on top */
-  p = add(it, &n, SH_CUBE, CP_ID_OTHER, steel, 1, 24);
-  box_at(p->model, 0.5 * (L.xw + L.xend), L.beam_top - 0.5 * L.beam_h, 0, L.xend - L.xw, L.beam_h, L.beam_d);
-  p = add(it, &n, SH_CUBE, CP_ID_OTHER, steel, 1, 24);
-  box_at(p->model, L.xend - 0.04 * L.l, 0.5 * (L.beam_top - L.beam_h), 0, 0.06 * L.l, L.beam_top - L.beam_h,
-         0.08 * L.l);
-  for (int sgn = -1; sgn <= 1; sgn += 2) {
-    p = add(it, &n, SH_CYL, CP_ID_OTHER, rod, 0, 48);
-    xcyl_at(p->model, L.xw, L.xend - L.xw, L.rail_r, L.beam_top + L.rail_r, sgn * L.wheel_z);
-  }
-  /* cart body and four wheels */
-  p = add(it, &n, SH_CUBE, CP_ID_CART, r->o.cart_rgb, 1, 32);
-  box_at(p->model, xc, L.yc, 0, L.cw, L.ch, L.cd);
-  for (int i = 0; i < 4; i++) {
-    double wx = xc + (i & 1 ? 0.3 : -0.3) * L.cw, wz = (i & 2 ? 1 : -1) * L.wheel_z;
-    p = add(it, &n, SH_CYL, CP_ID_CART, dark, 1, 16);
-    zcyl_at(p->model, wx, L.beam_top + 2 * L.rail_r + L.wheel_r, wz - 0.5 * L.wheel_t, L.wheel_t, L.wheel_r);
-  }
-  /* dashpot: housing on the wall, piston rod from the cart */
-  p = add(it, &n, SH_CYL, CP_ID_OTHER, housing, 1, 32);
-  xcyl_at(p->model, L.xw, 0.45 * r->s.spring_rest_m, 0.035 * L.l, L.yd, 0);
-  len = xcl - (L.xw + 0.15 * r->s.spring_rest_m);
-  if (len > 0) {
-    p = add(it, &n, SH_CYL, CP_ID_OTHER, rod, 1, 48);
-    xcyl_at(p->model, L.xw + 0.15 * r->s.spring_rest_m, len, 0.011 * L.l, L.yd, 0);
-  }
-  /* spring: helix from the wall to the cart's left face, in world coordinates */
-  mesh_clear(&r->helix);
-  mesh_helix_x(&r->helix, L.xw, xcl, 0.04 * L.l, 0.009 * L.l, r->s.coils, 16, 6);
-  if (r->helix.oom) return -1;
-  p = add(it, &n, SH_HELIX, CP_ID_SPRING, r->o.spring_rgb, 1, 40);
-  m4_translate(p->model, 0, L.ys, 0);
-  /* hinge pin from the cart's front face through the link */
-  p = add(it, &n, SH_CYL, CP_ID_OTHER, dark, 0, 32);
-  zcyl_at(p->model, xc, L.yc, 0.5 * L.cd, L.zl - 0.5 * L.cd + 0.03 * L.l, 0.022 * L.l);
-  /* the link: a slender box from the hinge, rotated by theta about z */
-  {
-    cp_m4 t, rz, b, tmp;
-    double over = 0.04 * L.l; /* the bar reaches a little past the hinge */
-    p = add(it, &n, SH_CUBE, CP_ID_LINK, r->o.link_rgb, 1, 32);
-    m4_translate(t, xc, L.yc, L.zl);
-    m4_rot_z(rz, th);
-    box_at(b, 0, -0.5 * (L.l - over), 0, 0.045 * L.l, L.l + over, 0.03 * L.l);
-    m4_mul(tmp, rz, b);
-    m4_mul(p->model, t, tmp);
-  }
-  /* force arrow: tail at the link's lower end, horizontal, length ~ F */
-  if (f->force_max_N > 0 && isfinite(f->force_N)) {
-    double frac = fabs(f->force_N) / f->force_max_N;
-    double alen, hl, hr, tip[3];
-    if (frac > 1.25) frac = 1.25;
-    alen = 0.5 * L.l * frac;
-    if (alen > 1e-3 * L.l) {
-      cp_m4 t, rot, s, tmp;
-      double dir = f->force_N >= 0 ? 1 : -1;
-      tip[0] = xc + L.l * sin(th);
-      tip[1] = L.yc - L.l * cos(th);
-      tip[2] = L.zl;
-      hl = alen < 0.18 * L.l ? 0.5 * alen : 0.09 * L.l;
-      hr = 0.4 * hl;
-      m4_translate(t, tip[0], tip[1], tip[2]);
-      m4_rot_y(rot, dir > 0 ? 0 : M_PI); /* +x -> -x for a negative force */
-      p = add(it, &n, SH_CYL, CP_ID_ARROW, r->o.arrow_rgb, 1, 24);
-      m4_scale(s, alen - hl, 0.012 * L.l, 0.012 * L.l);
-      m4_mul(tmp, rot, s);
-      m4_mul(p->model, t, tmp);
-      p = add(it, &n, SH_CONE, CP_ID_ARROW, r->o.arrow_rgb, 1, 24);
-      {
-        cp_m4 t2, s2;
-        m4_translate(t2, alen - hl, 0, 0);
-        m4_scale(s2, hl, hr, hr);
-        m4_mul(tmp, t2, s2);
-        m4_mul(tmp, rot, tmp);
-        m4_mul(p->model, t, tmp);
-      }
-    }
-  }
-  return n;
+  str_free(&p);
+  if (rc != 0) str_add(out, cand[1]);
+  return rc;
 }
 
 /* ---- GL set-up ----------------------------------------------------------- */
@@ -373,59 +110,6 @@ static void bind_attribs(const cp_gl *gl, GLuint b) {
   gl->EnableVertexAttribArray(1);
 }
 
-/* camera: the given one, or an automatic framing of wall, cart and rail */
-static void setup_camera(cp_render *r) {
-  layout L;
-  double eye[3], tgt[3], aspect = (double)r->w / r->h, dist, W, H;
-  cp_m4 view, proj;
-  int autocam = r->o.cam_eye[0] == r->o.cam_target[0] && r->o.cam_eye[1] == r->o.cam_target[1] &&
-                r->o.cam_eye[2] == r->o.cam_target[2];
-  get_layout(&r->s, &L);
-  /* frame the floor to the top of the link's reach (it may swing over) */
-  W = (L.xend - L.xw) + 0.5 * L.l;
-  H = L.yc + 1.1 * L.l;
-  if (autocam) {
-    tgt[0] = 0.5 * (L.xw + L.xend);
-    tgt[1] = 0.47 * H;
-    tgt[2] = 0;
-    if (r->o.fov_deg > 0) {
-      double tv = tan(0.5 * r->o.fov_deg * M_PI / 180), d[3] = {0.15, 0.32, 1.0}, n;
-      dist = fmax(0.5 * H / tv, 0.5 * W / (tv * aspect)) * 1.05;
-      n = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-      for (int i = 0; i < 3; i++) eye[i] = tgt[i] + dist * d[i] / n;
-    } else {
-      eye[0] = tgt[0];
-      eye[1] = tgt[1];
-      eye[2] = tgt[2] + 10 * L.l;
-    }
-  } else {
-    memcpy(eye, r->o.cam_eye, sizeof eye);
-    memcpy(tgt, r->o.cam_target, sizeof tgt);
-  }
-  dist = sqrt((eye[0] - tgt[0]) * (eye[0] - tgt[0]) + (eye[1] - tgt[1]) * (eye[1] - tgt[1]) +
-              (eye[2] - tgt[2]) * (eye[2] - tgt[2]));
-  m4_lookat(view, eye, tgt);
-  if (r->o.fov_deg > 0) {
-    m4_perspective(proj, r->o.fov_deg * M_PI / 180, aspect, 0.05 * dist, 20 * dist + 20 * L.l);
-  } else {
-    double oh = r->o.ortho_height > 0 ? r->o.ortho_height : 1.1 * fmax(H, W / aspect);
-    m4_ortho(proj, -0.5 * oh * aspect, 0.5 * oh * aspect, -0.5 * oh, 0.5 * oh, 0.05 * dist, 20 * dist + 20 * L.l);
-  }
-  /* flip y so that glReadPixels' bottom-up rows come out top row first */
-  proj[1] = -proj[1]; proj[5] = -proj[5]; proj[9] = -proj[9]; proj[13] = -proj[13];
-  m4_mul(r->viewproj, proj, view);
-  memcpy(r->eye, eye, sizeof eye);
-}
-
-void render_project(const cp_render *r, const double p[3], double px[2]) {
-  double c[4];
-  for (int i = 0; i < 4; i++)
-    c[i] = r->viewproj[i] * p[0] + r->viewproj[4 + i] * p[1] + r->viewproj[8 + i] * p[2] + r->viewproj[12 + i];
-  /* y is already flipped: clip y = -1 is the top row */
-  px[0] = (c[0] / c[3] * 0.5 + 0.5) * r->w;
-  px[1] = (c[1] / c[3] * 0.5 + 0.5) * r->h;
-}
-
 int render_check_size(int w, int h, char *err, size_t errsz) {
   if (w < CP_RENDER_MIN_DIM || h < CP_RENDER_MIN_DIM || w > CP_RENDER_MAX_DIM || h > CP_RENDER_MAX_DIM) {
     snprintf(err, errsz, "render: picture size %dx%d outside %d..%d pixels per side", w, h, CP_RENDER_MIN_DIM,
@@ -460,7 +144,7 @@ static int load_prog(cp_render *r, const char *dir, const char *fs, cp_prog *p, 
 cp_render *render_create(const char *backend, const cp_anim_opts *opts, const cp_scene *scene, char *err,
                          size_t errsz) {
   cp_render *r;
-  char dir[1024];
+  cp_str dir = {0};
   const char *ver, *ren;
   GLint major = 0, minor = 0, maxs = 1, maxrb = 0;
   if (render_check_size(opts->width, opts->height, err, errsz) != 0) return NULL;
@@ -508,13 +192,13 @@ cp_render *render_create(const char *backend, const cp_anim_opts *opts, const cp
     if (maxs < 2) r->aa = AA_FXAA;
   }
   /* shaders from files */
-  if (render_shader_dir(dir, sizeof dir) != 0) {
+  if (render_shader_dir(&dir) != 0) {
     snprintf(err, errsz, "render: no shader directory: set CARTPEND_SHADER_DIR (looked in %s/shaders and %s)",
              CP_SOURCE_DIR, CP_SHADER_INSTALL_DIR);
     goto fail;
   }
-  if (load_prog(r, dir, "scene.frag", &r->lit, err, errsz) != 0 ||
-      load_prog(r, dir, "flat.frag", &r->flat, err, errsz) != 0)
+  if (load_prog(r, dir.s, "scene.frag", &r->lit, err, errsz) != 0 ||
+      load_prog(r, dir.s, "flat.frag", &r->flat, err, errsz) != 0)
     goto fail;
   /* framebuffers: draw target (multisampled when asked) and resolve target */
   if (make_fbo(r, &r->fbo_draw, &r->rb_color, &r->rb_depth, r->aa == AA_MSAA ? r->samples : 1, err,
@@ -530,11 +214,13 @@ cp_render *render_create(const char *backend, const cp_anim_opts *opts, const cp
     double Lv[3] = {-0.25, 1.0, 0.3}, n = sqrt(Lv[0] * Lv[0] + Lv[1] * Lv[1] + Lv[2] * Lv[2]);
     for (int i = 0; i < 3; i++) r->light[i] = Lv[i] / n;
   }
-  setup_camera(r);
+  render_camera_setup(r);
   log_debug("render", "%s: %s, GL %s, %dx%d, %d samples, shaders from %s", r->ctx.name, r->renderer, ver, r->w,
-            r->h, r->samples, dir);
+            r->h, r->samples, dir.s);
+  str_free(&dir);
   return r;
 fail:
+  str_free(&dir);
   render_destroy(r);
   return NULL;
 }
@@ -615,7 +301,7 @@ static void draw_scene(cp_render *r, const item *it, int n) {
   layout L;
   float c[4];
   int bound = -1;
-  get_layout(&r->s, &L);
+  render_layout_get(&r->s, &L);
   /* the winding flips with the y-flipped projection */
   gl->Enable(GL_DEPTH_TEST);
   gl->DepthFunc(GL_LESS);
@@ -691,7 +377,7 @@ int render_frame_raw(cp_render *r, const cp_frame *f, uint8_t *rgba_out, char *e
     tl_current = r;
   }
   t0 = cp_now();
-  n = build_items(r, f, it);
+  n = render_items_build(r, f, it);
   if (n < 0) {
     snprintf(err, errsz, "render: out of memory building the spring");
     return -1;
@@ -775,69 +461,4 @@ void render_destroy(cp_render *r) {
   free(r->raw);
   mesh_free(&r->helix);
   free(r);
-}
-
-/* ---- CPU post-processing: anti-aliasing and text ------------------------- */
-
-struct cp_post {
-  cp_anim_opts o;        /* copy: overlay flag, time unit, AA choice */
-  int w, h;              /* pixels */
-  uint8_t *luma;         /* FXAA scratch, w*h */
-  cp_overlay *ov;        /* NULL when the overlay is off */
-};
-
-cp_post *render_post_create(const cp_anim_opts *opts, char *err, size_t errsz) {
-  cp_post *p = calloc(1, sizeof *p);
-  if (!p) {
-    snprintf(err, errsz, "render: out of memory");
-    return NULL;
-  }
-  p->o = *opts;
-  p->w = opts->width;
-  p->h = opts->height;
-  if (opts->msaa == 1 && !(p->luma = malloc((size_t)p->w * (size_t)p->h))) {
-    snprintf(err, errsz, "render: out of memory for the anti-aliasing buffer");
-    render_post_destroy(p);
-    return NULL;
-  }
-  if (opts->overlay && !(p->ov = overlay_create(p->w, p->h, err, errsz))) {
-    render_post_destroy(p);
-    return NULL;
-  }
-  return p;
-}
-
-/* overlay text for frame f */
-static void overlay_text(const cp_post *p, const cp_frame *f, char *out, size_t n) {
-  char tline[64];
-  if (p->o.time_in_tau)
-    snprintf(tline, sizeof tline, "\xcf\x84 = %.2f", f->tau);
-  else
-    snprintf(tline, sizeof tline, "t = %.3f s", f->t_s);
-  snprintf(out, n, "%s\n\xce\xbe = %+.4f\n\xce\xb8 = %+.2f\xc2\xb0%s%s", tline, f->xi, f->theta * 180 / M_PI,
-           f->label && f->label[0] ? "\n" : "", f->label ? f->label : "");
-}
-
-int render_post_apply(cp_post *p, const cp_frame *f, const uint8_t *raw, uint8_t *rgb_out, size_t out_stride,
-                      char *err, size_t errsz) {
-  size_t row = (size_t)p->w * 3;
-  if (!out_stride) out_stride = row;
-  if (p->luma)
-    aa_fxaa_rgba(raw, rgb_out, out_stride, p->luma, p->w, p->h);
-  else
-    for (int y = 0; y < p->h; y++)
-      aa_rgba_to_rgb(raw + (size_t)y * (size_t)p->w * 4, rgb_out + (size_t)y * out_stride, (size_t)p->w);
-  if (p->ov) {
-    char text[512];
-    overlay_text(p, f, text, sizeof text);
-    if (overlay_draw(p->ov, rgb_out, out_stride, text, NULL, err, errsz) != 0) return -1;
-  }
-  return 0;
-}
-
-void render_post_destroy(cp_post *p) {
-  if (!p) return;
-  overlay_destroy(p->ov);
-  free(p->luma);
-  free(p);
 }

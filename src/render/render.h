@@ -21,6 +21,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "buf.h"
 #include "case.h"
 
 /* One frame's state, already sampled at the frame time. */
@@ -151,8 +152,9 @@ void render_cart_center(const cp_render *r, double X_m, double p[3]);
 /* Free everything (accepts NULL). */
 void render_destroy(cp_render *r);
 
-/* Directory the shaders are read from (see the header comment); writes it
- * into out and returns 0, or -1 if none of the candidates holds scene.vert. */
-int render_shader_dir(char *out, size_t outsz);
+/* Directory the shaders are read from (see the header comment) into out
+ * (replacing its text); 0, or -1 if none of the candidates holds scene.vert
+ * (out then names the install folder) or out of memory. */
+int render_shader_dir(cp_str *out);
 
 #endif

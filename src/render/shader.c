@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "buf.h"
 #include "fs.h"
 
 /* Compile one file; on failure err gets the file name and the info log. */
@@ -40,17 +41,19 @@ static int compile(const cp_gl *gl, const char *path, GLenum type, GLuint *out, 
 
 int shader_build(const cp_gl *gl, const char *dir, const char *vs_name, const char *fs_name, GLuint *prog,
                  char *err, size_t errsz) {
-  char vpath[1200], fpath[1200], log[4096] = "";
+  char log[4096] = "";
+  cp_str vpath = {0}, fpath = {0};
   GLuint vs = 0, fsh = 0, p;
   GLint ok = 0;
-  if (fs_join(vpath, sizeof vpath, dir, vs_name) != 0 || fs_join(fpath, sizeof fpath, dir, fs_name) != 0) {
-    snprintf(err, errsz, "shader path too long: %s", dir);
-    return -1;
+  int rc = -1;
+  if (str_path(&vpath, dir, vs_name) != 0 || str_path(&fpath, dir, fs_name) != 0) {
+    snprintf(err, errsz, "shader_build: out of memory");
+    goto done;
   }
-  if (compile(gl, vpath, GL_VERTEX_SHADER, &vs, err, errsz) != 0) return -1;
-  if (compile(gl, fpath, GL_FRAGMENT_SHADER, &fsh, err, errsz) != 0) {
+  if (compile(gl, vpath.s, GL_VERTEX_SHADER, &vs, err, errsz) != 0) goto done;
+  if (compile(gl, fpath.s, GL_FRAGMENT_SHADER, &fsh, err, errsz) != 0) {
     gl->DeleteShader(vs);
-    return -1;
+    goto done;
   }
   p = gl->CreateProgram();
   gl->AttachShader(p, vs);
@@ -64,10 +67,14 @@ int shader_build(const cp_gl *gl, const char *dir, const char *vs_name, const ch
   gl->GetProgramiv(p, GL_LINK_STATUS, &ok);
   if (!ok) {
     gl->GetProgramInfoLog(p, (GLsizei)sizeof log, NULL, log);
-    snprintf(err, errsz, "%s + %s: link failed:\n%s", vpath, fpath, log);
+    snprintf(err, errsz, "%s + %s: link failed:\n%s", vpath.s, fpath.s, log);
     gl->DeleteProgram(p);
-    return -1;
+    goto done;
   }
   *prog = p;
-  return 0;
+  rc = 0;
+done:
+  str_free(&vpath);
+  str_free(&fpath);
+  return rc;
 }

@@ -1,0 +1,203 @@
+/* plot_geom.c: data -> device coordinates, clipping, M4 decimation of long
+ * series, and the hit counts that place legends and labels. */
+#include "plot_int.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* ---- geometry: mapping, decimation, clipping ----------------------------- */
+
+double pli_map_x(const pl_axes *a, double x) {
+  return a->px + (x - a->x0) / (a->x1 - a->x0) * a->pw;
+}
+
+double pli_map_y(const pl_axes *a, double y) {
+  if (a->ylog) y = y > 0.0 ? log10(y) : NAN;
+  return a->py + a->ph - (y - a->y0) / (a->y1 - a->y0) * a->ph;
+}
+
+/* Liang-Barsky: clip segment p->q to the rectangle; 0 if nothing is left. */
+static int clip_segment(double r[4], double *x0, double *y0, double *x1, double *y1) {
+  double dx = *x1 - *x0, dy = *y1 - *y0;
+  double p[4] = {-dx, dx, -dy, dy};
+  double q[4] = {*x0 - r[0], r[2] - *x0, *y0 - r[1], r[3] - *y0};
+  double t0 = 0.0, t1 = 1.0;
+  for (int i = 0; i < 4; i++) {
+    if (p[i] == 0.0) {
+      if (q[i] < 0.0) return 0;
+    } else {
+      double t = q[i] / p[i];
+      if (p[i] < 0.0) {
+        if (t > t1) return 0;
+        if (t > t0) t0 = t;
+      } else {
+        if (t < t0) return 0;
+        if (t < t1) t1 = t;
+      }
+    }
+  }
+  double ax = *x0 + t0 * dx, ay = *y0 + t0 * dy;
+  double bx = *x0 + t1 * dx, by = *y0 + t1 * dy;
+  *x0 = ax;
+  *y0 = ay;
+  *x1 = bx;
+  *y1 = by;
+  return 1;
+}
+
+static void sink_segment(seg_sink *k, double rect[4], double ax, double ay, double bx, double by) {
+  if (!clip_segment(rect, &ax, &ay, &bx, &by)) {
+    k->have_last = 0;
+    return;
+  }
+  if (k->cr) {
+    if (!k->have_last || ax != k->lx || ay != k->ly) cairo_move_to(k->cr, ax, ay);
+    cairo_line_to(k->cr, bx, by);
+  } else {
+    double cx0 = ax, cy0 = ay, cx1 = bx, cy1 = by;
+    if (clip_segment(k->box, &cx0, &cy0, &cx1, &cy1)) k->hits++;
+  }
+  k->lx = bx;
+  k->ly = by;
+  k->have_last = 1;
+}
+
+typedef struct {
+  double X, Y;
+  int fl;
+} dpt;
+
+/* Walk series s in device space: M4 decimation per column of width colw
+ * (first, min, max, last of each run of points in one column), NaN breaks,
+ * and the segments of style want (0 stable, 1 unstable) go to the sink.  A
+ * segment between points of different flags is split at its midpoint. */
+void pli_walk_series(const pl_axes *a, const series *s, double colw, int want, seg_sink *k) {
+  double rect[4] = {a->px - 1.0, a->py - 1.0, a->px + a->pw + 1.0, a->py + a->ph + 1.0};
+  dpt prev = {0, 0, 0};
+  int have_prev = 0, nb = 0;
+  double bcol = 0.0;
+  size_t imin = 0, imax = 0;
+  dpt first = {0, 0, 0}, mn = {0, 0, 0}, mx = {0, 0, 0}, last = {0, 0, 0};
+  size_t ifirst = 0, ilast = 0;
+  k->have_last = 0;
+
+  for (size_t i = 0; i <= s->n; i++) {
+    int brk = 1;
+    dpt c = {0, 0, 0};
+    if (i < s->n) {
+      double x = s->x[i], y = s->y[i];
+      if (isfinite(x) && isfinite(y) && fabs(x) <= MAX_ABS && fabs(y) <= MAX_ABS) {
+        c.X = pli_map_x(a, x);
+        c.Y = pli_map_y(a, y);
+        c.fl = s->flag ? (s->flag[i] != 0) : 0;
+        brk = !(isfinite(c.X) && isfinite(c.Y));
+      }
+    }
+    double col = brk ? 0.0 : floor(c.X / colw);
+    /* flush the bucket on a break or a new column */
+    if (nb > 0 && (brk || col != bcol)) {
+      /* order the bucket's extreme points by index */
+      int m = 0;
+      size_t idx[4] = {ifirst, imin, imax, ilast};
+      dpt pts[4] = {first, mn, mx, last};
+      for (int u = 0; u < 4; u++) {
+        int dup = 0;
+        for (int w = 0; w < m; w++)
+          if (idx[w] == idx[u]) dup = 1;
+        if (dup) continue;
+        idx[m] = idx[u];
+        pts[m] = pts[u];
+        m++;
+      }
+      for (int u = 1; u < m; u++)
+        for (int w = u; w > 0 && idx[w - 1] > idx[w]; w--) {
+          size_t ti = idx[w];
+          idx[w] = idx[w - 1];
+          idx[w - 1] = ti;
+          dpt tp = pts[w];
+          pts[w] = pts[w - 1];
+          pts[w - 1] = tp;
+        }
+      for (int u = 0; u < m; u++) {
+        dpt p = pts[u];
+        if (have_prev) {
+          if (prev.fl == p.fl) {
+            if (p.fl == want) sink_segment(k, rect, prev.X, prev.Y, p.X, p.Y);
+            else k->have_last = 0;
+          } else {
+            double mxp = 0.5 * (prev.X + p.X), myp = 0.5 * (prev.Y + p.Y);
+            if (prev.fl == want) sink_segment(k, rect, prev.X, prev.Y, mxp, myp);
+            else k->have_last = 0;
+            if (p.fl == want) sink_segment(k, rect, mxp, myp, p.X, p.Y);
+            else k->have_last = 0;
+          }
+        }
+        prev = p;
+        have_prev = 1;
+      }
+      nb = 0;
+    }
+    if (brk) {
+      have_prev = 0;
+      k->have_last = 0;
+      continue;
+    }
+    if (nb == 0) {
+      bcol = col;
+      first = mn = mx = last = c;
+      ifirst = imin = imax = ilast = i;
+      nb = 1;
+    } else {
+      if (c.Y < mn.Y) {
+        mn = c;
+        imin = i;
+      }
+      if (c.Y > mx.Y) {
+        mx = c;
+        imax = i;
+      }
+      last = c;
+      ilast = i;
+      nb++;
+    }
+  }
+}
+
+
+int pli_valid_y(const pl_axes *a, double y) {
+  return isfinite(y) && fabs(y) <= MAX_ABS && (!a->ylog || y > 0.0);
+}
+
+int pli_valid_x(double x) { return isfinite(x) && fabs(x) <= MAX_ABS; }
+
+void pli_panel_name(const pl_axes *a, char *out, size_t n) {
+  snprintf(out, n, "panel (%c)", 'a' + a->row * a->fig->o.cols + a->col);
+}
+
+/* Data segments and marker lines crossing box b (pt). */
+long pli_legend_hits(const pl_axes *a, const double b[4], double colw) {
+  long hits = 0;
+  for (int k = 0; k < a->ns; k++) {
+    for (int want = 0; want < 2; want++) {
+      seg_sink sk;
+      memset(&sk, 0, sizeof sk);
+      memcpy(sk.box, b, sizeof sk.box);
+      pli_walk_series(a, &a->s[k], colw, want, &sk);
+      hits += sk.hits;
+    }
+    if (a->s[k].st.width_pt == 0.0 || a->s[k].n < 2) {
+      /* marker-only series: count the points inside */
+      for (size_t i = 0; i < a->s[k].n; i++) {
+        double X = pli_map_x(a, a->s[k].x[i]), Y = pli_map_y(a, a->s[k].y[i]);
+        if (X >= b[0] && X <= b[2] && Y >= b[1] && Y <= b[3]) hits++;
+      }
+    }
+  }
+  for (int k = 0; k < a->nv; k++) {
+    double X = pli_map_x(a, a->v[k].x);
+    if (X >= b[0] - 2 && X <= b[2] + 2) hits += 5;
+  }
+  return hits;
+}
