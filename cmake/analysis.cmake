@@ -25,6 +25,7 @@ if(TARGET cp_exact OR EXISTS ${CMAKE_SOURCE_DIR}/cmake/exact.cmake)
   # the stage's registry and driver (analysis.c) and its methods' run functions (methods.c)
   add_library(cp_analysis STATIC src/analysis/analysis.c src/analysis/methods.c src/analysis/modal_run.c
               src/analysis/hb_run.c)
+  target_sources(cp_analysis PRIVATE src/analysis/outputs.c) # exact_at.csv, events.csv
   target_link_libraries(cp_analysis PUBLIC cp_slowflow cp_exact cp_core)
   cp_add_test(test_analysis cp_analysis)
   cp_add_test(test_fold2p cp_analysis) # also the stage's hb and fold2p rows
@@ -41,3 +42,4 @@ if(TARGET cp_exact OR EXISTS ${CMAKE_SOURCE_DIR}/cmake/exact.cmake)
   add_executable(modal_accuracy bench/modal_accuracy.c)
   target_link_libraries(modal_accuracy PRIVATE cp_modal_cmp cp_core cp_warnings)
 endif()
+cp_add_test(test_outputs cp_analysis) # the files a user builds on (tests/test_outputs.c)

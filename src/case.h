@@ -19,6 +19,7 @@
 #define CP_TEXT_MAX 2048
 #define CP_PATH_MAX 1024
 #define CP_MAX_WARN 16
+#define CP_EXACT_AT_MAX 64 /* sigma1 values of analysis.exact_at */
 
 /* Load-time caps (README "Case files: limits"); each refusal names file:line:col. */
 #define CP_CASE_MAX_BYTES (1L << 20)  /* a case file's size */
@@ -67,6 +68,13 @@ typedef struct {
   int hb;                 /* harmonic balance of the full equations (hb.h) beside shooting */
   char fold2p[8];         /* second parameter of the fold and NS curves (fold2p.h; "" none) */
   double fold2p_range[2]; /* its range ([0, 0]: q/4 .. 3q of the case's value) */
+  double shoot_rtol, shoot_atol; /* CVODE tolerances of one shooting period (exact, sweeps, exact_at) */
+  double shoot_tol;       /* |y(T) - y(0)|_inf accepted as periodic (Newton, continuation corrector) */
+  int shoot_samples;      /* samples per period for harmonics, peak-to-peak and sampled orbits */
+  double slowflow_rtol, slowflow_atol; /* CVODE tolerances of the slow-flow time histories */
+  double exact_at[CP_EXACT_AT_MAX]; /* sigma1 values of exact_at.csv (n_exact_at of them) */
+  int n_exact_at;
+  int exact_at_orbits;    /* also exact_at_orbits.csv: each orbit sampled over its period */
 } cp_analysis_opts;
 
 /* Animation and still-frame options. */

@@ -42,6 +42,10 @@ static const double D_WINDOWS[2] = {100.0, 200.0};
 #define ENUM(s, k, field, d, w, hp) {s, k, CP_KEY_ENUM, FLD(field), .dflt = d, .words = w, .flags = SW, .help = hp}
 #define VEC(s, k, field, n, d, l, h, fl, hp) \
   {s, k, CP_KEY_LIST, FLD(field), .vdflt = d, .lo = l, .hi = h, .flags = fl, .nmin = n, .nmax = n, .help = hp}
+/* a list of 0..n numbers, empty by default, its count in cnt */
+#define VECN(s, k, field, cnt, n, l, h, fl, hp)                                                                   \
+  {s, k, CP_KEY_LIST, FLD(field), .lo = l, .hi = h, .flags = fl, .nmin = 0, .nmax = n,                          \
+   .cnt_off = offsetof(cp_case, cnt), .help = hp}
 #define PAR(k, g, d, l, fl, u, hp) \
   {"parameters", k, CP_KEY_NUM, .dflt = d, .lo = l, .hi = NOLIM, .flags = CP_KF_PARAM | SW | (fl), .param = g, .unit = u, .help = hp}
 
@@ -107,6 +111,20 @@ const cp_keydef CP_KEYS[] = {
           "continue the folds and Neimark-Sacker points of the harmonic-balance response in this parameter (f, c1, c2, K, mu, alpha)"),
     VEC("analysis", "fold2p_range", analysis.fold2p_range, 2, D_ZERO2, -NOLIM, NOLIM, 0,
         "range of the fold2p parameter ([0, 0]: a quarter to three times the case's value)"),
+    NUM("analysis", "shoot_rtol", analysis.shoot_rtol, 1e-10, 0, 1e-3, SW | POS, "",
+        "CVODE relative tolerance of a shooting period (exact, sweeps, exact_at)"),
+    NUM("analysis", "shoot_atol", analysis.shoot_atol, 1e-12, 0, 1e-3, SW | POS, "", "its absolute tolerance"),
+    NUM("analysis", "shoot_tol", analysis.shoot_tol, 1e-9, 0, 1e-3, SW | POS, "",
+        "periodicity accepted by Newton and the continuation (max norm of y(T) - y(0))"),
+    INT("analysis", "shoot_samples", analysis.shoot_samples, 128, 8, 65536, "",
+        "samples per period for the harmonics, peak-to-peak amplitudes and sampled orbits"),
+    NUM("analysis", "slowflow_rtol", analysis.slowflow_rtol, 1e-10, 0, 1e-3, SW | POS, "",
+        "CVODE relative tolerance of the slow-flow time histories"),
+    NUM("analysis", "slowflow_atol", analysis.slowflow_atol, 1e-12, 0, 1e-3, SW | POS, "", "their absolute tolerance"),
+    VECN("analysis", "exact_at", analysis.exact_at, analysis.n_exact_at, CP_EXACT_AT_MAX, -1, NOLIM, POS,
+         "exact periodic orbits at these sigma1 (exact_at.csv: initial state, period, amplitudes, Floquet multipliers)"),
+    BOOL("analysis", "exact_at_orbits", analysis.exact_at_orbits, 0,
+         "also exact_at_orbits.csv: each exact_at orbit sampled shoot_samples times over its period"),
 
     BOOL("animation", "enabled", anim.enabled, 1, "render frames and a still"),
     INT("animation", "width", anim.width, 1280, 16, 8192, "pixels", "picture width (width x height at most 7680 x 4320 pixels)"),
@@ -230,9 +248,9 @@ void key_default(const cp_keydef *k, char *f, int *count) {
     case CP_KEY_BOOL:
     case CP_KEY_ENUM: *(int *)(void *)f = (int)k->dflt; break;
     case CP_KEY_STR: snprintf(f, k->size, "%s", k->sdflt ? k->sdflt : ""); break;
-    case CP_KEY_LIST:
-      memcpy(f, k->vdflt, (size_t)k->nmax * sizeof(double));
-      if (count) *count = k->nmax;
+    case CP_KEY_LIST: /* no vdflt: an empty list (VECN) */
+      if (k->vdflt) memcpy(f, k->vdflt, (size_t)k->nmax * sizeof(double));
+      if (count) *count = k->vdflt ? k->nmax : 0;
       break;
   }
 }
@@ -308,7 +326,7 @@ static void key_default_text(const cp_keydef *k, cp_str *s) {
     case CP_KEY_STR: str_add(s, k->sdflt && k->sdflt[0] ? "" : "—"); if (k->sdflt && k->sdflt[0]) str_addf(s, "`%s`", k->sdflt); break;
     case CP_KEY_LIST:
       str_add(s, "`[");
-      for (int i = 0; i < k->nmax; i++) num_text(a, sizeof a, k->vdflt[i]), str_addf(s, "%s%s", i ? ", " : "", a);
+      for (int i = 0; k->vdflt && i < k->nmax; i++) num_text(a, sizeof a, k->vdflt[i]), str_addf(s, "%s%s", i ? ", " : "", a);
       str_add(s, "]`");
       break;
   }
@@ -322,7 +340,9 @@ static void key_range_text(const cp_keydef *k, cp_str *s) {
     case CP_KEY_NUM:
     case CP_KEY_INT:
     case CP_KEY_LIST:
-      if (k->type == CP_KEY_LIST) str_addf(s, "%d numbers", k->nmax), str_add(s, k->lo > -NOLIM || k->hi < NOLIM ? ", each " : "");
+      if (k->type == CP_KEY_LIST)
+        str_addf(s, "%s%d numbers", k->nmin < k->nmax ? "up to " : "", k->nmax),
+            str_add(s, k->lo > -NOLIM || k->hi < NOLIM ? ", each " : "");
       if (k->lo <= -NOLIM && k->hi >= NOLIM) {
         if (k->type != CP_KEY_LIST) str_add(s, k->type == CP_KEY_INT ? "integer" : "any");
       } else if (k->hi >= NOLIM) {

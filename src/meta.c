@@ -33,7 +33,29 @@ static void kv(FILE *fp, const char *k, double v, int last) {
   fputs(last ? "\n" : ",\n", fp);
 }
 
-int meta_write(const cp_case *c, const cp_sim_stats *st, const char *path, char *err, size_t errsz) {
+int meta_energy_drift(const cp_case *c, const cp_traj *tr, double *e0, double *max_rel, double *final_rel,
+                      const char **why) {
+  *e0 = *max_rel = *final_rel = NAN;
+  if (!tr || tr->n == 0) return *why = "no trajectory", 0;
+  /* the small-angle model keeps a cubic term without its potential
+   * (docs/theory.md §1): its energy changes even without damping and forcing */
+  if (c->model != CP_MODEL_FULL) return *why = "the small-angle model (8)-(9) does not conserve energy", 0;
+  if (c->par.c1 != 0.0 || c->par.c2 != 0.0 || c->par.f != 0.0) return *why = "damped or forced: E is not conserved", 0;
+  double E0 = model_energy(&c->par, c->model, tr->y);
+  *e0 = E0;
+  if (!(E0 > 0.0)) return *why = "at rest: E0 = 0", 0;
+  double worst = 0.0, d = 0.0;
+  for (size_t i = 0; i < tr->n; i++) {
+    d = fabs(model_energy(&c->par, c->model, tr->y + 4 * i) - E0) / E0;
+    worst = fmax(worst, d);
+  }
+  *max_rel = worst;
+  *final_rel = d;
+  *why = "";
+  return 1;
+}
+
+int meta_write(const cp_case *c, const cp_sim_stats *st, const cp_traj *tr, const char *path, char *err, size_t errsz) {
   cp_ofile o;
   if (ofile_open(&o, path, err, errsz) != 0) return -1;
   FILE *fp = o.fp;
@@ -111,6 +133,21 @@ int meta_write(const cp_case *c, const cp_sim_stats *st, const char *path, char 
   kv(fp, "rhs_evals_per_unit_tau", st ? (double)st->nrhs / (c->tau1 - c->tau0) : NAN, 0);
   kv(fp, "error_test_failures", st ? (double)st->netf : NAN, 0);
   kv(fp, "seconds", st ? st->seconds : NAN, 1);
+  /* unforced, undamped: E of (6)-(7) is conserved, its drift measures the integration */
+  double e0, dmax, dend;
+  const char *why = "";
+  int cons = meta_energy_drift(c, tr, &e0, &dmax, &dend, &why);
+  fprintf(fp, "  },\n  \"energy\": {\n    \"conserved\": %s,\n", cons ? "true" : "false");
+  if (cons) {
+    fputs("    \"unit\": \"J l^2 omega1^2\",\n", fp);
+    kv(fp, "E0", e0, 0);
+    kv(fp, "max_rel_drift", dmax, 0);
+    kv(fp, "final_rel_drift", dend, 1);
+  } else {
+    fputs("    \"why\": ", fp);
+    json_string(fp, why);
+    fputc('\n', fp);
+  }
   fputs("  },\n  \"warnings\": [", fp);
   for (int i = 0; i < c->nwarn; i++) {
     json_string(fp, c->warn[i]);

@@ -14,13 +14,13 @@
 #include "fs.h"
 #include "log.h"
 
-#define MAGIC "cartpend-result 3\n"
+#define MAGIC "cartpend-result 4\n"
 
 /* Every field of these is written below: a change of the structs must come
  * with a change of res_save/res_load (and MAGIC), or a loaded result would
  * silently lack it.  The sizes are those of x86-64 and aarch64 (LP64). */
-_Static_assert(sizeof(void *) != 8 || sizeof(analysis_out) == 176, "analysis_out changed: update results.c");
-_Static_assert(sizeof(void *) != 8 || sizeof(analysis_result) == 8528,
+_Static_assert(sizeof(void *) != 8 || sizeof(analysis_out) == 184, "analysis_out changed: update results.c");
+_Static_assert(sizeof(void *) != 8 || sizeof(analysis_result) == 8968,
                "analysis_result changed: update results.c");
 _Static_assert(sizeof(void *) != 8 || sizeof(analysis_branch) == 48, "analysis_branch changed: update results.c");
 _Static_assert(sizeof(void *) != 8 || sizeof(analysis_history) == 304, "analysis_history changed: update results.c");
@@ -81,6 +81,13 @@ static void w_out(FILE *fp, const analysis_out *m) {
     w_f64(fp, e->b);
     w_i64(fp, e->before);
     w_i64(fp, e->after);
+  }
+  w_i64(fp, m->evorb != NULL); /* the orbit at each event (exact) */
+  for (int i = 0; m->evorb && i < m->nevent; i++) {
+    w_i64(fp, m->evorb[i].ok);
+    for (int k = 0; k < 4; k++) w_f64(fp, m->evorb[i].y0[k]);
+    for (int k = 0; k < 4; k++) w_f64(fp, m->evorb[i].mult_re[k]);
+    for (int k = 0; k < 4; k++) w_f64(fp, m->evorb[i].mult_im[k]);
   }
   w_i64(fp, m->nfold);
   w_i64(fp, m->nhopf);
@@ -315,6 +322,13 @@ static void r_out(rd *r, analysis_out *m) {
     e->b = r_f64(r);
     e->before = (int)r_i64(r);
     e->after = (int)r_i64(r);
+  }
+  if (r_i64(r) && m->nevent > 0 && !r->bad && !(m->evorb = calloc((size_t)m->nevent, sizeof *m->evorb))) r->bad = 1;
+  for (int i = 0; m->evorb && i < m->nevent && !r->bad; i++) {
+    m->evorb[i].ok = (int)r_i64(r);
+    for (int k = 0; k < 4; k++) m->evorb[i].y0[k] = r_f64(r);
+    for (int k = 0; k < 4; k++) m->evorb[i].mult_re[k] = r_f64(r);
+    for (int k = 0; k < 4; k++) m->evorb[i].mult_im[k] = r_f64(r);
   }
   m->nfold = (int)r_i64(r);
   m->nhopf = (int)r_i64(r);

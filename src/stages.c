@@ -30,7 +30,7 @@ int stage_simulate(const pipe_opts *o, case_run *r) {
   int rc = -1;
   if (sim_trajectory(r->c, &r->traj, &r->st, r->err, sizeof r->err) != 0) goto done;
   if (!case_file(r, &p, "trajectory.csv") || sim_write_csv(r->c, &r->traj, p.s, r->err, sizeof r->err) != 0) goto done;
-  if (!case_file(r, &p, "meta.json") || meta_write(r->c, &r->st, p.s, r->err, sizeof r->err) != 0) goto done;
+  if (!case_file(r, &p, "meta.json") || meta_write(r->c, &r->st, &r->traj, p.s, r->err, sizeof r->err) != 0) goto done;
   log_info("sim", "%s: %zu samples, %ld steps, %ld rhs evals (%.0f per unit tau), %.3f s", r->c->name, r->traj.n,
            r->st.nsteps, r->st.nrhs, (double)r->st.nrhs / (r->c->tau1 - r->c->tau0), r->st.seconds);
   rc = 0;

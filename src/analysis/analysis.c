@@ -36,6 +36,8 @@ static int exact_on(const cp_case *c) { return c->analysis.exact; }
 static int sweeps_on(const cp_case *c) { return c->analysis.sweeps; }
 static int hb_on(const cp_case *c) { return c->analysis.hb; }
 static int fold2p_on(const cp_case *c) { return c->analysis.fold2p[0] != '\0'; }
+static int exact_at_on(const cp_case *c) { return c->analysis.n_exact_at > 0; }
+static int events_on(const cp_case *c) { return c->analysis.exact || c->analysis.hb || fold2p_on(c); }
 
 const analysis_method analysis_methods[ANALYSIS_NMETHOD] = {
     {ANALYSIS_MMS, "mms", "multiple scales, second order", "MMS", 0, always, analysis_run_mms, "mms.csv"},
@@ -53,6 +55,10 @@ const analysis_method analysis_methods[ANALYSIS_NMETHOD] = {
      "hb_frc.csv"},
     {ANALYSIS_FOLD2P, "fold2p", "fold and Neimark-Sacker curves (harmonic balance)", "fold2p", 0, fold2p_on,
      analysis_run_fold2p, "folds_2p.csv, ns_2p.csv"},
+    {ANALYSIS_EXACT_AT, "exact_at", "exact orbits at chosen sigma1", "exact_at", 0, exact_at_on, analysis_run_exact_at,
+     "exact_at.csv, exact_at_orbits.csv"},
+    {ANALYSIS_EVENTS, "events", "bifurcation events of every method", "events", 0, events_on, analysis_run_events,
+     "events.csv"},
     {ANALYSIS_ACCURACY, "accuracy", "errors against the exact response", "accuracy", 0, exact_on,
      analysis_run_accuracy, "summary.json (err_vs_exact of each method)"},
 };
@@ -127,6 +133,7 @@ static void out_free(analysis_out *m) {
   free(m->br);
   free(m->iv);
   free(m->ev);
+  free(m->evorb);
   memset(m, 0, sizeof *m);
 }
 

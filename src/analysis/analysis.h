@@ -21,6 +21,11 @@
  *              Floquet stability, events checked against exact's (hb.h);  hb_frc.csv
  *   fold2p     fold and Neimark-Sacker curves in (sigma1, analysis.fold2p),
  *              cusps (fold2p.h);                     folds_2p.csv, ns_2p.csv
+ *   exact_at   exact periodic orbits at the sigma1 of analysis.exact_at (with
+ *              exact on: every orbit on its branches there);
+ *                                          exact_at.csv (, exact_at_orbits.csv)
+ *   events     every method's folds, Neimark-Sacker and other points, and the
+ *              fold2p cusps, in one file;                            events.csv
  *   accuracy   every branch method's errors against the exact response
  * and summary.json of all of them.  Files are written to a temporary name and
  * renamed; every CSV starts with a '#' label line naming the method. */
@@ -48,6 +53,8 @@ typedef enum {
   ANALYSIS_SWEEPS,
   ANALYSIS_HB,
   ANALYSIS_FOLD2P,
+  ANALYSIS_EXACT_AT,
+  ANALYSIS_EVENTS,
   ANALYSIS_ACCURACY,
   ANALYSIS_NMETHOD
 } analysis_id;
@@ -90,6 +97,13 @@ typedef struct {
   int before, after;    /* classes either side; ANALYSIS_UNKNOWN if not recorded */
 } analysis_event;
 
+/* The periodic orbit at an event (orbit methods), when it was described. */
+typedef struct {
+  int ok;               /* 1: described */
+  double y0[4];         /* state at forcing phase 0 */
+  double mult_re[4], mult_im[4]; /* Floquet multipliers */
+} analysis_event_orbit;
+
 /* What one method found (branches: steady states, orbits or sweeps). */
 typedef struct {
   int done;                   /* computed */
@@ -101,6 +115,7 @@ typedef struct {
   analysis_interval *iv;      /* ninterval, owned */
   int nevent;
   analysis_event *ev;         /* nevent, owned */
+  analysis_event_orbit *evorb;/* nevent or NULL, owned: the orbit at each event (exact) */
   int nfold, nhopf;           /* folds, and Hopf-type points (for (34): collisions) */
   double peak_a, peak_sigma1; /* largest a on any branch and where */
   int have_gamma;

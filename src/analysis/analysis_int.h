@@ -31,6 +31,10 @@ typedef struct {
 } analysis_file;
 int analysis_file_open(analysis_file *f, const char *dir, const char *name, char *err, size_t errsz);
 int analysis_file_commit(analysis_file *f, char *err, size_t errsz);
+/* analysis_file_open, then the '#' label line (fmt, ...) and the header
+ * line; the file's stream, or NULL + err (outputs.c). */
+FILE *analysis_csv_open(analysis_file *f, const char *dir, const char *name, const char *header, char *err,
+                        size_t errsz, const char *fmt, ...) __attribute__((format(printf, 7, 8)));
 
 /* n points of a branch (all arrays; freed by analysis_result_free). */
 int analysis_branch_alloc(analysis_branch *b, int n);
@@ -66,5 +70,13 @@ int analysis_run_hb(analysis_ctx *x, char *err, size_t errsz);
 int analysis_run_fold2p(analysis_ctx *x, char *err, size_t errsz);
 int analysis_run_modal(analysis_ctx *x, char *err, size_t errsz);    /* modal_run.c */
 int analysis_run_accuracy(analysis_ctx *x, char *err, size_t errsz); /* modal_run.c */
+/* exact orbits at analysis.exact_at, events.csv (outputs.c) */
+int analysis_run_exact_at(analysis_ctx *x, char *err, size_t errsz);
+int analysis_run_events(analysis_ctx *x, char *err, size_t errsz);
+/* The exact row's part of exact_at: the orbits at analysis.exact_at on the
+ * branches of fr (all coexisting ones), traced by s; exact_at.csv. */
+int analysis_exact_at_write(analysis_ctx *x, shooter *s, const shoot_frc *fr, char *err, size_t errsz);
+/* The case's shooting options (analysis.shoot_*). */
+void analysis_shoot_opts(const cp_case *c, shoot_opts *o);
 
 #endif

@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "analysis_int.h"
+#include "csv.h"
 #include "frc.h"
 #include "log.h"
 #include "mms.h"
@@ -15,6 +16,20 @@
 static int oom(char *err, size_t errsz, const char *what) {
   cp_errf(err, errsz, "analysis: out of memory (%s)", what);
   return -1;
+}
+
+/* ------------------------------------------------------------ CSV rows */
+
+/* One row: lead (the row's first fields, e.g. "3," or "", as text), the n
+ * numbers at full precision (csv.h), then tail (",stable,1", or NULL). */
+static void row(FILE *fp, const char *lead, const double *v, int n, const char *tail) {
+  fputs(lead, fp);
+  for (int i = 0; i < n; i++) {
+    if (i) fputc(',', fp);
+    csv_num(fp, v[i]);
+  }
+  if (tail) fputs(tail, fp);
+  fputc('\n', fp);
 }
 
 /* ------------------------------------------------------------ MMS */
@@ -55,21 +70,21 @@ int analysis_run_mms(analysis_ctx *x, char *err, size_t errsz) {
   r->out[ANALYSIS_MMS].done = 1;
   if (!x->outdir) return 0;
   analysis_file f;
-  if (analysis_file_open(&f, x->outdir, "mms.csv", err, errsz) != 0) return -1;
-  FILE *fp = f.fp;
-  fprintf(fp, "# multiple-scales reconstruction, second order (paper §3, eqs. 18-27, reconstitution of A, B); A(0) = "
-              "%.10g%+.10gi, B(0) = %.10g%+.10gi; exact: %s\n",
-          m.A0[0], m.A0[1], m.B0[0], m.B0[1],
-          tr ? (c->model == CP_MODEL_FULL ? "CVODE, full equations (6)-(7)" : "CVODE, small-angle equations (8)-(9)")
-             : "not given");
-  fprintf(fp, "tau,xi_mms,theta_mms,xi_exact,theta_exact,err_xi,err_theta\n");
+  FILE *fp = analysis_csv_open(
+      &f, x->outdir, "mms.csv", "tau,xi_mms,theta_mms,xi_exact,theta_exact,err_xi,err_theta", err, errsz,
+      "multiple-scales reconstruction, second order (paper §3, eqs. 18-27, reconstitution of A, B); A(0) = "
+      "%.17g%+.17gi, B(0) = %.17g%+.17gi; exact: %s",
+      m.A0[0], m.A0[1], m.B0[0], m.B0[1],
+      tr ? (c->model == CP_MODEL_FULL ? "CVODE, full equations (6)-(7)" : "CVODE, small-angle equations (8)-(9)")
+         : "not given");
+  if (!fp) return -1;
   for (size_t i = 0; i < n; i++) {
     if (tr) {
       double xe = tr->y[4 * i], te = tr->y[4 * i + 2];
-      fprintf(fp, "%.10g,%.12g,%.12g,%.12g,%.12g,%.6g,%.6g\n", tau[i], r->mms_xi[i], r->mms_th[i], xe, te,
-              r->mms_xi[i] - xe, r->mms_th[i] - te);
+      row(fp, "", (double[]){tau[i], r->mms_xi[i], r->mms_th[i], xe, te, r->mms_xi[i] - xe, r->mms_th[i] - te}, 7,
+          NULL);
     } else {
-      fprintf(fp, "%.10g,%.12g,%.12g,,,,\n", tau[i], r->mms_xi[i], r->mms_th[i]);
+      row(fp, "", (double[]){tau[i], r->mms_xi[i], r->mms_th[i]}, 3, ",,,,");
     }
   }
   return analysis_file_commit(&f, err, errsz);
@@ -110,7 +125,8 @@ static int history(analysis_ctx *x, sf_kind k, char *err, size_t errsz) {
     if (fabs(u0[1]) < a_floor) u0[1] = a_floor;
   }
   size_t nout = 0;
-  h->ok = sf_integrate(k, P, u0, tau, n, h->u, &nout, h->err, sizeof h->err) == 0;
+  h->ok = sf_integrate_tol(k, P, u0, tau, n, c->analysis.slowflow_rtol, c->analysis.slowflow_atol, h->u, &nout, h->err,
+                           sizeof h->err) == 0;
   h->n = nout;
   if (!h->ok) analysis_warn(r, "%s", h->err);
   for (size_t i = 0; i < h->n; i++) {
@@ -120,38 +136,55 @@ static int history(analysis_ctx *x, sf_kind k, char *err, size_t errsz) {
   }
   if (!x->outdir) return 0;
   analysis_file f;
-  if (analysis_file_open(&f, x->outdir, k == SF_PAPER34 ? "slowflow_paper34.csv" : "slowflow_corrected.csv", err,
-                         errsz) != 0)
-    return -1;
-  FILE *fp = f.fp;
-  fprintf(fp, "# %s integrated with CVODE (BDF, rtol 1e-10); sigma1 = %.10g, sigma2 = %.10g; theta1, theta2: modified "
-              "phases of (32); delta, gamma: the figures' phases%s%s\n",
-          sf_name(k), P->sigma1, P->sigma2, h->ok ? "" : "; stopped: ", h->ok ? "" : h->err);
-  fprintf(fp, "tau,a,b,theta1,theta2,delta,gamma\n");
+  FILE *fp = analysis_csv_open(&f, x->outdir, k == SF_PAPER34 ? "slowflow_paper34.csv" : "slowflow_corrected.csv",
+                               "tau,a,b,theta1,theta2,delta,gamma", err, errsz,
+                               "%s integrated with CVODE (BDF, rtol %g, atol %g); sigma1 = %.17g, sigma2 = %.17g; "
+                               "theta1, theta2: modified phases of (32); delta, gamma: the figures' phases%s%s",
+                               sf_name(k), c->analysis.slowflow_rtol, c->analysis.slowflow_atol, P->sigma1, P->sigma2,
+                               h->ok ? "" : "; stopped: ", h->ok ? "" : h->err);
+  if (!fp) return -1;
   for (size_t i = 0; i < h->n; i++)
-    fprintf(fp, "%.10g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g\n", tau[i], h->u[4 * i], h->u[4 * i + 1], h->u[4 * i + 2],
-            h->u[4 * i + 3], h->delta[i], h->gamma[i]);
+    row(fp, "", (double[]){tau[i], h->u[4 * i], h->u[4 * i + 1], h->u[4 * i + 2], h->u[4 * i + 3], h->delta[i],
+                           h->gamma[i]}, 7, NULL);
   return analysis_file_commit(&f, err, errsz);
 }
 
-static int write_steady_csv(const char *dir, const char *name, const st_diagram *d, char *err, size_t errsz) {
+/* 1 when sigma1 is not one of the npts grid values of [smin, smax] (the
+ * grid's own formula, st_diagram_paper34's, so a grid row matches exactly) */
+static int off_grid(double sigma1, double smin, double smax, int npts) {
+  if (npts < 2) return 1;
+  double k = nearbyint((sigma1 - smin) / (smax - smin) * (npts - 1));
+  if (!(k >= 0 && k <= npts - 1)) return 1;
+  return smin + (smax - smin) * k / (npts - 1) != sigma1;
+}
+
+static int write_steady_csv(const analysis_ctx *x, const char *name, const st_diagram *d, char *err, size_t errsz) {
+  const cp_analysis_opts *a = &x->c->analysis;
   analysis_file f;
-  if (analysis_file_open(&f, dir, name, err, errsz) != 0) return -1;
-  FILE *fp = f.fp;
-  fprintf(fp, "# steady states of %s; stability from the analytic Jacobian, |Re lambda| <= %g ||J||_F counts as 0; "
-              "Gamma1..4 of (39), RH1..4 of (40)\n", sf_name(d->kind), ST_STAB_TOL);
-  fprintf(fp, "branch,sigma1,a,b,theta1,theta2,stability,fold,resid,Gamma1,Gamma2,Gamma3,Gamma4,RH1,RH2,RH3,RH4,"
-              "eig1_re,eig1_im,eig2_re,eig2_im,eig3_re,eig3_im,eig4_re,eig4_im\n");
+  FILE *fp = analysis_csv_open(
+      &f, x->outdir, name,
+      "branch,sigma1,a,b,theta1,theta2,stability,fold,resid,Gamma1,Gamma2,Gamma3,Gamma4,RH1,RH2,RH3,RH4,eig1_re,"
+      "eig1_im,eig2_re,eig2_im,eig3_re,eig3_im,eig4_re,eig4_im,off_grid",
+      err, errsz,
+      "steady states of %s; stability from the analytic Jacobian, |Re lambda| <= %g ||J||_F counts as 0; Gamma1..4 of "
+      "(39), RH1..4 of (40); off_grid = 1: sigma1 is not one of the %d grid values of [%.17g, %.17g] (%s)",
+      sf_name(d->kind), ST_STAB_TOL, a->sigma1_points, a->sigma1_min, a->sigma1_max,
+      d->kind == SF_PAPER34 ? "a fold located by bisection between grid values"
+                            : "branches traced by continuation: their points lie between grid values");
+  if (!fp) return -1;
   for (int i = 0; i < d->nbranch; i++)
     for (int j = 0; j < d->br[i].n; j++) {
       const st_point *p = &d->br[i].pt[j];
-      fprintf(fp, "%d,%.12g,%.12g,%.12g,%.12g,%.12g,%s,%d,%.3g", i + 1, p->sigma1, p->u[0], p->u[1], p->u[2],
-              p->u[3], p->cls == ST_STABLE ? "stable" : (p->cls == ST_NEUTRAL ? "neutral" : "unstable"), p->fold,
-              p->resid);
-      for (int k = 0; k < 4; k++) fprintf(fp, ",%.12g", p->gamma[k]);
-      for (int k = 0; k < 4; k++) fprintf(fp, ",%.12g", p->rh[k]);
-      for (int k = 0; k < 4; k++) fprintf(fp, ",%.12g,%.12g", p->eig_re[k], p->eig_im[k]);
-      fputc('\n', fp);
+      char tail[8];
+      fprintf(fp, "%d", i + 1);
+      csv_nums(fp, (double[]){p->sigma1, p->u[0], p->u[1], p->u[2], p->u[3]}, 5);
+      fprintf(fp, ",%s,%d,%.3g,", p->cls == ST_STABLE ? "stable" : (p->cls == ST_NEUTRAL ? "neutral" : "unstable"),
+              p->fold, p->resid);
+      double v[16];
+      for (int k = 0; k < 4; k++)
+        v[k] = p->gamma[k], v[4 + k] = p->rh[k], v[8 + 2 * k] = p->eig_re[k], v[9 + 2 * k] = p->eig_im[k];
+      snprintf(tail, sizeof tail, ",%d", off_grid(p->sigma1, a->sigma1_min, a->sigma1_max, a->sigma1_points));
+      row(fp, "", v, 16, tail);
     }
   return analysis_file_commit(&f, err, errsz);
 }
@@ -222,7 +255,7 @@ int analysis_run_paper34(analysis_ctx *x, char *err, size_t errsz) {
     goto done;
   }
   m->done = 1;
-  rc = x->outdir ? write_steady_csv(x->outdir, "steady_paper34.csv", &d, err, errsz) : 0;
+  rc = x->outdir ? write_steady_csv(x, "steady_paper34.csv", &d, err, errsz) : 0;
 done:
   st_diagram_free(&d);
   return rc;
@@ -249,7 +282,7 @@ int analysis_run_corrected(analysis_ctx *x, char *err, size_t errsz) {
     goto done;
   }
   m->done = 1;
-  rc = x->outdir ? write_steady_csv(x->outdir, "steady_corrected.csv", &d, err, errsz) : 0;
+  rc = x->outdir ? write_steady_csv(x, "steady_corrected.csv", &d, err, errsz) : 0;
 done:
   st_diagram_free(&d);
   return rc;
@@ -257,11 +290,19 @@ done:
 
 /* ------------------------------------------------------------ exact response and sweeps */
 
+void analysis_shoot_opts(const cp_case *c, shoot_opts *o) {
+  shoot_opts_default(o);
+  o->rtol = c->analysis.shoot_rtol;
+  o->atol = c->analysis.shoot_atol;
+  o->newton_tol = c->analysis.shoot_tol;
+  o->nsamples = c->analysis.shoot_samples;
+}
+
 /* A shooter for the case's equations, or NULL after a warning naming what is skipped. */
 static shooter *case_shooter(analysis_ctx *x, const char *what) {
   shooter *s = NULL;
   shoot_opts so;
-  shoot_opts_default(&so);
+  analysis_shoot_opts(x->c, &so);
   char e2[256] = "";
   if (shoot_create(&x->c->par, x->c->model, &so, &s, e2, sizeof e2) != 0) {
     analysis_warn(x->res, "%s skipped: %s", what, e2);
@@ -271,25 +312,67 @@ static shooter *case_shooter(analysis_ctx *x, const char *what) {
 }
 
 static int write_exact_csv(const analysis_ctx *x, const shoot_frc *fr, char *err, size_t errsz) {
+  const cp_analysis_opts *a = &x->c->analysis;
   analysis_file f;
-  if (analysis_file_open(&f, x->outdir, "exact_frc.csv", err, errsz) != 0) return -1;
-  FILE *fp = f.fp;
-  fprintf(fp, "# exact periodic responses of the %s equations by shooting + pseudo-arclength continuation; "
-              "amplitudes: first harmonic at the forcing frequency; multipliers: Floquet\n",
-          analysis_model_name(x->c));
-  fprintf(fp, "branch,sigma1,amp_xi,amp_theta,ptp_xi,ptp_theta,stable,max_abs_multiplier\n");
+  FILE *fp = analysis_csv_open(
+      &f, x->outdir, "exact_frc.csv",
+      "branch,sigma1,amp_xi,amp_theta,ptp_xi,ptp_theta,stable,max_abs_multiplier,phase_xi,phase_theta,mean_theta,"
+      "period_tau,xi0,xi_dot0,theta0,theta_dot0,mult1_re,mult1_im,mult2_re,mult2_im,mult3_re,mult3_im,mult4_re,"
+      "mult4_im",
+      err, errsz,
+      "exact periodic responses of the %s equations by shooting + pseudo-arclength continuation (CVODE rtol %g, atol "
+      "%g; periodic to %g; %d samples per period); amplitudes: first harmonic at the forcing frequency, x ~ amp cos(p "
+      "tau - phase); multipliers: Floquet; xi0..theta_dot0: the orbit's state at forcing phase 0 (tau = 0 mod "
+      "period_tau = 2 pi/(1 + sigma1))",
+      analysis_model_name(x->c), a->shoot_rtol, a->shoot_atol, a->shoot_tol, a->shoot_samples);
+  if (!fp) return -1;
   for (int i = 0; i < fr->nbranch; i++) {
     const cont_branch *b = fr->br[i];
     for (int j = 0; j < b->np; j++) {
       const double *aux = b->aux + (size_t)j * (size_t)b->naux;
-      double mm = 0.0;
-      for (int k = 0; k < b->neig; k++)
-        mm = fmax(mm, hypot(b->wr[(size_t)j * (size_t)b->neig + (size_t)k], b->wi[(size_t)j * (size_t)b->neig + (size_t)k]));
-      fprintf(fp, "%d,%.12g,%.12g,%.12g,%.12g,%.12g,%d,%.12g\n", i + 1, b->lam[j], aux[SHOOT_AUX_AMP_XI],
-              aux[SHOOT_AUX_AMP_TH], aux[SHOOT_AUX_PTP_XI], aux[SHOOT_AUX_PTP_TH], b->stable[j], mm);
+      const double *wr = b->wr + (size_t)j * (size_t)b->neig, *wi = b->wi + (size_t)j * (size_t)b->neig;
+      double mm = 0.0, v[16];
+      for (int k = 0; k < b->neig; k++) mm = fmax(mm, hypot(wr[k], wi[k]));
+      fprintf(fp, "%d", i + 1);
+      csv_nums(fp, (double[]){b->lam[j], aux[SHOOT_AUX_AMP_XI], aux[SHOOT_AUX_AMP_TH], aux[SHOOT_AUX_PTP_XI],
+                              aux[SHOOT_AUX_PTP_TH]}, 5);
+      fprintf(fp, ",%d", b->stable[j]);
+      for (int k = 0; k < 4; k++) v[2 * k] = k < b->neig ? wr[k] : NAN, v[2 * k + 1] = k < b->neig ? wi[k] : NAN;
+      csv_nums(fp, (double[]){mm, aux[SHOOT_AUX_PHASE_XI], aux[SHOOT_AUX_PHASE_TH], aux[SHOOT_AUX_MEAN_TH],
+                              2.0 * M_PI / (1.0 + b->lam[j])}, 5);
+      csv_nums(fp, b->x + (size_t)j * (size_t)b->n, 4);
+      row(fp, ",", v, 8, NULL);
     }
   }
   return analysis_file_commit(&f, err, errsz);
+}
+
+/* The orbit at each located event (analysis_out_from_orbits keeps the
+ * branches' event order): its amplitudes, state and Floquet multipliers, by
+ * one period with the variational equations from the located state.  An
+ * orbit that cannot be described keeps NaN amplitudes (warned). */
+static int describe_events(analysis_ctx *x, shooter *s, const shoot_frc *fr, analysis_out *m) {
+  if (m->nevent == 0) return 0;
+  if (!(m->evorb = calloc((size_t)m->nevent, sizeof *m->evorb))) return -1;
+  int k = 0;
+  for (int i = 0; i < fr->nbranch; i++)
+    for (int e = 0; e < fr->br[i]->nev && k < m->nevent; e++, k++) {
+      const cont_event *ev = &fr->br[i]->ev[e];
+      shoot_orbit orb;
+      char e2[256] = "";
+      if (shoot_describe(s, 1.0 + ev->lam, ev->x, &orb, e2, sizeof e2) != 0) {
+        analysis_warn(x->res, "exact: the %s orbit at sigma1 = %.8g not described: %s", m->ev[k].kind, ev->lam, e2);
+        continue;
+      }
+      analysis_event_orbit *v = &m->evorb[k];
+      m->ev[k].a = orb.amp_xi;
+      m->ev[k].b = orb.amp_th;
+      v->ok = 1;
+      memcpy(v->y0, ev->x, sizeof v->y0);
+      memcpy(v->mult_re, orb.mult_re, sizeof v->mult_re);
+      memcpy(v->mult_im, orb.mult_im, sizeof v->mult_im);
+    }
+  return 0;
 }
 
 /* exact: periodic orbits by shooting + continuation, stability from the Floquet multipliers */
@@ -314,8 +397,10 @@ int analysis_run_exact(analysis_ctx *x, char *err, size_t errsz) {
   m->smax = fo.sigma1_max;
   rc = -1;
   if (analysis_out_from_orbits(m, &fr, NULL, NULL) != 0) goto nomem;
+  if (describe_events(x, s, &fr, m) != 0) goto nomem;
   m->done = 1;
   rc = x->outdir ? write_exact_csv(x, &fr, err, errsz) : 0;
+  if (rc == 0 && c->analysis.n_exact_at > 0) rc = analysis_exact_at_write(x, s, &fr, err, errsz);
   goto done;
 nomem:
   rc = oom(err, errsz, "exact FRC");
@@ -327,15 +412,19 @@ done:
 
 static int write_sweep_csv(const analysis_ctx *x, int d, const sweep_result *sw, char *err, size_t errsz) {
   analysis_file f;
-  if (analysis_file_open(&f, x->outdir, d == 0 ? "sweep_up.csv" : "sweep_down.csv", err, errsz) != 0) return -1;
-  FILE *fp = f.fp;
-  fprintf(fp, "# %s-sweep in time of the %s equations (state carried over between sigma1 values; where not "
-              "converged, the amplitudes are the largest over the last periods of the modulated motion)\n",
-          d == 0 ? "up" : "down", analysis_model_name(x->c));
-  fprintf(fp, "sigma1,amp_xi,amp_theta,ptp_xi,ptp_theta,max_abs_multiplier,periods,converged\n");
-  for (int j = 0; j < sw->n; j++)
-    fprintf(fp, "%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%d,%d\n", sw->sigma1[j], sw->amp_xi[j], sw->amp_th[j],
-            sw->ptp_xi[j], sw->ptp_th[j], sw->max_mult[j], sw->periods[j], sw->converged[j]);
+  FILE *fp = analysis_csv_open(
+      &f, x->outdir, d == 0 ? "sweep_up.csv" : "sweep_down.csv",
+      "sigma1,amp_xi,amp_theta,ptp_xi,ptp_theta,max_abs_multiplier,periods,converged", err, errsz,
+      "%s-sweep in time of the %s equations (state carried over between sigma1 values; where not converged, the "
+      "amplitudes are the largest over the last periods of the modulated motion)",
+      d == 0 ? "up" : "down", analysis_model_name(x->c));
+  if (!fp) return -1;
+  for (int j = 0; j < sw->n; j++) {
+    char tail[32];
+    snprintf(tail, sizeof tail, ",%d,%d", sw->periods[j], sw->converged[j]);
+    row(fp, "", (double[]){sw->sigma1[j], sw->amp_xi[j], sw->amp_th[j], sw->ptp_xi[j], sw->ptp_th[j], sw->max_mult[j]},
+        6, tail);
+  }
   return analysis_file_commit(&f, err, errsz);
 }
 

@@ -183,6 +183,11 @@ static int sf_j(double t, const double *y, double *J, void *user) {
 
 int sf_integrate(sf_kind k, const sf_params *P, const double u0[4], const double *tau, size_t n,
                  double *out, size_t *nout, char *err, size_t errsz) {
+  return sf_integrate_tol(k, P, u0, tau, n, 1e-10, 1e-12, out, nout, err, errsz);
+}
+
+int sf_integrate_tol(sf_kind k, const sf_params *P, const double u0[4], const double *tau, size_t n, double rtol,
+                     double atol, double *out, size_t *nout, char *err, size_t errsz) {
   sf_user s = {k, P, 0.0, {0, 0, 0, 0}};
   if (nout) *nout = 0;
   if (!amp_ok(u0)) {
@@ -193,7 +198,7 @@ int sf_integrate(sf_kind k, const sf_params *P, const double u0[4], const double
   }
   char e2[256] = "";
   s.tbad = NAN;
-  int rc = sf_ode_solve(4, sf_f, sf_j, &s, u0, tau, n, 1e-10, 1e-12, out, nout, e2, sizeof e2);
+  int rc = sf_ode_solve(4, sf_f, sf_j, &s, u0, tau, n, rtol, atol, out, nout, e2, sizeof e2);
   if (rc != 0 && err) {
     if (isfinite(s.tbad))
       snprintf(err, errsz, "sf_integrate (%s): %s -> 0 (a = %.3g, b = %.3g) at tau = %.6g: polar form singular",

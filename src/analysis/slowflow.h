@@ -52,6 +52,9 @@ int sf_jac(sf_kind k, const sf_params *P, const double u[4], double J[16]);
  * receives how many rows of out are valid.  Returns 0 or -1 + err. */
 int sf_integrate(sf_kind k, const sf_params *P, const double u0[4], const double *tau, size_t n,
                  double *out, size_t *nout, char *err, size_t errsz);
+/* The same with CVODE tolerances rtol, atol (sf_integrate: 1e-10, 1e-12). */
+int sf_integrate_tol(sf_kind k, const sf_params *P, const double u0[4], const double *tau, size_t n, double rtol,
+                     double atol, double *out, size_t *nout, char *err, size_t errsz);
 
 /* Right-hand side of a general small ODE system y' = f(t, y) for sf_ode_solve:
  * returns 0, >0 for a recoverable failure (CVODE retries), <0 to stop. */

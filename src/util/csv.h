@@ -1,0 +1,21 @@
+/* csv.h: numbers for the CSV files at full precision.
+ *
+ * Every number a CSV file holds is written as the shortest of %.15g..%.17g
+ * that reads back (strtod) as the same double, so a user who reads a file
+ * gets the program's doubles exactly; NaN and the infinities as nan, inf,
+ * -inf (what strtod reads back). */
+#ifndef CP_CSV_H
+#define CP_CSV_H
+
+#include <stdio.h>
+
+/* v at full precision into out (n >= 32); returns out. */
+char *csv_fmt(char *out, size_t n, double v);
+
+/* v at full precision. */
+void csv_num(FILE *fp, double v);
+
+/* The rest of a row: ",v[0],v[1],...", each at full precision. */
+void csv_nums(FILE *fp, const double *v, int n);
+
+#endif
