@@ -18,7 +18,7 @@ int meta_write(const cp_case *c, const cp_sim_stats *st, const cp_traj *tr, cons
  * first sample into *e0, the largest and the final |E - E0| / |E0| into
  * *max_rel, *final_rel.  Returns 1 when the case conserves E (full model,
  * c1 = c2 = f = 0, E0 > 0, at least one sample), else 0 and why in *why
- * (static text). */
+ * (static text).  docs/theory.md §11. */
 int meta_energy_drift(const cp_case *c, const cp_traj *tr, double *e0, double *max_rel, double *final_rel,
                       const char **why);
 

@@ -18,9 +18,10 @@
  *              states of the resonant mode's slow flow (modal.h);    steady_modal.csv
  *   sweeps     up and down sweeps in time (sweep.h);   sweep_up.csv, sweep_down.csv
  *   hb         periodic orbits by harmonic balance, H by a convergence test,
- *              Floquet stability, events checked against exact's (hb.h);  hb_frc.csv
+ *              Floquet stability, events checked against exact's (hb.h,
+ *              docs/theory.md §9);                                  hb_frc.csv
  *   fold2p     fold and Neimark-Sacker curves in (sigma1, analysis.fold2p),
- *              cusps (fold2p.h);                     folds_2p.csv, ns_2p.csv
+ *              cusps (fold2p.h, docs/theory.md §10);  folds_2p.csv, ns_2p.csv
  *   exact_at   exact periodic orbits at the sigma1 of analysis.exact_at (with
  *              exact on: every orbit on its branches there);
  *                                          exact_at.csv (, exact_at_orbits.csv)

@@ -16,7 +16,8 @@
  * function of (sigma1, q), the orbit solved by harmonic balance at each
  * evaluation (the orbit is regular there, R_X invertible).  A point where the
  * critical pair is real (m, 1/m) is a neutral saddle, not a bifurcation, and
- * is flagged; the curve usually turns into one where it meets a fold curve. */
+ * is flagged; the curve usually turns into one where it meets a fold curve.
+ * Theory: docs/theory.md §10. */
 #ifndef CP_FOLD2P_H
 #define CP_FOLD2P_H
 

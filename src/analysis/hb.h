@@ -13,7 +13,8 @@
  * functions' spectra with the unknowns.  Stability: the monodromy matrix of
  * the variational equation of (6)-(7) along the harmonic-balance orbit (one
  * period, fixed-step RK4 on the Fourier-series orbit), eigenvalues = Floquet
- * multipliers, so the events of a branch are those of shoot.h's. */
+ * multipliers, so the events of a branch are those of shoot.h's.
+ * Theory: docs/theory.md §9. */
 #ifndef CP_HB_H
 #define CP_HB_H
 

@@ -1,7 +1,7 @@
 /* outputs.c: the analysis stage's files a user builds on beyond each
  * method's own: exact periodic orbits at chosen sigma1 (exact_at.csv,
  * exact_at_orbits.csv) and every method's bifurcation events in one file
- * (events.csv).  Numbers at full precision (csv.h). */
+ * (events.csv).  Numbers at full precision (csv.h).  docs/theory.md §11. */
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>

@@ -3,7 +3,7 @@
  * Every number a CSV file holds is written as the shortest of %.15g..%.17g
  * that reads back (strtod) as the same double, so a user who reads a file
  * gets the program's doubles exactly; NaN and the infinities as nan, inf,
- * -inf (what strtod reads back). */
+ * -inf (what strtod reads back).  docs/theory.md §11. */
 #ifndef CP_CSV_H
 #define CP_CSV_H
 
