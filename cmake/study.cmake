@@ -12,8 +12,9 @@ target_link_libraries(cp_study PUBLIC cp_analysis cp_core)
 cp_add_test(test_results cp_study)
 
 # sharded == unsharded (three shards at once into one OUT), and the same on
-# a one-node Slurm cluster started by the test (label "slurm")
-foreach(t test_shard test_slurm)
+# a one-node Slurm cluster started by the test (label "slurm"); a study page
+# past 64 cases (8 curves a panel, the table, lazy images)
+foreach(t test_shard test_slurm test_study_page)
   add_test(NAME ${t} COMMAND bash ${CMAKE_SOURCE_DIR}/tests/${t}.sh $<TARGET_FILE:cartpend> ${CMAKE_SOURCE_DIR})
   set_tests_properties(${t} PROPERTIES TIMEOUT 300
     ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_SOURCE_DIR}/tests/test_render_lsan.supp")

@@ -109,6 +109,10 @@ const size_t n_study_quantities = sizeof study_quantities / sizeof study_quantit
 
 int study_is(const cp_group *g) { return g->ncase > 0 && g->cases[0].nsweep >= 2; }
 
+int study_has_table(const cp_group *g) {
+  return g->ncase > 1 && g->cases[0].nsweep >= 1 && (study_is(g) || g->ncase > STUDY_MAX_CURVES);
+}
+
 int study_curve_shown(const cp_group *g, int i) {
   int n = g->ncase, m = STUDY_MAX_CURVES;
   if (n <= m) return 1;
@@ -116,6 +120,17 @@ int study_curve_shown(const cp_group *g, int i) {
   for (int k = 0; k < m; k++)
     if (lround((double)k * (n - 1) / (m - 1)) == i) return 1;
   return 0;
+}
+
+int study_shown_text(const cp_group *g, cp_str *out) {
+  int n = 0;
+  for (int i = 0; i < g->ncase; i++) n += study_curve_shown(g, i);
+  if (str_addf(out, "%d of %d cases shown (at most %d curves a panel), evenly spread over the case list, first and "
+                    "last included:", n, g->ncase, STUDY_MAX_CURVES) != 0)
+    return -1;
+  for (int i = 0, k = 0; i < g->ncase; i++)
+    if (study_curve_shown(g, i) && str_addf(out, "%s %s", k++ ? ";" : "", g->cases[i].label) != 0) return -1;
+  return str_add(out, ". The study table lists every case.");
 }
 
 pl_palette study_palette(const cp_group *g, pl_palette p) { return g->ncase > 7 ? PL_MUTED : p; }
@@ -168,6 +183,26 @@ static void key_label(const char *key, char *out, size_t n) {
 static const char *short_key(const char *key) {
   const char *dot = strrchr(key, '.');
   return dot ? dot + 1 : key;
+}
+
+int study_axes_text(const cp_group *g, cp_str *out) {
+  const cp_case *c0 = &g->cases[0];
+  int nk = c0->nsweep < CP_STUDY_KEYS ? c0->nsweep : CP_STUDY_KEYS;
+  if (str_addf(out, "%d cases over ", g->ncase) != 0) return -1;
+  for (int k = 0; k < nk; k++) {
+    int n = 0;
+    double *v = distinct(g, k, &n);
+    if (!v) return -1;
+    char lo[PL_LABEL_MAX], hi[PL_LABEL_MAX];
+    pl_format_number(v[0], 6, lo, sizeof lo);
+    pl_format_number(v[n - 1], 6, hi, sizeof hi);
+    int rc = str_addf(out, "%s%s (%d value%s, %s … %s)", k ? " × " : "", short_key(c0->sweep_keys[k]), n,
+                      n == 1 ? "" : "s", lo, hi);
+    free(v);
+    if (rc != 0) return -1;
+  }
+  if (c0->nsweep > nk && str_addf(out, " and %d more key(s)", c0->nsweep - nk) != 0) return -1;
+  return str_add(out, study_is(g) ? "; the maps are over the first two keys." : ".");
 }
 
 int study_map(const group_run *gr, size_t q, const fig_opts *fo, const char *outbase, char *err, size_t errsz) {
@@ -405,7 +440,7 @@ static int write_pages(const group_run *gr, const char *dir, int per, char *err,
 }
 
 int study_write_table(const group_run *gr, const char *dir, int rows_per_page, char *err, size_t errsz) {
-  if (!study_is(gr->g)) return 1;
+  if (!study_has_table(gr->g)) return 1;
   if (rows_per_page < 1) rows_per_page = 500;
   if (fs_mkdirs(dir, err, errsz) != 0 || write_csv(gr, dir, err, errsz) != 0) return -1;
   return write_pages(gr, dir, rows_per_page, err, errsz);

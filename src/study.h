@@ -13,6 +13,7 @@
 
 #include <stddef.h>
 
+#include "buf.h"
 #include "figures.h"
 #include "run.h"
 
@@ -36,6 +37,11 @@ extern const size_t n_study_quantities;
  * and last included); every case stays in the maps and the table. */
 int study_curve_shown(const cp_group *g, int i);
 
+/* The sentence a caption adds when a group has more cases than its line
+ * figures draw: "8 of N cases shown (...): <their labels>. ..." into out.
+ * 0 or -1 (out of memory). */
+int study_shown_text(const cp_group *g, cp_str *out);
+
 /* The palette for a group's line figures: the muted 9-colour one when more
  * than 7 curves are drawn, else p. */
 pl_palette study_palette(const cp_group *g, pl_palette p);
@@ -48,11 +54,18 @@ int study_is(const cp_group *g);
  * -1 + err. */
 int study_map(const group_run *gr, size_t q, const fig_opts *fo, const char *outbase, char *err, size_t errsz);
 
+/* 1 when the group gets study.csv and the table pages: a study, or a
+ * sweep of more cases than its line figures draw. */
+int study_has_table(const cp_group *g);
+
+/* "N cases over f (10 values, 0.002 … 0.02) × p (...); ..." into out.  0 or -1. */
+int study_axes_text(const cp_group *g, cp_str *out);
+
 /* study.csv (one row per case: name, swept values, status, every
  * quantity at full precision) and the table pages study.html,
  * study_2.html, ... (rows_per_page rows each, plain HTML links between
  * them, sortable by clicking a heading where JavaScript runs) in dir;
- * each case links to its data folder.  0, 1 not a study, or -1 + err. */
+ * each case links to its data folder.  0, 1 no table (study_has_table), or -1 + err. */
 int study_write_table(const group_run *gr, const char *dir, int rows_per_page, char *err, size_t errsz);
 
 #endif

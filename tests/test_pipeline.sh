@@ -67,7 +67,9 @@ grep -q '&lt;b&gt;not bold&lt;/b&gt;' "$out/small.html" && ok || bad "title mark
 
 # 2. valid HTML; every relative link and image resolves
 for page in "$out"/*.html; do
-  if tidy -q -e "$page" > "$t/tidy.txt" 2>&1; then ok; else bad "tidy: $page: $(head -5 "$t/tidy.txt")"; fi
+  # tidy 5.8 predates the img attribute loading="lazy" (HTML living standard): only that warning is allowed
+  tidy -q -e "$page" 2>&1 | grep -v 'proprietary attribute "loading"' > "$t/tidy.txt"
+  if [ ! -s "$t/tidy.txt" ]; then ok; else bad "tidy: $page: $(head -5 "$t/tidy.txt")"; fi
   links=$(grep -oE '(href|src)="[^"#]+' "$page" | sed -E 's/^(href|src)="//' | grep -vE '^(https?:|mailto:|data:)' | sort -u)
   while IFS= read -r l; do
     [ -z "$l" ] && continue

@@ -103,10 +103,19 @@ static int tidy(const char *file, char *out, size_t outsz) {
   snprintf(cmd, sizeof cmd, "tidy -q -e -utf8 '%s' 2>&1", file);
   FILE *p = popen(cmd, "r");
   if (!p) return -1;
-  size_t n = fread(out, 1, outsz - 1, p);
+  size_t n = 0;
+  char line[1024];
+  /* tidy 5.8 predates the img attribute loading="lazy" (HTML living
+   * standard): that warning alone is dropped, every other one counts */
+  while (fgets(line, sizeof line, p))
+    if (!strstr(line, "proprietary attribute \"loading\"") && n + strlen(line) < outsz) {
+      memcpy(out + n, line, strlen(line));
+      n += strlen(line);
+    }
   out[n] = '\0';
   int st = pclose(p);
-  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  if (!WIFEXITED(st)) return -1;
+  return WEXITSTATUS(st) == 1 && n == 0 ? 0 : WEXITSTATUS(st);
 }
 
 static int count(const char *hay, const char *needle) {
@@ -183,6 +192,9 @@ int main(void) {
     CHECK_STR_CONTAINS(fig2, "Where the paper differs");
     /* figures inline with their links */
     CHECK(count(fig2, "<img src=\"fig2/fig2-time-v0.png\"") == 1);
+    /* figures and thumbnails load lazily (a study page holds many): every img but the player's frame */
+    CHECK(count(fig2, "<img ") >= 2 && count(fig2, "loading=\"lazy\"") == count(fig2, "<img ") - count(fig2, "class=\"player-frame\""));
+    CHECK(count(index, "<img ") >= 1 && count(index, "loading=\"lazy\"") == count(index, "<img "));
     CHECK_STR_CONTAINS(fig2, "href=\"fig2/fig2-time-v0.svg\"");
     CHECK_STR_CONTAINS(fig2, "href=\"fig2/fig2-time-v0.pdf\"");
     CHECK_STR_CONTAINS(fig2, "href=\"fig2/fig2-time-v0.csv\"");

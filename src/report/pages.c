@@ -10,16 +10,45 @@
 #include "fs.h"
 #include "log.h"
 #include "report_params.h"
+#include "study.h"
 
 /* ------------------------------------------------------------ warnings */
 
+/* One message of one case; seq: its place in case order (page_warnings
+ * sorts them by text, then seq). */
+typedef struct {
+  const char *msg;
+  int i;
+  size_t seq;
+} case_msg;
+
+static int cmp_msg(const void *a, const void *b) {
+  const case_msg *x = a, *y = b;
+  int c = strcmp(x->msg, y->msg);
+  return c ? c : (x->seq > y->seq) - (x->seq < y->seq);
+}
+
+/* A run of equal messages in the sorted list, from `start`; first: its first seq. */
+typedef struct {
+  size_t start, first;
+} msg_run;
+
+static int cmp_run(const void *a, const void *b) {
+  const msg_run *x = a, *y = b;
+  return (x->first > y->first) - (x->first < y->first);
+}
+
+#define WARN_NAMES 8 /* cases named under a shared message; the rest counted */
+
 /* Load-time, analysis and failure messages of every case; one that several
- * cases share is shown once, naming them (or "all cases"). */
+ * cases share is shown once, naming them (or "all cases"), in the order of
+ * first appearance.  Sorted, not compared pairwise: a study of 10 000 cases
+ * with as many distinct messages stays O(N log N). */
 static int page_warnings(cp_report *rep, const group_run *gr, report_case *page) {
   const cp_group *g = gr->g;
-  const char **msg = NULL;   /* distinct messages */
-  unsigned char *who = NULL; /* nm x ncase: case i has message j */
-  size_t nm = 0, capm = 0, capw = 0;
+  case_msg *all = NULL;
+  msg_run *runs = NULL;
+  size_t n = 0, cap = 0, nrun = 0;
   int nfail = 0, rc = -1;
   for (int i = 0; i < g->ncase; i++) {
     const case_run *r = &gr->runs[i];
@@ -30,49 +59,59 @@ static int page_warnings(cp_report *rep, const group_run *gr, report_case *page)
       const char *m = w < 0                ? report_fmt(rep, "failed: %s", r->err)
                       : w < r->c->nwarn    ? r->c->warn[w]
                                            : r->an.warn[w - r->c->nwarn];
-      if (!m) goto done;
-      size_t j = 0;
-      while (j < nm && strcmp(msg[j], m) != 0) j++;
-      if (j == nm) {
-        if (buf_grow((void **)&msg, &capm, nm + 1, sizeof *msg) != 0 ||
-            buf_grow((void **)&who, &capw, (nm + 1) * (size_t)g->ncase, 1) != 0)
-          goto done;
-        memset(who + nm * (size_t)g->ncase, 0, (size_t)g->ncase);
-        msg[nm++] = m;
-      }
-      who[j * (size_t)g->ncase + (size_t)i] = 1;
+      if (!m || buf_grow((void **)&all, &cap, n + 1, sizeof *all) != 0) goto done;
+      all[n] = (case_msg){m, i, n};
+      n++;
     }
     nfail += r->failed;
   }
-  const char **warns = report_alloc(rep, sizeof(char *) * (nm + 1));
-  if (!warns) goto done;
-  for (size_t j = 0; j < nm; j++) {
+  if (n) qsort(all, n, sizeof *all, cmp_msg);
+  for (size_t j = 0; j < n; j++) nrun += j == 0 || strcmp(all[j].msg, all[j - 1].msg) != 0;
+  runs = calloc(nrun + 1, sizeof *runs);
+  const char **warns = report_alloc(rep, sizeof(char *) * (nrun + 1));
+  if (!runs || !warns) goto done;
+  for (size_t j = 0, q = 0; j < n; j++)
+    if (j == 0 || strcmp(all[j].msg, all[j - 1].msg) != 0) runs[q++] = (msg_run){j, all[j].seq};
+  qsort(runs, nrun, sizeof *runs, cmp_run);
+  for (size_t k = 0; k < nrun; k++) {
+    const case_msg *s0 = all + runs[k].start, *e = s0;
     int nwho = 0;
-    for (int i = 0; i < g->ncase; i++) nwho += who[j * (size_t)g->ncase + (size_t)i];
+    for (; e < all + n && strcmp(e->msg, s0->msg) == 0; e++) nwho += e == s0 || e->i != e[-1].i;
     cp_str names = {0};
-    if (g->ncase > 1 && nwho == g->ncase)
+    if (g->ncase > 1 && nwho == g->ncase) {
       str_add(&names, "all cases: ");
-    else if (g->ncase > 1) {
-      for (int i = 0; i < g->ncase; i++)
-        if (who[j * (size_t)g->ncase + (size_t)i]) str_addf(&names, "%s%s", names.len ? ", " : "", gr->runs[i].c->label);
+    } else if (g->ncase > 1) {
+      int shown = 0;
+      for (const case_msg *m = s0; m < e && shown < WARN_NAMES; m++)
+        if (m == s0 || m->i != m[-1].i) str_addf(&names, "%s%s", shown++ ? ", " : "", gr->runs[m->i].c->label);
+      if (nwho > WARN_NAMES) str_addf(&names, " and %d more of the %d cases", nwho - WARN_NAMES, g->ncase);
       str_add(&names, ": ");
     }
-    warns[j] = report_fmt(rep, "%s%s", str_cstr(&names), msg[j]);
+    warns[k] = report_fmt(rep, "%s%s", str_cstr(&names), s0->msg);
     str_free(&names);
-    if (!warns[j]) goto done;
+    if (!warns[k]) goto done;
   }
   page->warnings = warns;
-  page->nwarn = (int)nm;
-  page->status = nfail == g->ncase ? REPORT_FAILED : nm ? REPORT_WARNINGS : REPORT_OK;
+  page->nwarn = (int)nrun;
+  page->status = nfail == g->ncase ? REPORT_FAILED : nrun ? REPORT_WARNINGS : REPORT_OK;
   if (page->status == REPORT_FAILED) page->failure = gr->runs[0].err;
   rc = 0;
 done:
-  free(msg);
-  free(who);
+  free(all);
+  free(runs);
   return rc;
 }
 
 /* ------------------------------------------------------------ figures */
+
+/* " Cases shown: ..." when a group has more cases than its figures draw. */
+static const char *shown_note(cp_report *rep, const cp_group *g) {
+  if (g->ncase <= STUDY_MAX_CURVES) return "";
+  cp_str s = {0};
+  const char *t = study_shown_text(g, &s) == 0 ? report_fmt(rep, " %s", s.s) : NULL;
+  str_free(&s);
+  return t ? t : "";
+}
 
 /* base.ext if that file was made, else NULL (formats not asked for) */
 static const char *with_ext(cp_report *rep, const char *base, const char *ext) {
@@ -89,10 +128,13 @@ static const char *fig_title(cp_report *rep, const fig_made *f, const cp_case *c
   return report_fmt(rep, "%s", t->title);
 }
 
-static void add_figure(cp_report *rep, report_figure *figs, int *nfig, const fig_made *f, const cp_case *c) {
+static void add_figure(cp_report *rep, report_figure *figs, int *nfig, const fig_made *f, const cp_group *g,
+                       const cp_case *c) {
   report_figure *rf = &figs[*nfig];
   rf->title = fig_title(rep, f, c);
-  rf->caption = report_fmt(rep, "%s", str_cstr(&f->caption));
+  /* a group's line figure draws at most STUDY_MAX_CURVES of its cases: say which */
+  int subset = f->type->scope == FIG_GROUP && strncmp(f->type->id, "map_", 4) != 0;
+  rf->caption = report_fmt(rep, "%s%s", str_cstr(&f->caption), subset ? shown_note(rep, g) : "");
   rf->png = with_ext(rep, f->base.s, "png");
   rf->svg = with_ext(rep, f->base.s, "svg");
   rf->pdf = with_ext(rep, f->base.s, "pdf");
@@ -118,7 +160,7 @@ static int page_figures(cp_report *rep, const group_run *gr, report_case *page) 
       const fig_list *l = ft->scope == FIG_CASE ? &gr->runs[i].figs : &gr->figs;
       const cp_case *c = ft->scope == FIG_CASE ? gr->runs[i].c : &g->cases[0];
       for (size_t k = 0; k < l->n; k++)
-        if (l->f[k].type == ft) add_figure(rep, figs, &nfig, &l->f[k], c);
+        if (l->f[k].type == ft) add_figure(rep, figs, &nfig, &l->f[k], g, c);
     }
     if ((ft->flags & FIG_THUMB) && !page->thumbnail && nfig > before && ft->paper && ft->paper(&g->cases[0])[0])
       page->thumbnail = figs[before].png;
@@ -164,6 +206,7 @@ static int page_stability(cp_report *rep, const group_run *gr, report_case *page
   if (!cells) return -1;
   for (int i = 0; i < g->ncase; i++) {
     const case_run *r = &gr->runs[i];
+    if (!study_curve_shown(g, i)) continue; /* the study table has every case */
     for (int m = 0; r->have_an && m < ANALYSIS_NMETHOD; m++) {
       const analysis_out *am = &r->an.out[m];
       if (!(analysis_methods[m].flags & ANALYSIS_BRANCHES) || !am->done) continue;
@@ -184,8 +227,9 @@ static int page_stability(cp_report *rep, const group_run *gr, report_case *page
   }
   if (nrow)
     page->stability = (report_table){"Steady states and their stability",
-                                     "σ₁ range of the case; classification from the eigenvalues of each steady state "
-                                     "(tolerance |Re λ| ≤ 1e-8·‖J‖), exact orbits from their Floquet multipliers.",
+                                     report_fmt(rep, "σ₁ range of the case; classification from the eigenvalues of each steady state "
+                                     "(tolerance |Re λ| ≤ 1e-8·‖J‖), exact orbits from their Floquet multipliers.%s",
+                                     shown_note(rep, g)),
                                      ncol, nrow, head, cells};
   return 0;
 }
@@ -207,7 +251,7 @@ static int page_accuracy(cp_report *rep, const group_run *gr, report_case *page)
     if (!(head[3 + k] = report_fmt(rep, "peak a, %s (σ₁)", analysis_methods[meth[k]].short_label))) return -1;
   for (int i = 0; i < g->ncase; i++) {
     const case_run *r = &gr->runs[i];
-    if (!r->have_an) continue;
+    if (!r->have_an || !study_curve_shown(g, i)) continue;
     const analysis_result *a = &r->an;
     const char **row = cells + nrow * ncol;
     row[0] = r->c->label;
@@ -225,11 +269,11 @@ static int page_accuracy(cp_report *rep, const group_run *gr, report_case *page)
   }
   if (nrow)
     page->mms_errors = (report_table){"Asymptotics against the exact answer",
-                                      "MMS errors over the whole integration window; peak amplitude of ξ on any branch "
+                                      report_fmt(rep, "%s%s", "MMS errors over the whole integration window; peak amplitude of ξ on any branch "
                                       "in the σ₁ range, and where; against the exact response (where computed): the "
                                       "relative error of that peak, the largest relative error of a over the window, "
                                       "and the largest distance of an exact fold to the method's nearest "
-                                      "(theory §8).",
+                                      "(theory §8).", shown_note(rep, g)),
                                       ncol, nrow, head, cells};
   return 0;
 }
@@ -355,6 +399,17 @@ int pages_write_group(const pipe_opts *o, cp_report *rep, group_run *gr, char *e
     return -1;
   }
   if (report_params_fill(rep, g->cases, g->ncase, &page, err, errsz) != 0) return -1;
+  if (study_has_table(g)) {
+    cp_str t = {0};
+    page.study_text = study_axes_text(g, &t) == 0 ? report_fmt(rep, "%s", t.s) : NULL;
+    str_free(&t);
+    page.study_href = report_fmt(rep, "%s/study.html", g->name);
+    page.study_csv = report_fmt(rep, "%s/study.csv", g->name);
+    if (!page.study_text || !page.study_href || !page.study_csv) {
+      cp_errf(err, errsz, "report: out of memory");
+      return -1;
+    }
+  }
   page.fill = differs_fill;
   page.fill_arg = gr;
   return report_write_case(rep, &page, err, errsz);

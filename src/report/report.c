@@ -386,6 +386,13 @@ int report_write_case(cp_report *r, const report_case *c, char *err, size_t errs
   tv_bool(page, "has_player", c->frames.dir && c->frames.nfiles > 0);
   tv_bool(page, "has_stability", c->stability.ncol > 0);
   tv_bool(page, "has_mms", c->mms_errors.ncol > 0);
+  tv_bool(page, "study", 0);
+  if (c->study_href) {
+    tmpl_value *sv = tv_child(page, "study");
+    tv_str(sv, "text", c->study_text ? c->study_text : "");
+    tv_str(sv, "href", href_of(r, c->study_href));
+    tv_str(sv, "csv", c->study_csv ? href_of(r, c->study_csv) : "");
+  }
 
   tmpl_value *prov = tv_child(page, "prov");
   char date[64];

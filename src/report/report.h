@@ -113,6 +113,12 @@ typedef struct {
   int nprov;
   int reused;                    /* 1: every result came from the cache */
 
+  /* a parameter study: a sentence on its axes and links to its table
+   * pages and CSV (hrefs relative to OUT, made by the study stage); NULL: none */
+  const char *study_text;
+  const char *study_href;
+  const char *study_csv;
+
   /* index entry */
   const report_kv *key_params;   /* a few parameters shown on the index */
   int nkey;

@@ -11,6 +11,7 @@ typedef struct {
   report_table *t;
   const char **head, **cells;
   int lead, n, maxrow, nrow, nomem;
+  int ncase; /* cases given; > REPORT_PARAMS_MAX_COLS: summarised in one column */
 } tb;
 
 static void tb_init(tb *b, cp_report *r, report_table *t, const cp_case *cases, int n, int lead,
@@ -21,7 +22,9 @@ static void tb_init(tb *b, cp_report *r, report_table *t, const cp_case *cases, 
   b->lead = lead;
   b->n = n;
   b->maxrow = maxrow;
-  int ncol = lead + n;
+  b->ncase = n;
+  if (n > REPORT_PARAMS_MAX_COLS) b->n = 1; /* one column: the common value, or the range */
+  int ncol = lead + b->n;
   b->head = report_alloc(r, sizeof(char *) * (size_t)ncol);
   b->cells = report_alloc(r, sizeof(char *) * (size_t)(ncol * maxrow));
   if (!b->head || !b->cells) {
@@ -29,6 +32,11 @@ static void tb_init(tb *b, cp_report *r, report_table *t, const cp_case *cases, 
     return;
   }
   for (int j = 0; j < lead; j++) b->head[j] = lead_head[j];
+  if (b->n < n) {
+    b->head[lead] = report_fmt(r, "value (all %d cases)", n);
+    if (!b->head[lead]) b->nomem = 1;
+    return;
+  }
   for (int i = 0; i < n; i++) {
     const cp_case *c = &cases[i];
     b->head[lead + i] = n == 1 ? "value" : report_fmt(r, "%s", c->label[0] ? c->label : c->name);
@@ -36,12 +44,30 @@ static void tb_init(tb *b, cp_report *r, report_table *t, const cp_case *cases, 
   }
 }
 
+/* The one cell of a summarised row: the value all cases share, else the
+ * first and last case's (a study's cases run through the product of its
+ * sweep lists in order, so these are its corners). */
+static const char *tb_summary(tb *b, const char *const *vals) {
+  const char *v0 = vals[0] ? vals[0] : "—";
+  int same = 1;
+  for (int i = 1; i < b->ncase && same; i++) same = strcmp(vals[i] ? vals[i] : "—", v0) == 0;
+  if (same) return v0;
+  return report_fmt(b->r, "varies: %s (first case) … %s (last case)", vals[0] ? vals[0] : "—",
+                    vals[b->ncase - 1] ? vals[b->ncase - 1] : "—");
+}
+
 /* Add a row: the leading cells, then each case's value (NULL: "—"). */
 static void tb_row(tb *b, const char *const *lead, const char *const *vals) {
   if (b->nomem || b->nrow == b->maxrow) return;
   int ncol = b->lead + b->n;
   for (int j = 0; j < b->lead; j++) b->cells[b->nrow * ncol + j] = lead[j];
-  for (int i = 0; i < b->n; i++) b->cells[b->nrow * ncol + b->lead + i] = vals[i] ? vals[i] : "—";
+  if (b->n < b->ncase) {
+    const char *v = tb_summary(b, vals);
+    if (!v) b->nomem = 1;
+    b->cells[b->nrow * ncol + b->lead] = v ? v : "—";
+  } else {
+    for (int i = 0; i < b->n; i++) b->cells[b->nrow * ncol + b->lead + i] = vals[i] ? vals[i] : "—";
+  }
   b->nrow++;
 }
 
@@ -55,16 +81,19 @@ static void tb_done(tb *b, const char *title, const char *note) {
   b->t->cells = b->cells;
 }
 
-#define MAXC 64 /* cases per page */
-
 int report_params_fill(cp_report *r, const cp_case *cases, int n, report_case *page, char *err,
                        size_t errsz) {
-  if (n < 1 || n > MAXC) {
-    snprintf(err, errsz, "report: %d cases on one page (1..%d)", n, MAXC);
+  if (n < 1) {
+    snprintf(err, errsz, "report: no case on the page");
     return -1;
   }
   int nomem = 0, any_phys = 0;
-  const char *v[MAXC];
+  const char **v = report_alloc(r, sizeof *v * (size_t)n);
+  cp_scalings *S = report_alloc(r, sizeof *S * (size_t)n);
+  if (!v || !S) {
+    snprintf(err, errsz, "report: out of memory filling the parameter tables");
+    return -1;
+  }
   for (int i = 0; i < n; i++) any_phys |= cases[i].physical;
 #define ROW(b, lead, expr)                                             \
   do {                                                                 \
@@ -133,7 +162,6 @@ int report_params_fill(cp_report *r, const cp_case *cases, int n, report_case *p
   /* derived quantities and the expansions' small divisors */
   {
     static const char *h[] = {"quantity", "note"};
-    cp_scalings S[MAXC];
     for (int i = 0; i < n; i++) case_scalings(&cases[i], &S[i]);
     tb b;
     tb_init(&b, r, &page->derived, cases, n, 2, h, 12);

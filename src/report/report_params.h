@@ -11,8 +11,13 @@
 #include "case.h"
 #include "report.h"
 
+/* More cases than this are summarised in one value column. */
+#define REPORT_PARAMS_MAX_COLS 8
+
 /* Fill page->params_physical, params_dimless and derived for n cases shown
- * side by side (one value column per case; n = 1 for a single case), and
+ * side by side (one value column per case; n = 1 for a single case; more
+ * than REPORT_PARAMS_MAX_COLS: one column holding the value all cases share,
+ * or "varies: <first case's> … <last case's>"), and
  * page->key_params for the index.  Physical values in SI with units (table
  * omitted when no case is physical), the dimensionless set of eq. (5) with
  * definitions, and the derived K, mu*alpha, eps-scalings, |1 - K - sigma2|,

@@ -110,6 +110,8 @@ async function openChecked(file) {
   // every image decoded
   const bad = await page.evaluate(async () => {
     const imgs = Array.from(document.images);
+    // figures load lazily (loading="lazy"): fetch them all now, every one must decode
+    imgs.forEach((i) => { i.loading = "eager"; });
     await Promise.all(imgs.map((i) => (i.complete ? null : i.decode().catch(() => null))));
     return { n: imgs.length, bad: imgs.filter((i) => !(i.complete && i.naturalWidth > 0)).map((i) => i.src) };
   });
