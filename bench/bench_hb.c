@@ -6,9 +6,11 @@
  * (hb_frc_trace) with the same arclength steps, each the best of `reps` runs,
  * the speed-up, the events of both, and the largest amplitude difference
  * (every harmonic-balance point re-solved by shooting at its sigma1).
+ * Two ratios: the traced curve alone, and the curve plus the convergence test
+ * that chose its H (done once per curve).
  * Times are CPU seconds of the calling thread (the machine is shared: wall time would
  * count other jobs), wall time printed beside.
- * Usage: bench_hb [case.yaml] [reps] */
+ * Usage: bench_hb [case.yaml] [reps] [H tolerance, default HB_H_TOL] */
 #define _POSIX_C_SOURCE 200809L /* clock_gettime(CLOCK_THREAD_CPUTIME_ID) */
 #include <math.h>
 #include <stdio.h>
@@ -41,6 +43,7 @@ static int points(const shoot_frc *fr) {
 int main(int argc, char **argv) {
   const char *path = argc > 1 ? argv[1] : CP_SOURCE_DIR "/cases/examples/hysteresis.yaml";
   int reps = argc > 2 ? atoi(argv[2]) : 3;
+  double htol = argc > 3 ? atof(argv[3]) : HB_H_TOL;
   if (reps < 1) reps = 1;
   char err[512];
   cp_group g;
@@ -57,15 +60,19 @@ int main(int argc, char **argv) {
 
   int rc = 1;
   hb_hchoice hc;
-  double t0 = cp_now();
-  if (hb_choose_H(&c->par, c->model, NULL, &fo, 3, 41, 1e-9, &hc, err, sizeof err) != 0) {
-    fprintf(stderr, "bench_hb: hb_choose_H: %s\n", err);
-    group_free(&g);
-    return 1;
+  double tH = INFINITY;
+  for (int k = 0; k < reps; k++) {
+    double c0 = cpu_now();
+    if (hb_choose_H(&c->par, c->model, NULL, &fo, 3, 41, htol, &hc, err, sizeof err) != 0) {
+      fprintf(stderr, "bench_hb: hb_choose_H: %s\n", err);
+      group_free(&g);
+      return 1;
+    }
+    tH = fmin(tH, cpu_now() - c0);
   }
-  printf("H chosen = %d (|amp(H) - amp(H+4)| = %.2e over %d probe orbits, largest th amplitude %.4g, "
-         "|c_H|/|c_1| = %.2e), test took %.1f ms\n",
-         hc.H, hc.err, hc.nprobe, hc.amp_max, hc.tail, (cp_now() - t0) * 1e3);
+  printf("H chosen = %d (|amp(H) - amp(H+4)| = %.2e <= %.0e over %d probe orbits, largest th amplitude %.4g, "
+         "|c_H|/|c_1| = %.2e), test %.2f ms CPU\n",
+         hc.H, hc.err, htol, hc.nprobe, hc.amp_max, hc.tail, tH * 1e3);
 
   shooter *s = NULL;
   hb *h = NULL;
@@ -101,7 +108,8 @@ int main(int argc, char **argv) {
          ts * 1e3, ws * 1e3);
   printf("harmonic balance:  %d branch(es), %4d points, %8.2f ms CPU (%.2f ms wall; H = %d, %d unknowns)\n",
          fh.nbranch, points(&fh), th * 1e3, wh * 1e3, hc.H, hb_size(h));
-  printf("speed-up per frequency-response curve: %.1fx (goal >= 50x)\n", ts / th);
+  printf("speed-up per frequency-response curve: %.1fx traced curve, %.1fx with its H test (goal >= 50x)\n", ts / th,
+         ts / (th + tH));
   events("shoot", &fs);
   events("hb", &fh);
 
@@ -128,7 +136,8 @@ int main(int argc, char **argv) {
       for (int q = 0; q < 4; q++) dy = fmax(dy, fabs(ob.y0[q] - oh.y0[q]));
     }
   }
-  printf("agreement over %d points (%d not re-solved): max |amp_hb - amp_shoot| = %.2e, max |y0_hb - y0_shoot| = %.2e (goal <= 1e-6)\n",
+  printf("agreement over %d points (%d not re-solved): max |amp_hb - amp_shoot| = %.2e (goal <= 1e-6), "
+         "max |y0_hb - y0_shoot| = %.2e (the higher harmonics' truncation)\n",
          ncmp, nfail, da, dy);
   rc = 0;
 done:

@@ -138,7 +138,7 @@ int main(void) {
   fo.sigma1_min = g.cases[0].analysis.sigma1_min;
   fo.sigma1_max = g.cases[0].analysis.sigma1_max;
   hb_hchoice hc;
-  CHECK_MSG(hb_choose_H(&P, CP_MODEL_FULL, NULL, &fo, 3, 41, 1e-9, &hc, err, sizeof err) == 0, "%s", err);
+  CHECK_MSG(hb_choose_H(&P, CP_MODEL_FULL, NULL, &fo, 3, 41, HB_H_TOL, &hc, err, sizeof err) == 0, "%s", err);
 
   /* reference: the response at f = 0.01, its events located by shooting */
   hb *h10 = NULL, *h12 = NULL;

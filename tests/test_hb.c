@@ -6,7 +6,9 @@
  *   harmonics and mean vanish): the symmetry the reduction relies on;
  * - the monodromy along the harmonic-balance orbit = CVODES's sensitivities
  *   from the same initial state;
- * - hysteresis example: H by the convergence test; the frequency response's
+ * - the condensed problem (xi eliminated): Jacobian = central differences,
+ *   X(T) solves the R1 rows exactly; the c1 = 0 guard;
+ * - hysteresis example: H by the convergence test (HB_H_TOL); the frequency response's
  *   amplitudes = shooting's (each sampled point re-solved by shooting from
  *   its state) to 1e-6; its two folds and two Neimark-Sacker points = those
  *   of shooting continuation run locally around each event;
@@ -20,15 +22,21 @@
 #include "check.h"
 #include "hb.h"
 
-static void check_jacobian(cp_model model, int symmetric) {
-  cp_params P = {0.1, 15.0, 0.9, 0.05, 0.04, 0.01, 1.0};
+/* a workspace with 7 harmonics on the hysteresis example's parameters */
+static const cp_params P7 = {0.1, 15.0, 0.9, 0.05, 0.04, 0.01, 1.0};
+static hb *ws7(cp_model model, int symmetric) {
   hb_opts o;
   hb_opts_default(&o);
   o.H = 7;
   o.symmetric = symmetric;
   hb *h = NULL;
   char err[256];
-  CHECK_MSG(hb_create(&P, model, &o, &h, err, sizeof err) == 0, "%s", err);
+  CHECK_MSG(hb_create(&P7, model, &o, &h, err, sizeof err) == 0, "%s", err);
+  return h;
+}
+
+static void check_jacobian(cp_model model, int symmetric) {
+  hb *h = ws7(model, symmetric);
   if (!h) return;
   int n = hb_size(h);
   CHECK(n == (symmetric ? 16 : 30));
@@ -67,6 +75,51 @@ static void check_jacobian(cp_model model, int symmetric) {
 
 /* odd-only orbit, embedded in all harmonics, still solves the full system;
  * the monodromy of both layouts and of CVODES agree */
+/* The condensed problem (xi eliminated): its Jacobian against central
+ * differences of its residual, and X(T) solving the R1 rows of the full
+ * residual with the R2 rows equal to the condensed residual. */
+static void check_condensed(cp_model model, int symmetric) {
+  hb *h = ws7(model, symmetric);
+  if (!h) return;
+  cp_params P = P7;
+  int n = hb_size(h), m = n / 2;
+  double *T = calloc((size_t)m, sizeof(double)), *J = calloc((size_t)(m * (m + 1)), sizeof(double));
+  double *R = calloc((size_t)m, sizeof(double)), *Rp = calloc((size_t)m, sizeof(double)), *Rm = calloc((size_t)m, sizeof(double));
+  double *X = calloc((size_t)n, sizeof(double)), *Rf = calloc((size_t)n, sizeof(double));
+  double p = 0.83;
+  /* a large-amplitude theta with a few harmonics */
+  for (int i = 0; i < m; i++) T[i] = 0.6 / (1.0 + 3.0 * i) * (i % 2 ? -1.0 : 1.0);
+  CHECK(hb_jacobian_red(h, p, T, J, R) == 0);
+  double maxd = 0.0, maxj = 0.0, hstep = 1e-6;
+  for (int j = 0; j <= m; j++) {
+    if (j < m) T[j] += hstep;
+    CHECK(hb_residual_red(h, j < m ? p : p + hstep, T, Rp) == 0);
+    if (j < m) T[j] -= 2.0 * hstep;
+    CHECK(hb_residual_red(h, j < m ? p : p - hstep, T, Rm) == 0);
+    if (j < m) T[j] += hstep;
+    for (int i = 0; i < m; i++) {
+      double fd = (Rp[i] - Rm[i]) / (2.0 * hstep), an = J[i * (m + 1) + j];
+      maxd = fmax(maxd, fabs(fd - an));
+      maxj = fmax(maxj, fabs(an));
+    }
+  }
+  CHECK_MSG(maxd < 1e-7 * (1.0 + maxj), "condensed Jacobian vs central differences (model %d, symmetric %d): %.3g (scale %.3g)",
+            model, symmetric, maxd, maxj);
+  hb_expand(h, p, T, X);
+  CHECK(hb_residual(h, p, X, Rf) == 0);
+  double r1 = 0.0, d2 = 0.0;
+  for (int i = 0; i < m; i++) r1 = fmax(r1, fabs(Rf[i])), d2 = fmax(d2, fabs(Rf[m + i] - R[i]));
+  CHECK_MSG(r1 < 1e-13 && d2 < 1e-13, "condensed: R1(X(T)) = %.3g, R2 - condensed residual = %.3g", r1, d2);
+  for (int i = 0; i < m; i++) CHECK_NEAR(X[m + i], T[i], 0.0);
+  /* c1 = 0 with p = 1 in the window: the xi block of harmonic 1 is singular there */
+  CHECK(hb_condensable(h, 0.9, 1.1));
+  P.c1 = 0.0;
+  hb_set_params(h, &P);
+  CHECK(hb_condense_margin(h, 1.0) == 0.0 && !hb_condensable(h, 0.9, 1.1) && hb_condensable(h, 1.05, 1.1));
+  free(T), free(J), free(R), free(Rp), free(Rm), free(X), free(Rf);
+  hb_destroy(h);
+}
+
 static void check_symmetry_and_monodromy(void) {
   cp_params P = {0.1, 15.0, 0.9, 0.05, 0.04, 0.01, 1.0};
   hb_opts o;
@@ -158,8 +211,8 @@ static void check_case(const char *file, int want_events) {
   fo.sigma1_min = c->analysis.sigma1_min;
   fo.sigma1_max = c->analysis.sigma1_max;
   hb_hchoice hc;
-  CHECK_MSG(hb_choose_H(&c->par, c->model, NULL, &fo, 3, 41, 1e-9, &hc, err, sizeof err) == 0, "%s", err);
-  CHECK_MSG(hc.err <= 1e-9 && hc.H < 37, "%s: H = %d, convergence %.3g", file, hc.H, hc.err);
+  CHECK_MSG(hb_choose_H(&c->par, c->model, NULL, &fo, 3, 41, HB_H_TOL, &hc, err, sizeof err) == 0, "%s", err);
+  CHECK_MSG(hc.err <= HB_H_TOL && hc.H < 37, "%s: H = %d, convergence %.3g", file, hc.H, hc.err);
   printf("%s: H = %d (|amp(H) - amp(H+4)| = %.2g, largest th amplitude %.3g)\n", file, hc.H, hc.err, hc.amp_max);
   hb_opts ho;
   hb_opts_default(&ho);
@@ -214,6 +267,9 @@ int main(void) {
   check_jacobian(CP_MODEL_FULL, 1);
   check_jacobian(CP_MODEL_FULL, 0);
   check_jacobian(CP_MODEL_SMALL, 1);
+  check_condensed(CP_MODEL_FULL, 1);
+  check_condensed(CP_MODEL_FULL, 0);
+  check_condensed(CP_MODEL_SMALL, 1);
   check_symmetry_and_monodromy();
   check_bad_input();
   check_case("cases/examples/hysteresis.yaml", 4);

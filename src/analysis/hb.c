@@ -1,59 +1,23 @@
-/* hb.c: harmonic balance of the full equations (alternating frequency-time
- * with FFTW3), exact discrete Jacobian, monodromy along the orbit,
- * continuation in sigma1 and the convergence test for H. */
-#include <complex.h> /* before fftw3.h: fftw_complex is then double complex */
+/* hb.c: harmonic balance of the full equations: the workspace, the
+ * alternating frequency-time residual (FFTW3), its exact discrete Jacobian,
+ * the condensed problem with xi eliminated. */
+#include "hb_int.h"
 
-#include "hb.h"
-
-#include <fftw3.h>
 #include <math.h>
 #include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "buf.h"
-#include "linalg.h"
 #include "log.h"
-
-#define TWO_PI 6.283185307179586476925286766559
 
 /* FFTW's planner is not thread-safe; execution is. */
 static pthread_mutex_t plan_lock = PTHREAD_MUTEX_INITIALIZER;
-
-/* time samples of the unknowns: value, first and second s-derivative */
-enum { X0 = 0, X1, X2, T0, T1, T2, NU };
-/* linearised coefficient functions: eq e (R1, R2) x var v (xi, th) x order d (A, B, C) */
-#define NCF 12
-#define CF(e, v, d) (((e) * 2 + (v)) * 3 + (d))
-
-struct hb {
-  cp_params P;          /* P.p set per call */
-  cp_model model;
-  hb_opts o;
-  int H, m, n, N;       /* highest harmonic, unknowns per variable, unknowns, AFT samples */
-  int nk, has0;         /* harmonics kept (hk[0..nk)), whether 0 is one of them */
-  int *hk;              /* 0..H, or the odd ones 1, 3, .., H (symmetric) */
-  int Ns;               /* RK4 steps per period (monodromy) */
-  fftw_plan c2r, r2c;   /* size N */
-  fftw_plan c2r_fine;   /* size 2 Ns (orbit at the RK4 nodes) */
-  double complex *cin;  /* N/2+1 scratch spectrum (c2r destroys its input) */
-  double complex *spec; /* N/2+1 r2c output */
-  double complex *cf_spec; /* NCF x (N/2+1) spectra of the coefficient functions / N */
-  double *u;            /* NU x N time samples */
-  double *rt;           /* 2 x N residual samples */
-  double *cf;           /* NCF x N coefficient function samples */
-  double *cs;           /* N: cos s_j */
-  double complex *cfine; /* Ns+1 */
-  double *yfine;        /* 4 x 2Ns */
-  double *col;          /* m scratch */
-  char err[256];        /* last failure, for the continuation callbacks */
-};
 
 void hb_opts_default(hb_opts *o) {
   o->H = 23;
   o->symmetric = 1;
   o->nfft = 0;
-  o->stab_steps = 512;
+  o->stab_steps = 256;
   o->newton_tol = 1e-10;
 }
 
@@ -85,6 +49,7 @@ void hb_destroy(hb *h) {
   fftw_free(h->cfine);
   fftw_free(h->yfine);
   fftw_free(h->col);
+  fftw_free(h->xf);
   free(h->hk);
   free(h);
 }
@@ -114,9 +79,9 @@ int hb_create(const cp_params *P, cp_model model, const hb_opts *o, hb **out, ch
     free(h);
     return -1;
   }
-  h->Ns = h->o.stab_steps > 0 ? h->o.stab_steps : 512;
+  h->Ns = h->o.stab_steps > 0 ? h->o.stab_steps : 256;
   if (h->Ns < 2 * h->H) h->Ns = 2 * h->H; /* the fine grid must resolve every harmonic */
-  h->Ns += h->Ns % 2;                     /* whole steps over half a period (symmetric) */
+  h->Ns += (4 - h->Ns % 4) % 4;           /* whole double steps over half a period (symmetric) */
   /* symmetric orbits, y(s + pi) = -y(s), hold odd harmonics only */
   h->has0 = !h->o.symmetric;
   h->nk = h->o.symmetric ? (h->H + 1) / 2 : h->H + 1;
@@ -141,7 +106,10 @@ int hb_create(const cp_params *P, cp_model model, const hb_opts *o, hb **out, ch
   h->cfine = fftw_malloc(sizeof(double complex) * (F / 2 + 1));
   h->yfine = fftw_malloc(sizeof(double) * F * 4);
   h->col = fftw_malloc(sizeof(double) * (size_t)h->m);
-  if (!h->col || !h->cin || !h->spec || !h->cf_spec || !h->u || !h->rt || !h->cf || !h->cs || !h->cfine || !h->yfine) {
+  size_t nn = (size_t)h->n;
+  h->xf = fftw_malloc(sizeof(double) * (nn + nn + nn * (nn + 1)));
+  if (h->xf) h->Rf = h->xf + nn, h->Jf = h->Rf + nn;
+  if (!h->col || !h->xf || !h->cin || !h->spec || !h->cf_spec || !h->u || !h->rt || !h->cf || !h->cs || !h->cfine || !h->yfine) {
     cp_errf(err, errsz, "hb_create: out of memory (H = %d)", h->H);
     hb_destroy(h);
     return -1;
@@ -165,11 +133,11 @@ int hb_create(const cp_params *P, cp_model model, const hb_opts *o, hb **out, ch
 /* ---- frequency <-> time ------------------------------------------------ */
 
 /* position of the sine coefficient of hk[i] (> 0) in a variable's block */
-static int spos(const hb *h, int i) { return h->nk + i - h->has0; }
+int hb_spos(const hb *h, int i) { return h->nk + i - h->has0; }
 
 /* Spectrum U_k (zero for the harmonics not kept) of the d-th s-derivative
  * of the variable whose coefficients start at c, into spec[0..nc). */
-static void to_spec(const hb *h, const double *c, int d, double complex *spec, size_t nc) {
+void hb_to_spec(const hb *h, const double *c, int d, double complex *spec, size_t nc) {
   for (size_t k = 0; k < nc; k++) spec[k] = 0.0;
   for (int i = 0; i < h->nk; i++) {
     int k = h->hk[i];
@@ -177,20 +145,24 @@ static void to_spec(const hb *h, const double *c, int d, double complex *spec, s
       spec[0] = d == 0 ? c[0] : 0.0;
       continue;
     }
-    double complex U = 0.5 * (c[i] - I * c[spos(h, i)]), ik = I * (double)k;
+    double complex U = 0.5 * (c[i] - I * c[hb_spos(h, i)]), ik = I * (double)k;
     for (int q = 0; q < d; q++) U *= ik;
     spec[k] = U;
   }
 }
 
-/* time samples of xi, th and their first two derivatives into h->u */
-static void samples(hb *h, const double *X) {
+/* time samples of variable v (0 xi, 1 th; coefficients at c) and its first two derivatives into h->u */
+static void samples_var(hb *h, const double *c, int v) {
   size_t N = (size_t)h->N, nc = N / 2 + 1;
-  for (int v = 0; v < 2; v++)
-    for (int d = 0; d < 3; d++) {
-      to_spec(h, X + v * h->m, d, h->cin, nc);
-      fftw_execute_dft_c2r(h->c2r, h->cin, h->u + (size_t)(v * 3 + d) * N);
-    }
+  for (int d = 0; d < 3; d++) {
+    hb_to_spec(h, c, d, h->cin, nc);
+    fftw_execute_dft_c2r(h->c2r, h->cin, h->u + (size_t)(v * 3 + d) * N);
+  }
+}
+
+/* time samples of xi, th and their first two derivatives into h->u */
+void hb_samples(hb *h, const double *X) {
+  for (int v = 0; v < 2; v++) samples_var(h, X + v * h->m, v);
 }
 
 /* Galerkin coefficients (cosine, sine of the kept harmonics) of the samples t (N) into r (m). */
@@ -204,7 +176,7 @@ static void project(hb *h, double *t, double *r) {
       continue;
     }
     r[i] = 2.0 * creal(h->spec[k]) * s;
-    r[spos(h, i)] = -2.0 * cimag(h->spec[k]) * s;
+    r[hb_spos(h, i)] = -2.0 * cimag(h->spec[k]) * s;
   }
 }
 
@@ -219,7 +191,7 @@ static void trig(const hb *h, double th, double *c, double *sn) {
   }
 }
 
-static int finite_all(int n, const double *v) {
+int hb_finite_all(int n, const double *v) {
   for (int i = 0; i < n; i++)
     if (!isfinite(v[i])) return 0;
   return 1;
@@ -252,11 +224,11 @@ static int residual_samples(hb *h, double p, double *dp) {
 
 int hb_residual(hb *h, double p, const double *X, double *R) {
   h->P.p = p;
-  samples(h, X);
+  hb_samples(h, X);
   if (residual_samples(h, p, NULL) != 0) return -1;
   project(h, h->rt, R);
   project(h, h->rt + h->N, R + h->m);
-  return finite_all(h->n, R) ? 0 : -1;
+  return hb_finite_all(h->n, R) ? 0 : -1;
 }
 
 /* spectrum value at index q (|q| <= N/2) of a real signal's r2c output */
@@ -265,7 +237,7 @@ static double complex at(const double complex *sp, int q) { return q >= 0 ? sp[q
 int hb_jacobian(hb *h, double p, const double *X, double *J, double *R) {
   const cp_params *P = &h->P;
   h->P.p = p;
-  samples(h, X);
+  hb_samples(h, X);
   size_t N = (size_t)h->N, nc = N / 2 + 1;
   double *dp = h->cf; /* 2N scratch, overwritten below by the coefficient functions */
   if (residual_samples(h, p, dp) != 0) return -1;
@@ -320,8 +292,8 @@ int hb_jacobian(hb *h, double p, const double *X, double *J, double *R) {
           double complex gm = at(A, k + mm) - I * (double)mm * at(B, k + mm) - (double)(mm * mm) * at(C, k + mm);
           double complex dcos = mm == 0 ? gp : 0.5 * (gp + gm);
           double complex dsin = -0.5 * I * gp + 0.5 * I * gm;
-          size_t rc = (size_t)(e * m + ik), rs = (size_t)(e * m + spos(h, ik));
-          size_t cc = (size_t)(v * m + im), cs = (size_t)(v * m + spos(h, im));
+          size_t rc = (size_t)(e * m + ik), rs = (size_t)(e * m + hb_spos(h, ik));
+          size_t cc = (size_t)(v * m + im), cs = (size_t)(v * m + hb_spos(h, im));
           if (k == 0) {
             J[rc * (size_t)ld + cc] = creal(dcos);
             if (mm > 0) J[rc * (size_t)ld + cs] = creal(dsin);
@@ -335,7 +307,95 @@ int hb_jacobian(hb *h, double p, const double *X, double *J, double *R) {
           }
         }
     }
-  return finite_all(h->n, R) ? 0 : -1;
+  return hb_finite_all(h->n, R) ? 0 : -1;
+}
+
+/* ---- the condensed problem: xi eliminated ------------------------------ */
+
+/* R1 is linear in xi with constant coefficients, L xi = p^2 xi'' + c1 p xi' + xi:
+ * on harmonic k (cosine a, sine b) it is the 2x2 block [[d, e], [-e, d]],
+ * d = 1 - k^2 p^2, e = c1 p k (1 for k = 0).  v (one variable's block) <- D^-1 v. */
+static void dinv(const hb *h, double p, double *v) {
+  for (int i = 0; i < h->nk; i++) {
+    int k = h->hk[i];
+    if (k == 0) continue;
+    double d = 1.0 - (double)(k * k) * p * p, e = h->P.c1 * p * k, det = d * d + e * e;
+    double a = v[i], b = v[hb_spos(h, i)];
+    v[i] = (d * a - e * b) / det;
+    v[hb_spos(h, i)] = (e * a + d * b) / det;
+  }
+}
+
+double hb_condense_margin(const hb *h, double p) {
+  double w = INFINITY;
+  for (int i = 0; i < h->nk; i++) {
+    int k = h->hk[i];
+    if (k == 0) continue;
+    double d = 1.0 - (double)(k * k) * p * p, e = h->P.c1 * p * k;
+    w = fmin(w, hypot(d, e) / (1.0 + (double)(k * k) * p * p));
+  }
+  return w;
+}
+
+/* the full X (into h->xf) whose xi solves R1 = 0 for the theta coefficients T */
+void hb_expand_xi(hb *h, double p, const double *T) {
+  const cp_params *P = &h->P;
+  size_t N = (size_t)h->N;
+  int m = h->m;
+  samples_var(h, T, 1);
+  const double *t0 = h->u + T0 * N, *t1 = h->u + T1 * N, *t2 = h->u + T2 * N;
+  double mu = P->mu, p2 = p * p;
+  for (size_t j = 0; j < N; j++) {
+    double c, sn;
+    trig(h, t0[j], &c, &sn);
+    h->rt[j] = -(mu * p2 * (c * t2[j] - sn * t1[j] * t1[j]) - P->f * h->cs[j]);
+  }
+  project(h, h->rt, h->xf);
+  dinv(h, p, h->xf);
+  memcpy(h->xf + m, T, sizeof(double) * (size_t)m);
+}
+
+void hb_expand(hb *h, double p, const double *T, double *X) {
+  hb_expand_xi(h, p, T);
+  memcpy(X, h->xf, sizeof(double) * (size_t)h->n);
+}
+
+int hb_residual_red(hb *h, double p, const double *T, double *R) {
+  hb_expand_xi(h, p, T); /* theta's samples are in h->u already */
+  h->P.p = p;
+  samples_var(h, h->xf, 0);
+  if (residual_samples(h, p, NULL) != 0) return -1;
+  project(h, h->rt + h->N, R);
+  return hb_finite_all(h->m, R) ? 0 : -1;
+}
+
+int hb_jacobian_red(hb *h, double p, const double *T, double *J, double *R) {
+  int m = h->m, n = h->n, ld = n + 1;
+  hb_expand_xi(h, p, T);
+  if (hb_jacobian(h, p, h->xf, h->Jf, h->Rf) != 0) return -1;
+  memcpy(R, h->Rf + m, sizeof(double) * (size_t)m);
+  /* dXi = -D^-1 (J_xt dT + J_xp dp): J = J_tt - J_tx D^-1 J_xt (and the p column alike);
+   * D^-1 J_x. is applied column by column in place (its rows are R1's) */
+  double *Jx = h->Jf, *col = h->col;
+  for (int c = 0; c <= m; c++) {
+    int jc = c < m ? m + c : n;
+    for (int r = 0; r < m; r++) col[r] = Jx[(size_t)r * (size_t)ld + (size_t)jc];
+    dinv(h, p, col);
+    for (int r = 0; r < m; r++) Jx[(size_t)r * (size_t)ld + (size_t)jc] = col[r];
+  }
+  for (int r = 0; r < m; r++) {
+    const double *Jt = h->Jf + (size_t)(m + r) * (size_t)ld;
+    double *out = J + (size_t)r * (size_t)(m + 1);
+    for (int c = 0; c <= m; c++) out[c] = Jt[c < m ? m + c : n];
+    for (int q = 0; q < m; q++) {
+      double a = Jt[q];
+      if (a == 0.0) continue;
+      const double *Dq = h->Jf + (size_t)q * (size_t)ld;
+      for (int c = 0; c < m; c++) out[c] -= a * Dq[m + c];
+      out[m] -= a * Dq[n];
+    }
+  }
+  return hb_finite_all(m * (m + 1), J) ? 0 : -1;
 }
 
 /* ---- orbit -------------------------------------------------------------- */
@@ -345,7 +405,7 @@ void hb_coef(const hb *h, const double *X, int var, int k, double *a, double *b)
   for (int i = 0; i < h->nk; i++)
     if (h->hk[i] == k) {
       *a = X[var * h->m + i];
-      if (k > 0) *b = X[var * h->m + spos(h, i)];
+      if (k > 0) *b = X[var * h->m + hb_spos(h, i)];
     }
 }
 
@@ -359,7 +419,7 @@ void hb_state(const hb *h, double p, const double *X, double s, double y[4]) {
         u += c[i];
         continue;
       }
-      double ck = cos(k * s), sk = sin(k * s), b = c[spos(h, i)];
+      double ck = cos(k * s), sk = sin(k * s), b = c[hb_spos(h, i)];
       u += c[i] * ck + b * sk;
       du += k * (b * ck - c[i] * sk);
     }
@@ -375,7 +435,7 @@ void hb_linear_guess(const hb *h, double p, double *X) {
   for (int i = 0; i < h->n; i++) X[i] = 0.0;
   for (int v = 0; v < 2; v++) {
     X[v * h->m + h->has0] = y0[2 * v];
-    X[v * h->m + spos(h, h->has0)] = y0[2 * v + 1] / p;
+    X[v * h->m + hb_spos(h, h->has0)] = y0[2 * v + 1] / p;
   }
 }
 
@@ -385,433 +445,6 @@ void hb_resize(const hb *from, const double *Xfrom, const hb *to, double *Xto) {
       double a, b;
       hb_coef(from, Xfrom, v, to->hk[i], &a, &b);
       Xto[v * to->m + i] = a;
-      if (to->hk[i] > 0) Xto[v * to->m + spos(to, i)] = b;
+      if (to->hk[i] > 0) Xto[v * to->m + hb_spos(to, i)] = b;
     }
-}
-
-/* the orbit's state at the 2 Ns RK4 nodes s = pi j / Ns into h->yfine (4 x 2Ns) */
-static void fine_orbit(hb *h, double p, const double *X) {
-  size_t F = 2 * (size_t)h->Ns, nc = F / 2 + 1;
-  for (int v = 0; v < 2; v++)
-    for (int d = 0; d < 2; d++) {
-      to_spec(h, X + v * h->m, d, h->cfine, nc);
-      double *y = h->yfine + (size_t)(2 * v + d) * F;
-      fftw_execute_dft_c2r(h->c2r_fine, h->cfine, y);
-      if (d == 1)
-        for (size_t j = 0; j < F; j++) y[j] *= p;
-    }
-}
-
-/* A = J(y(s_j)) / p at fine node j (the flow in s of shoot.h) */
-static int fine_jac(hb *h, double p, int j, double A[16]) {
-  size_t F = 2 * (size_t)h->Ns, jj = (size_t)j % F;
-  double y[4];
-  for (int i = 0; i < 4; i++) y[i] = h->yfine[(size_t)i * F + jj];
-  double s = M_PI * j / h->Ns;
-  if (model_jac(&h->P, h->model, s / p, y, A) != 0) return -1;
-  for (int i = 0; i < 16; i++) A[i] /= p;
-  return 0;
-}
-
-/* D = A B for 4x4 row-major */
-static void mat4_mul(const double *A, const double *B, double *D) {
-  for (int i = 0; i < 4; i++)
-    for (int j = 0; j < 4; j++) {
-      double acc = 0.0;
-      for (int k = 0; k < 4; k++) acc += A[i * 4 + k] * B[k * 4 + j];
-      D[i * 4 + j] = acc;
-    }
-}
-
-/* D = A B for A = J/p of model_jac: rows 0 and 2 are e_1/p and e_3/p
- * (d xi/ds = xi'/p, d th/ds = th'/p), only rows 1 and 3 are full */
-static void jac_mul(const double *A, const double *B, double *D) {
-  for (int j = 0; j < 4; j++) {
-    D[j] = A[1] * B[4 + j];
-    D[8 + j] = A[11] * B[12 + j];
-    for (int i = 1; i < 4; i += 2) {
-      double acc = 0.0;
-      for (int k = 0; k < 4; k++) acc += A[i * 4 + k] * B[k * 4 + j];
-      D[i * 4 + j] = acc;
-    }
-  }
-}
-
-int hb_monodromy(hb *h, double p, const double *X, double M[16]) {
-  h->P.p = p;
-  fine_orbit(h, p, X);
-  double hs = TWO_PI / h->Ns, Phi[16], A0[16], Am[16], A1[16], k1[16], k2[16], k3[16], k4[16], Z[16];
-  for (int i = 0; i < 16; i++) Phi[i] = (i % 5 == 0) ? 1.0 : 0.0;
-  if (fine_jac(h, p, 0, A0) != 0) return -1;
-  /* classical RK4 on Phi' = A(s) Phi; nodes 2j, 2j+1, 2j+2 of the fine grid.
-   * A symmetric orbit has A(s + pi) = A(s) (J is even in y at s + pi), so
-   * M = Phi(pi)^2: half the period suffices */
-  int steps = h->o.symmetric ? h->Ns / 2 : h->Ns;
-  for (int j = 0; j < steps; j++) {
-    if (fine_jac(h, p, 2 * j + 1, Am) != 0 || fine_jac(h, p, 2 * j + 2, A1) != 0) return -1;
-    jac_mul(A0, Phi, k1);
-    for (int i = 0; i < 16; i++) Z[i] = Phi[i] + 0.5 * hs * k1[i];
-    jac_mul(Am, Z, k2);
-    for (int i = 0; i < 16; i++) Z[i] = Phi[i] + 0.5 * hs * k2[i];
-    jac_mul(Am, Z, k3);
-    for (int i = 0; i < 16; i++) Z[i] = Phi[i] + hs * k3[i];
-    jac_mul(A1, Z, k4);
-    for (int i = 0; i < 16; i++) Phi[i] += hs / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-    memcpy(A0, A1, sizeof A0);
-  }
-  if (h->o.symmetric)
-    mat4_mul(Phi, Phi, M);
-  else
-    memcpy(M, Phi, sizeof Phi);
-  return finite_all(16, M) ? 0 : -1;
-}
-
-int hb_describe(hb *h, double p, const double *X, shoot_orbit *orb, char *err, size_t errsz) {
-  memset(orb, 0, sizeof *orb);
-  if (hb_monodromy(h, p, X, orb->M) != 0) {
-    cp_errf(err, errsz, "hb_describe: monodromy not finite (p=%g)", p);
-    return -1;
-  }
-  if (la_eig(4, orb->M, orb->mult_re, orb->mult_im) != 0) {
-    cp_errf(err, errsz, "la_eig: monodromy eigenvalues failed (p=%g)", p);
-    return -1;
-  }
-  size_t N = (size_t)h->N;
-  double a[2], b[2], a0, b0;
-  for (int v = 0; v < 2; v++) hb_coef(h, X, v, 1, &a[v], &b[v]);
-  hb_coef(h, X, 1, 0, &a0, &b0);
-  orb->sigma1 = p - 1.0;
-  hb_state(h, p, X, 0.0, orb->y0);
-  orb->amp_xi = hypot(a[0], b[0]);
-  orb->amp_th = hypot(a[1], b[1]);
-  orb->phase_xi = atan2(b[0], a[0]); /* a cos s + b sin s = amp cos(s - atan2(b, a)) */
-  orb->phase_th = atan2(b[1], a[1]);
-  orb->mean_th = a0;
-  samples(h, X);
-  double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
-  for (int v = 0; v < 2; v++)
-    for (size_t j = 0; j < N; j++) {
-      double u = h->u[(size_t)(3 * v) * N + j];
-      lo[v] = fmin(lo[v], u);
-      hi[v] = fmax(hi[v], u);
-    }
-  orb->ptp_xi = hi[0] - lo[0];
-  orb->ptp_th = hi[1] - lo[1];
-  orb->stable = cont_classify(CONT_SPEC_FLOQUET, 4, orb->mult_re, orb->mult_im, 1e-7, NULL);
-  return 0;
-}
-
-/* ---- continuation ------------------------------------------------------ */
-
-static int cb_res(void *user, const double *x, double lam, double *F) {
-  hb *h = user;
-  if (hb_residual(h, 1.0 + lam, x, F) != 0) {
-    cp_errf(h->err, sizeof h->err, "harmonic balance residual not finite at sigma1=%g", lam);
-    return -1;
-  }
-  return 0;
-}
-
-static int cb_jac(void *user, const double *x, double lam, double *J, double *F, int *fw) {
-  hb *h = user;
-  if (hb_jacobian(h, 1.0 + lam, x, J, F) != 0) {
-    cp_errf(h->err, sizeof h->err, "harmonic balance Jacobian not finite at sigma1=%g", lam);
-    return -1;
-  }
-  *fw = 1; /* d/dsigma1 = d/dp */
-  return 0;
-}
-
-static int cb_test(void *user, const double *x, double lam, double *wr, double *wi, double *aux) {
-  hb *h = user;
-  shoot_orbit orb;
-  if (hb_describe(h, 1.0 + lam, x, &orb, h->err, sizeof h->err) != 0) return -1;
-  memcpy(wr, orb.mult_re, sizeof orb.mult_re);
-  memcpy(wi, orb.mult_im, sizeof orb.mult_im);
-  /* the aux layout of shooting branches, so callers read both alike */
-  const double v[SHOOT_NAUX] = {[SHOOT_AUX_AMP_XI] = orb.amp_xi,     [SHOOT_AUX_AMP_TH] = orb.amp_th,
-                                [SHOOT_AUX_PTP_XI] = orb.ptp_xi,     [SHOOT_AUX_PTP_TH] = orb.ptp_th,
-                                [SHOOT_AUX_PHASE_XI] = orb.phase_xi, [SHOOT_AUX_PHASE_TH] = orb.phase_th,
-                                [SHOOT_AUX_MEAN_TH] = orb.mean_th};
-  memcpy(aux, v, sizeof v);
-  return 0;
-}
-
-void hb_problem(hb *h, cont_problem *pb) {
-  *pb = (cont_problem){.n = h->n, .res = cb_res, .jac = cb_jac, .test = cb_test, .spectrum = CONT_SPEC_FLOQUET,
-                       .neig = 4, .naux = SHOOT_NAUX, .user = h};
-}
-
-void hb_cont_opts(const hb *h, cont_opts *co) {
-  cont_opts_default(co);
-  co->tol = h->o.newton_tol;
-  co->stab_tol = 1e-7; /* multipliers carry the RK4 error of the monodromy */
-  co->locate_tol = 1e-8;
-}
-
-/* Newton at fixed p; when it fails from X, ramp the forcing up from a tenth
- * (the response is then nearly linear) in ten steps, each starting from the
- * last.  X updated; 0 or -1 + err. */
-static int newton_ramped(hb *h, const cont_problem *pb, const cont_opts *co, double p, double *X, char *err,
-                         size_t errsz) {
-  int it;
-  double *Xs = malloc(sizeof(double) * (size_t)h->n);
-  if (!Xs) {
-    cp_errf(err, errsz, "hb: out of memory");
-    return -1;
-  }
-  memcpy(Xs, X, sizeof(double) * (size_t)h->n);
-  if (cont_newton(pb, co, X, p - 1.0, &it, err, errsz) == 0) {
-    free(Xs);
-    return 0;
-  }
-  double f = h->P.f;
-  int rc = 0;
-  memcpy(X, Xs, sizeof(double) * (size_t)h->n);
-  for (int i = 0; i < h->n; i++) X[i] *= 0.1;
-  for (int k = 1; k <= 10 && rc == 0; k++) {
-    h->P.f = f * k / 10.0;
-    rc = cont_newton(pb, co, X, p - 1.0, &it, err, errsz);
-  }
-  h->P.f = f;
-  free(Xs);
-  return rc;
-}
-
-int hb_orbit_solve(hb *h, double p, double *X, shoot_orbit *orb, char *err, size_t errsz) {
-  cont_problem pb;
-  cont_opts co;
-  hb_problem(h, &pb);
-  hb_cont_opts(h, &co);
-  co.newton_max = 30;
-  if (newton_ramped(h, &pb, &co, p, X, err, errsz) != 0) return -1;
-  return hb_describe(h, p, X, orb, err, errsz);
-}
-
-static int frc_push(shoot_frc *out, size_t *cap, cont_branch *b) {
-  if (buf_grow((void **)&out->br, cap, (size_t)out->nbranch + 1, sizeof *out->br) != 0) return -1;
-  out->br[out->nbranch++] = b;
-  return 0;
-}
-
-int hb_frc_trace(hb *h, const shoot_frc_opts *o, shoot_frc *out, char *err, size_t errsz) {
-  memset(out, 0, sizeof *out);
-  double t0 = cp_now();
-  cont_problem pb;
-  cont_opts co, cn;
-  hb_problem(h, &pb);
-  hb_cont_opts(h, &co);
-  /* the window and steps of shoot_frc_trace, so both trace comparable branches */
-  co.lam_min = o->sigma1_min, co.lam_max = o->sigma1_max;
-  co.ds0 = o->ds0, co.ds_max = o->ds_max, co.max_points = o->max_points;
-  co.detect_loop = 0;
-  if (o->turn > 0.0) co.turn_target = o->turn, co.ds_max = o->ds_max_turn; /* steps by the branch's curvature */
-  cn = co;
-  cn.newton_max = 30;
-  int n = h->n, rc = -1;
-  size_t cap = 0;
-  double *xlo = malloc(sizeof(double) * 2 * (size_t)n), *xhi = xlo ? xlo + n : NULL;
-  if (!xlo) {
-    cp_errf(err, errsz, "hb_frc_trace: out of memory");
-    return -1;
-  }
-  /* the small-amplitude orbit at either end, from the linear response */
-  char e_lo[256] = "", e_hi[256] = "";
-  hb_linear_guess(h, 1.0 + o->sigma1_min, xlo);
-  hb_linear_guess(h, 1.0 + o->sigma1_max, xhi);
-  int ok_lo = newton_ramped(h, &pb, &cn, 1.0 + o->sigma1_min, xlo, e_lo, sizeof e_lo) == 0;
-  int ok_hi = newton_ramped(h, &pb, &cn, 1.0 + o->sigma1_max, xhi, e_hi, sizeof e_hi) == 0;
-  if (!ok_lo && !ok_hi) {
-    cp_errf(err, errsz, "hb_frc_trace: no orbit at either end of the range: %s; %s", e_lo, e_hi);
-    goto done;
-  }
-  int reached = 0;
-  if (ok_lo) {
-    cont_branch *b = NULL;
-    co.dir = 1;
-    if (cont_trace(&pb, &co, xlo, o->sigma1_min, &b, err, errsz) != 0 || frc_push(out, &cap, b) != 0) {
-      if (b) cp_errf(err, errsz, "hb_frc_trace: out of memory");
-      else if (h->err[0]) cp_errf(err, errsz, "hb_frc_trace: %s", h->err);
-      cont_branch_destroy(b);
-      goto done;
-    }
-    /* the same small-amplitude orbit at the upper end (th mean modulo 2 pi)? */
-    const double *xe = b->x + (size_t)(b->np - 1) * (size_t)n;
-    double d = 0.0, sc = 0.0;
-    for (int i = 0; i < n; i++) {
-      double di = (h->has0 && i == h->m) ? remainder(xe[i] - xhi[i], TWO_PI) : xe[i] - xhi[i];
-      d = fmax(d, fabs(di));
-      sc = fmax(sc, fabs(xhi[i]));
-    }
-    reached = fabs(b->lam[b->np - 1] - o->sigma1_max) < 1e-9 && (!ok_hi || d <= 1e-5 * (1.0 + sc));
-    if (!reached && b->stop[0] == CONT_STOP_FAIL)
-      log_warn("analysis", "harmonic balance FRC: branch from sigma1=%g stopped at %g (%s)", o->sigma1_min,
-               b->lam[b->np - 1], h->err);
-  }
-  if (!reached && ok_hi) {
-    cont_branch *b2 = NULL;
-    co.dir = -1;
-    if (cont_trace(&pb, &co, xhi, o->sigma1_max, &b2, err, errsz) != 0 || frc_push(out, &cap, b2) != 0) {
-      cont_branch_destroy(b2);
-      goto done;
-    }
-  }
-  for (int i = 0; i < out->nbranch; i++) out->nperiods += out->br[i]->ntest;
-  rc = 0;
-done:
-  if (rc != 0) shoot_frc_free(out);
-  out->seconds = cp_now() - t0;
-  free(xlo);
-  return rc;
-}
-
-/* ---- convergence in H -------------------------------------------------- */
-
-/* first-harmonic amplitudes (xi, th) of the orbit at p with H harmonics
- * (settings base), Newton from Xref of the workspace ref; tail = largest
- * |c_H| / |c_1|.  0 or -1 */
-static int amps_at(const cp_params *P, cp_model model, const hb_opts *base, int H, const hb *ref,
-                   const double *Xref, double p, double amp[2], double *tail) {
-  hb_opts ho = *base;
-  ho.H = H;
-  hb *h = NULL;
-  char e[256];
-  if (hb_create(P, model, &ho, &h, e, sizeof e) != 0) return -1;
-  double *X = malloc(sizeof(double) * (size_t)h->n);
-  int rc = -1;
-  if (X) {
-    cont_problem pb;
-    cont_opts co;
-    hb_problem(h, &pb);
-    hb_cont_opts(h, &co);
-    co.newton_max = 30;
-    int it;
-    hb_resize(ref, Xref, h, X);
-    if (cont_newton(&pb, &co, X, p - 1.0, &it, e, sizeof e) == 0) {
-      double c1 = 0.0, cH = 0.0;
-      for (int v = 0; v < 2; v++) {
-        double a, b;
-        hb_coef(h, X, v, 1, &a, &b);
-        amp[v] = hypot(a, b);
-        c1 = fmax(c1, amp[v]);
-        hb_coef(h, X, v, h->H, &a, &b);
-        cH = fmax(cH, hypot(a, b));
-      }
-      if (tail) *tail = c1 > 0.0 ? cH / c1 : 0.0;
-      rc = 0;
-    }
-  }
-  free(X);
-  hb_destroy(h);
-  return rc;
-}
-
-int hb_choose_H(const cp_params *P, cp_model model, const hb_opts *base, const shoot_frc_opts *o, int Hmin,
-                int Hmax, double tol, hb_hchoice *res, char *err, size_t errsz) {
-  memset(res, 0, sizeof *res);
-  if (Hmin < 1 || Hmax < Hmin + 4) {
-    cp_errf(err, errsz, "hb_choose_H: need 1 <= Hmin and Hmin + 4 <= Hmax (got %d, %d)", Hmin, Hmax);
-    return -1;
-  }
-  hb_opts bo;
-  if (base)
-    bo = *base;
-  else
-    hb_opts_default(&bo);
-  hb_opts ho = bo;
-  ho.H = Hmax;
-  hb *h = NULL;
-  if (hb_create(P, model, &ho, &h, err, errsz) != 0) return -1;
-  shoot_frc fr;
-  if (hb_frc_trace(h, o, &fr, err, errsz) != 0) {
-    hb_destroy(h);
-    return -1;
-  }
-  /* probes: evenly spread over all points, plus the largest th amplitude */
-  enum { NPROBE = 9 };
-  const double *px[NPROBE];
-  double plam[NPROBE];
-  int total = 0, np = 0;
-  for (int b = 0; b < fr.nbranch; b++) total += fr.br[b]->np;
-  double best = -1.0;
-  for (int b = 0, g = 0; b < fr.nbranch; b++) {
-    const cont_branch *br = fr.br[b];
-    for (int i = 0; i < br->np; i++, g++) {
-      double a = br->aux[(size_t)i * (size_t)br->naux + SHOOT_AUX_AMP_TH];
-      if (a > best) {
-        best = a;
-        px[0] = br->x + (size_t)i * (size_t)br->n;
-        plam[0] = br->lam[i];
-      }
-      if (np < NPROBE - 1 && g == (np * (total - 1)) / (NPROBE - 2)) {
-        px[np + 1] = br->x + (size_t)i * (size_t)br->n;
-        plam[np + 1] = br->lam[i];
-        np++;
-      }
-    }
-  }
-  np = total > 0 ? np + 1 : 0;
-  res->nprobe = np;
-  res->amp_max = best;
-  res->H = h->H;
-  res->err = INFINITY;
-  /* smallest H whose amplitudes match those at H + 4 at every probe
-   * (symmetric: odd H, so H + 4 adds two harmonics) */
-  int step = bo.symmetric ? 2 : 1;
-  for (int H = bo.symmetric ? (Hmin | 1) : Hmin; H + 4 <= h->H; H += step) {
-    double e = 0.0, tail = 0.0;
-    for (int k = 0; k < np && e <= tol; k++) {
-      double a[2], r[2], t;
-      if (amps_at(P, model, &bo, H, h, px[k], 1.0 + plam[k], a, &t) != 0 ||
-          amps_at(P, model, &bo, H + 4, h, px[k], 1.0 + plam[k], r, NULL) != 0) {
-        e = INFINITY;
-        break;
-      }
-      e = fmax(e, fmax(fabs(a[0] - r[0]), fabs(a[1] - r[1])));
-      tail = fmax(tail, t);
-    }
-    if (e <= tol) {
-      res->H = H;
-      res->err = e;
-      res->tail = tail;
-      break;
-    }
-  }
-  shoot_frc_free(&fr);
-  hb_destroy(h);
-  return 0;
-}
-
-/* ---- cross-check by shooting ------------------------------------------- */
-
-double hb_event_shoot(shooter *s, hb *h, const cont_branch *br, const cont_event *ev) {
-  int i0 = ev->index; /* the branch point just before the event */
-  shoot_orbit o;
-  char err[256];
-  if (hb_describe(h, 1.0 + br->lam[i0], br->x + (size_t)i0 * (size_t)br->n, &o, err, sizeof err) != 0) return NAN;
-  double y[4];
-  memcpy(y, o.y0, sizeof y);
-  shoot_orbit so;
-  if (shoot_orbit_solve(s, 1.0 + br->lam[i0], y, &so, err, sizeof err) != 0) return NAN;
-  cont_problem pb;
-  cont_opts co;
-  shoot_problem(s, &pb);
-  cont_opts_default(&co);
-  co.tol = 1e-9;
-  co.stab_tol = 1e-7;
-  co.locate_tol = 1e-8;
-  co.ds0 = 2e-3;
-  co.ds_max = 1e-2;
-  co.max_points = 40; /* the event lies within one step of the branch (<= its ds_max) */
-  co.detect_loop = 0;
-  /* along the branch's own direction at i0 */
-  co.dir = br->tlam[i0] >= 0.0 ? 1 : -1;
-  cont_branch *b = NULL;
-  double lam = NAN;
-  if (cont_trace(&pb, &co, y, br->lam[i0], &b, err, sizeof err) == 0) {
-    for (int e = 0; e < b->nev; e++)
-      if (b->ev[e].kind == ev->kind && isnan(lam)) lam = b->ev[e].lam;
-  }
-  cont_branch_destroy(b);
-  return lam;
 }

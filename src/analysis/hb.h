@@ -10,10 +10,15 @@
  * frequency-time (inverse FFT to nfft samples, nonlinear terms pointwise,
  * FFT back; FFTW3).  The Jacobian is exact for that discrete residual: the
  * linearised terms a(s) du^(d) are convolutions of the sampled coefficient
- * functions' spectra with the unknowns.  Stability: the monodromy matrix of
- * the variational equation of (6)-(7) along the harmonic-balance orbit (one
- * period, fixed-step RK4 on the Fourier-series orbit), eigenvalues = Floquet
- * multipliers, so the events of a branch are those of shoot.h's. */
+ * functions' spectra with the unknowns.  R1 is linear in xi with constant
+ * coefficients, so continuation runs on theta's coefficients alone (the
+ * condensed problem below; xi follows harmonic by harmonic).  Stability: the
+ * monodromy matrix of the variational equation of (6)-(7) along the
+ * harmonic-balance orbit (half a period for symmetric orbits, RK4 on the
+ * Fourier-series orbit, Richardson-extrapolated), eigenvalues = Floquet
+ * multipliers, so the events of a branch are those of shoot.h's.
+ * Files: hb.c (workspace, residual, Jacobians), hb_orbit.c (monodromy,
+ * description), hb_frc.c (continuation, the H test). */
 #ifndef CP_HB_H
 #define CP_HB_H
 
@@ -30,7 +35,8 @@ typedef struct {
                         * (6)-(7) force from rest (the equations are odd in y at s + pi); 0: all
                         * harmonics 0..H, asymmetric orbits too */
   int nfft;            /* time samples of the AFT (power of two >= 4H; 0: auto = max(32, pow2 >= 4H + 4)) */
-  int stab_steps;      /* RK4 steps per period for the monodromy (0: default 512) */
+  int stab_steps;      /* RK4 steps per period for the monodromy, Richardson-extrapolated with
+                        * twice the step (rounded up to a multiple of 4; 0: default 256) */
   double newton_tol;   /* residual |R|_inf accepted (units of the forces); default 1e-10 */
 } hb_opts;
 
@@ -79,6 +85,23 @@ void hb_linear_guess(const hb *h, double p, double *X);
  * harmonic: extra ones zero, missing ones dropped); Xto has hb_size(to). */
 void hb_resize(const hb *from, const double *Xfrom, const hb *to, double *Xto);
 
+/* The condensed problem.  R1 is linear in xi with constant coefficients, so
+ * xi's coefficients follow from theta's T (m = hb_size / 2 values, the theta
+ * block of X) harmonic by harmonic: X(T) solves the R1 rows exactly, and the
+ * residual left is R2(X(T)) (m values) with Jacobian J_tt - J_tx D^-1 J_xt
+ * (and the p column likewise), D the 2x2 blocks of R1 in xi.  Half the
+ * unknowns: an eighth of the LU work per Newton step.  hb_expand: X(T) at p
+ * (hb_size values). */
+int hb_residual_red(hb *h, double p, const double *T, double *R);
+int hb_jacobian_red(hb *h, double p, const double *T, double *J, double *R);
+void hb_expand(hb *h, double p, const double *T, double *X);
+
+/* Smallest |D_k| / (1 + k^2 p^2) over the kept harmonics at p (c1 = 0 and
+ * p = 1/k: 0), and whether it stays above 1e-3 over [p_lo, p_hi], where the
+ * condensed problem is as well conditioned as the full one. */
+double hb_condense_margin(const hb *h, double p);
+int hb_condensable(const hb *h, double p_lo, double p_hi);
+
 /* Monodromy matrix of (6)-(7) linearised along the orbit X at p (row-major
  * 4x4, state y of model.h).  Returns 0 or -1. */
 int hb_monodromy(hb *h, double p, const double *X, double M[16]);
@@ -96,6 +119,9 @@ int hb_orbit_solve(hb *h, double p, double *X, shoot_orbit *orb, char *err, size
  * of shooting branches).  h must outlive its use. */
 void hb_problem(hb *h, cont_problem *pb);
 
+/* The same for the condensed problem: x = T (m values), F = R2(X(T)). */
+void hb_problem_red(hb *h, cont_problem *pb);
+
 /* Continuation settings matched to harmonic balance (tolerance, stability
  * margin, event location), for callers that trace their own branches. */
 void hb_cont_opts(const hb *h, cont_opts *co);
@@ -107,6 +133,10 @@ void hb_cont_opts(const hb *h, cont_opts *co);
  * Free with shoot_frc_free.  Returns 0 or -1 + err. */
 int hb_frc_trace(hb *h, const shoot_frc_opts *o, shoot_frc *out, char *err, size_t errsz);
 
+/* The convergence test's default tolerance on the first-harmonic amplitudes:
+ * a tenth of the 1e-6 agreement with shooting asked of harmonic balance. */
+#define HB_H_TOL 1e-7
+
 /* Convergence test for H: the result of hb_choose_H. */
 typedef struct {
   int H;               /* chosen */
@@ -117,12 +147,15 @@ typedef struct {
 } hb_hchoice;
 
 /* The smallest H in [Hmin, Hmax - 4] (odd when base->symmetric) whose
- * first-harmonic amplitudes agree with those at H + 4 to tol at every probe:
- * the orbits of an FRC over o's window traced at Hmax, at up to 9 points
- * spread along the branches (the largest th amplitude included), each
- * re-solved by Newton at every H.  base: the other settings (NULL:
- * defaults).  Returns 0 (res filled; res->H = Hmax and err > tol when none
- * qualifies) or -1 + err. */
+ * first-harmonic amplitudes agree with those at H + 4 to tol at every probe.
+ * Once per curve and cheap (a few percent of a traced curve): a pilot FRC
+ * over o's window without multipliers at H = 7 (more where it fails), up to
+ * 9 of its orbits spread along the branches as probes (the largest th
+ * amplitude first), each re-solved by Newton at each H from its last
+ * solution; H climbs on the largest swing alone until it passes, then every
+ * probe must pass.  base: the other settings (NULL: defaults); Hmax <= 255.
+ * Returns 0 (res filled; err > tol when none qualifies, res->H then the
+ * largest tried) or -1 + err. */
 int hb_choose_H(const cp_params *P, cp_model model, const hb_opts *base, const shoot_frc_opts *o, int Hmin,
                 int Hmax, double tol, hb_hchoice *res, char *err, size_t errsz);
 

@@ -12,9 +12,9 @@
 #include "log.h"
 
 /* the convergence test's bounds: H in [3, 37] against H + 4, amplitudes to
- * 1e-9, a thousandth of the 1e-6 agreement with shooting asked of it */
+ * HB_H_TOL (a tenth of the 1e-6 agreement with shooting asked of it) */
 enum { HB_HMIN = 3, HB_HMAX = 41 };
-static const double HB_HTOL = 1e-9;
+static const double HB_HTOL = HB_H_TOL;
 
 static void window(const cp_case *c, shoot_frc_opts *fo) {
   shoot_frc_opts_default(fo);
