@@ -18,7 +18,8 @@
  * Fourier-series orbit, Richardson-extrapolated), eigenvalues = Floquet
  * multipliers, so the events of a branch are those of shoot.h's.
  * Files: hb.c (workspace, residual, Jacobians), hb_orbit.c (monodromy,
- * description), hb_frc.c (continuation, the H test). */
+ * description), hb_frc.c (continuation, the H test).
+ * Theory: docs/theory.md §9. */
 #ifndef CP_HB_H
 #define CP_HB_H
 
