@@ -168,10 +168,12 @@ static int pick(walk *w, yaml_node_t *n, const cp_keydef *k, yaml_node_t **out) 
 
 static int parse_list(walk *w, yaml_node_t *n, const cp_keydef *k, cp_case *c) {
   if (n->type != YAML_SEQUENCE_NODE)
-    return walk_fail(w, n->start_mark, "'%s': expected a list of %d numbers", k->key, k->nmax);
+    return walk_fail(w, n->start_mark, "'%s': expected a list of %s%d numbers", k->key,
+                     k->nmin < k->nmax ? "up to " : "", k->nmax);
   int count = (int)(n->data.sequence.items.top - n->data.sequence.items.start);
   if (count < k->nmin || count > k->nmax) {
     if (k->nmin == k->nmax) return walk_fail(w, n->start_mark, "'%s': expected %d numbers, got %d", k->key, k->nmax, count);
+    if (k->nmin == 0) return walk_fail(w, n->start_mark, "'%s': expected at most %d numbers, got %d", k->key, k->nmax, count);
     return walk_fail(w, n->start_mark, "'%s': expected %d to %d numbers, got %d", k->key, k->nmin, k->nmax, count);
   }
   double *dst = (double *)(void *)((char *)c + k->off);

@@ -8,9 +8,10 @@
  *   within the shooting tolerance; a DFT of that period gives the row's
  *   first-harmonic amplitudes and phases;
  * - events.csv: one row per event of every method and per cusp, numbers
- *   exactly the stage's; at the exact folds a Floquet multiplier is +1 and
- *   at the Neimark-Sacker points a complex pair lies on the unit circle;
- *   harmonic balance's events agree with shooting's to 1e-6;
+ *   exactly the stage's; at the exact and the harmonic-balance folds a
+ *   Floquet multiplier is +1 and at the Neimark-Sacker points a complex pair
+ *   lies on the unit circle; harmonic balance's events agree with
+ *   shooting's (sigma1 to 1e-6, the orbits' initial states);
  * - exact_at.csv: three coexisting orbits inside the hysteresis interval,
  *   one outside, each periodic under sim_run, their amplitudes on the exact
  *   response; exact_at_orbits.csv samples them (sim_run at the same tau);
@@ -253,11 +254,13 @@ static void check_events(const analysis_result *r, const char *dir) {
     same &= !strcmp(t.cell[row][col(&t, "kind")], "cusp") && num(&t, row, "q") == r->fold2p.cusp[u].q &&
             !strcmp(t.cell[row][col(&t, "q_name")], "f");
   CHECK_MSG(same, "events.csv rows differ from the stage's events");
-  int nfold = 0, nns = 0, ncusp = 0;
+  int nfold = 0, nns = 0, ncusp = 0, nhb = 0;
+  double worst_hb = 0.0;
   for (int i = 0; i < t.nrow; i++) {
     const char *src = t.cell[i][col(&t, "source")], *kind = t.cell[i][col(&t, "kind")];
     ncusp += !strcmp(kind, "cusp");
-    if (strcmp(src, "exact")) continue;
+    int is_hb = !strcmp(src, "hb");
+    if (strcmp(src, "exact") && !is_hb) continue;
     /* the critical multiplier, recomputed here from the four */
     double best = INFINITY, ang = NAN;
     for (int k = 1; k <= 4; k++) {
@@ -268,7 +271,23 @@ static void check_events(const analysis_result *r, const char *dir) {
       if (fabs(hypot(a, b) - 1.0) < fabs(best - 1.0)) best = hypot(a, b), ang = fabs(atan2(b, a));
     }
     CHECK(best == num(&t, i, "crit_abs"));
-    CHECK_NEAR(best, 1.0, 1e-6);
+    /* hb: the monodromy by RK4 along the Fourier series (512 steps a period) */
+    CHECK_NEAR(best, 1.0, is_hb ? 1e-5 : 1e-6);
+    CHECK(isfinite(num(&t, i, "amp_xi")) && isfinite(num(&t, i, "xi0")));
+    if (is_hb) {
+      /* the same orbit as shooting's event of that kind: initial states agree */
+      double d = INFINITY;
+      for (int k = 0; k < t.nrow; k++) {
+        if (strcmp(t.cell[k][col(&t, "source")], "exact") || strcmp(t.cell[k][col(&t, "kind")], kind)) continue;
+        double dk = 0.0;
+        const char *yc[] = {"xi0", "xi_dot0", "theta0", "theta_dot0"};
+        for (int q = 0; q < 4; q++) dk = fmax(dk, fabs(num(&t, k, yc[q]) - num(&t, i, yc[q])));
+        d = fmin(d, dk);
+      }
+      nhb++;
+      worst_hb = fmax(worst_hb, d);
+      continue;
+    }
     if (!strcmp(kind, "fold")) {
       nfold++;
       CHECK(ang < 1e-6);
@@ -277,11 +296,13 @@ static void check_events(const analysis_result *r, const char *dir) {
       nns++;
       CHECK(ang > 0.1 && ang < M_PI - 0.1);
     }
-    CHECK(isfinite(num(&t, i, "amp_xi")) && isfinite(num(&t, i, "xi0")));
   }
   printf("events.csv: %d rows; exact: %d folds, %d Neimark-Sacker with multipliers on the unit circle; %d cusp(s)\n",
          t.nrow, nfold, nns, ncusp);
   CHECK(nfold == 2 && nns == 2 && ncusp >= 1);
+  /* a state on the orbit moves by ~1e-4 per 1e-8 of sigma1 near a fold (the branch is vertical there) */
+  printf("events.csv: hb: %d events, their initial states within %.2g of shooting's\n", nhb, worst_hb);
+  CHECK(nhb == 4 && worst_hb < 1e-3);
   /* harmonic balance's events against shooting's */
   for (int i = 0; i < t.nrow; i++) {
     if (strcmp(t.cell[i][col(&t, "source")], "hb")) continue;

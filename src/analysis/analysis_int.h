@@ -76,6 +76,15 @@ int analysis_run_events(analysis_ctx *x, char *err, size_t errsz);
 /* The exact row's part of exact_at: the orbits at analysis.exact_at on the
  * branches of fr (all coexisting ones), traced by s; exact_at.csv. */
 int analysis_exact_at_write(analysis_ctx *x, shooter *s, const shoot_frc *fr, char *err, size_t errsz);
+/* m->evorb for the events of m, which analysis_out_from_orbits made from
+ * fr: the orbit at each located event described by describe (amplitudes
+ * into the event too).  0 or -1 (out of memory); an orbit describe fails
+ * on keeps ok = 0 (outputs.c). */
+int analysis_events_describe(analysis_out *m, const shoot_frc *fr,
+                             int (*describe)(void *, double p, const double *x, shoot_orbit *orb), void *user);
+/* The same for harmonic-balance branches traced with h (hb_describe). */
+struct hb;
+int analysis_hb_events_describe(analysis_out *m, const shoot_frc *fr, struct hb *h);
 /* The case's shooting options (analysis.shoot_*). */
 void analysis_shoot_opts(const cp_case *c, shoot_opts *o);
 

@@ -166,7 +166,7 @@ int analysis_run_hb(analysis_ctx *x, char *err, size_t errsz) {
   int rc = 0;
   m->smin = x->c->analysis.sigma1_min;
   m->smax = x->c->analysis.sigma1_max;
-  if (analysis_out_from_orbits(m, &fr, hb_event_amps, h) != 0) {
+  if (analysis_out_from_orbits(m, &fr, hb_event_amps, h) != 0 || analysis_hb_events_describe(m, &fr, h) != 0) {
     rc = oom(err, errsz, "harmonic balance");
   } else {
     m->done = 1;

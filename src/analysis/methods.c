@@ -347,32 +347,11 @@ static int write_exact_csv(const analysis_ctx *x, const shoot_frc *fr, char *err
   return analysis_file_commit(&f, err, errsz);
 }
 
-/* The orbit at each located event (analysis_out_from_orbits keeps the
- * branches' event order): its amplitudes, state and Floquet multipliers, by
- * one period with the variational equations from the located state.  An
- * orbit that cannot be described keeps NaN amplitudes (warned). */
-static int describe_events(analysis_ctx *x, shooter *s, const shoot_frc *fr, analysis_out *m) {
-  if (m->nevent == 0) return 0;
-  if (!(m->evorb = calloc((size_t)m->nevent, sizeof *m->evorb))) return -1;
-  int k = 0;
-  for (int i = 0; i < fr->nbranch; i++)
-    for (int e = 0; e < fr->br[i]->nev && k < m->nevent; e++, k++) {
-      const cont_event *ev = &fr->br[i]->ev[e];
-      shoot_orbit orb;
-      char e2[256] = "";
-      if (shoot_describe(s, 1.0 + ev->lam, ev->x, &orb, e2, sizeof e2) != 0) {
-        analysis_warn(x->res, "exact: the %s orbit at sigma1 = %.8g not described: %s", m->ev[k].kind, ev->lam, e2);
-        continue;
-      }
-      analysis_event_orbit *v = &m->evorb[k];
-      m->ev[k].a = orb.amp_xi;
-      m->ev[k].b = orb.amp_th;
-      v->ok = 1;
-      memcpy(v->y0, ev->x, sizeof v->y0);
-      memcpy(v->mult_re, orb.mult_re, sizeof v->mult_re);
-      memcpy(v->mult_im, orb.mult_im, sizeof v->mult_im);
-    }
-  return 0;
+/* the exact orbit through a located event's state: one shooting period with
+ * the variational equations (analysis_events_describe) */
+static int shoot_event_orbit(void *user, double p, const double *x, shoot_orbit *orb) {
+  char e2[256];
+  return shoot_describe(user, p, x, orb, e2, sizeof e2);
 }
 
 /* exact: periodic orbits by shooting + continuation, stability from the Floquet multipliers */
@@ -397,7 +376,11 @@ int analysis_run_exact(analysis_ctx *x, char *err, size_t errsz) {
   m->smax = fo.sigma1_max;
   rc = -1;
   if (analysis_out_from_orbits(m, &fr, NULL, NULL) != 0) goto nomem;
-  if (describe_events(x, s, &fr, m) != 0) goto nomem;
+  if (analysis_events_describe(m, &fr, shoot_event_orbit, s) != 0) goto nomem;
+  for (int e = 0; e < m->nevent; e++)
+    if (!m->evorb[e].ok)
+      analysis_warn(x->res, "exact: the %s orbit at sigma1 = %.8g could not be described (events.csv: nan)",
+                    m->ev[e].kind, m->ev[e].sigma1);
   m->done = 1;
   rc = x->outdir ? write_exact_csv(x, &fr, err, errsz) : 0;
   if (rc == 0 && c->analysis.n_exact_at > 0) rc = analysis_exact_at_write(x, s, &fr, err, errsz);

@@ -11,6 +11,7 @@
 #include "analysis_int.h"
 #include "buf.h"
 #include "csv.h"
+#include "hb.h"
 #include "log.h"
 
 FILE *analysis_csv_open(analysis_file *f, const char *dir, const char *name, const char *header, char *err,
@@ -204,6 +205,39 @@ int analysis_run_exact_at(analysis_ctx *x, char *err, size_t errsz) {
 
 /* ------------------------------------------------------------ events.csv */
 
+int analysis_events_describe(analysis_out *m, const shoot_frc *fr,
+                             int (*describe)(void *, double p, const double *x, shoot_orbit *orb), void *user) {
+  if (m->nevent == 0) return 0;
+  free(m->evorb);
+  if (!(m->evorb = calloc((size_t)m->nevent, sizeof *m->evorb))) return -1;
+  int k = 0;
+  /* analysis_out_from_orbits keeps the branches' event order */
+  for (int i = 0; i < fr->nbranch; i++)
+    for (int e = 0; e < fr->br[i]->nev && k < m->nevent; e++, k++) {
+      const cont_event *ev = &fr->br[i]->ev[e];
+      shoot_orbit orb;
+      if (describe(user, 1.0 + ev->lam, ev->x, &orb) != 0) continue;
+      analysis_event_orbit *v = &m->evorb[k];
+      m->ev[k].a = orb.amp_xi;
+      m->ev[k].b = orb.amp_th;
+      v->ok = 1;
+      memcpy(v->y0, orb.y0, sizeof v->y0);
+      memcpy(v->mult_re, orb.mult_re, sizeof v->mult_re);
+      memcpy(v->mult_im, orb.mult_im, sizeof v->mult_im);
+    }
+  return 0;
+}
+
+/* harmonic balance's orbit at an event: its monodromy along the Fourier-series orbit (hb.h) */
+static int hb_event_orbit(void *user, double p, const double *x, shoot_orbit *orb) {
+  char e2[256];
+  return hb_describe(user, p, x, orb, e2, sizeof e2);
+}
+
+int analysis_hb_events_describe(analysis_out *m, const shoot_frc *fr, hb *h) {
+  return analysis_events_describe(m, fr, hb_event_orbit, h);
+}
+
 static void event_row(FILE *fp, const char *source, const analysis_event *v, const analysis_event_orbit *eo,
                       const char *qname, double q) {
   fprintf(fp, "%s,%s,%d", source, v->kind, v->branch + 1);
@@ -242,10 +276,10 @@ int analysis_run_events(analysis_ctx *x, char *err, size_t errsz) {
       "bifurcation events of every method that ran (source: the analysis registry's key; exact and hb: periodic "
       "orbits of the %s equations, the others: steady states of their slow flows), and the cusps of the "
       "two-parameter fold curves (source fold2p; q: the second parameter); amp_xi, amp_theta: the state's amplitudes "
-      "there; exact rows: the orbit through the located state described by one shooting period: its state at forcing "
-      "phase 0 and Floquet multipliers, crit_abs and crit_angle the modulus and argument of the multiplier nearest the "
-      "unit circle (a fold: 1 and 0; Neimark-Sacker: 1 and the modulation angle); nan where a method does not record "
-      "them",
+      "there; exact and hb rows: the orbit at the located event (exact: one shooting period with the variational "
+      "equations from the located state; hb: the monodromy along the Fourier-series orbit), its state at forcing phase "
+      "0 and Floquet multipliers, crit_abs and crit_angle the modulus and argument of the multiplier nearest the unit "
+      "circle (a fold: 1 and 0; Neimark-Sacker: 1 and the modulation angle); nan where a method does not record them",
       analysis_model_name(x->c));
   if (!fp) return -1;
   for (int m = 0; m < ANALYSIS_NMETHOD; m++) {
