@@ -7,7 +7,8 @@ pkg_check_modules(LIBXML2 REQUIRED IMPORTED_TARGET libxml-2.0)
 add_library(cp_plot STATIC src/plot/plot.c src/plot/plot_text.c src/plot/plot_geom.c src/plot/plot_layout.c
   src/plot/plot_draw.c src/plot/plot_save.c src/plot/ticks.c src/plot/plot_fonts.c)
 target_include_directories(cp_plot PUBLIC src/plot)
-target_link_libraries(cp_plot PUBLIC cp_util PkgConfig::PLOTDEPS m)
+# figure PNGs are written by cp_png (libdeflate; cmake/render.cmake), formats drawn in helper threads
+target_link_libraries(cp_plot PUBLIC cp_util cp_png PkgConfig::PLOTDEPS Threads::Threads m)
 
 add_library(cp_figures STATIC src/figures.c)
 target_link_libraries(cp_figures PUBLIC cp_plot)

@@ -27,6 +27,10 @@
 #define MAX_PIXELS 1.2e8   /* refuse PNGs above this many pixels */
 #define CB_GAP 8.0         /* pt between the panels and the colour bar */
 #define SAMPLE_LEN 16.0    /* pt, the line sample of a legend entry */
+/* Figure PNGs (pngio.h): measured on the paper's 300 dpi figures, against
+ * cairo's zlib writer: see plot_save.c */
+#define PL_PNG_LEVEL 2
+#define PL_PNG_FILTER CP_PNG_FILTER_UP
 
 /* ---- model -------------------------------------------------------------- */
 
@@ -210,5 +214,11 @@ int pli_draw_header(textctx *tc, cairo_t *cr, const pl_figure *f, int draw, doub
 /* One laid-out panel (index: its letter). */
 int pli_draw_axes(textctx *tc, cairo_t *cr, pl_axes *a, int index, double colw);
 int pli_cbar_draw(textctx *tc, cairo_t *cr, pl_figure *f);
+
+/* ---- output (plot_save.c) ------------------------------------------------ */
+
+/* Stop and join the helper threads that draw formats side by side (each
+ * frees its font map as it ends); pl_shutdown calls it. */
+void pli_save_shutdown(void);
 
 #endif
