@@ -29,7 +29,8 @@ ap.add_argument("--new", required=True)
 ap.add_argument("--new-src", required=True)
 ap.add_argument("--quick", action="store_true")
 ap.add_argument("--keep")
-ap.add_argument("--stages", action="store_true", help="also the paper job's CPU per stage (5 more runs each)")
+ap.add_argument("--no-stages", dest="stages", action="store_false",
+                help="leave out the paper job's CPU per stage (5 more runs of each program)")
 args = ap.parse_args()
 
 PROG = {"old": os.path.abspath(args.old), "new": os.path.abspath(args.new)}
@@ -82,10 +83,14 @@ def paired(argv_fn, n, rss=False):
     return {w: statistics.median(res[w]) for w in res}, last
 
 
-def add(label, new, old, unit, goal, met):
-    rows.append((label, new, old, unit, goal, met))
+def add(label, new, old, unit, goal, met, peer=None):
+    """One table row.  old: the old program's figure (0: none); peer: a
+    (name, value) the goal is stated against instead (scipy, matplotlib),
+    then the ratio is new/peer."""
+    rows.append((label, new, old, unit, goal, met, peer))
     # as it comes, for long runs; the table follows at the end
-    print(f"row: {label}: new {new:.4g} old {old:.4g} {unit} ({goal or '-'}: "
+    ref = f"{peer[0]} {peer[1]:.4g}" if peer else f"old {old:.4g}"
+    print(f"row: {label}: new {new:.4g} {ref} {unit} ({goal or '-'}: "
           f"{'-' if met is None else ('met' if met else 'MISSED')})", flush=True)
 
 
@@ -130,6 +135,7 @@ animation: {width: 1280, height: 720, time_unit: tau, start: 0, end: 99.9, fps: 
 fig02 = os.path.join(SRC["old"], "cases/paper/fig02.yaml")  # as hyst_src
 # the figure row times simulation + figures: the exact response left out
 write(f"{tmp}/fig02_plot.yaml", open(fig02).read().rstrip("\n") + "\nanalysis: {exact: false, sweeps: false}\n")
+write(f"{tmp}/fig02_th.yaml", open(fig02).read().rstrip("\n") + "\nanalysis: {enabled: false}\n")
 
 # ---- start-up ---------------------------------------------------------------
 med, _ = paired(lambda w, i: ["cartpend", "--version"], 11)
@@ -140,8 +146,9 @@ add("cartpend check fig02.yaml", med["new"] * 1e3, med["old"] * 1e3, "ms", "< 10
     med["new"] < 0.010 and med["new"] <= med["old"] / 8)
 med, _ = paired(lambda w, i: ["cartpend", "-q", "simulate", f"{tmp}/one.yaml", "-o", f"{tmp}/sim-{w}"], 7)
 # the scipy process of issue 12 (solve_ivp, same case, whole process): 363 ms
-add("simulate one case (tau 0..200, rtol 1e-10)", med["new"] * 1e3, med["old"] * 1e3, "ms",
-    "<= 0.1 x scipy (36.3 ms)", med["new"] <= 0.0363)
+add("simulate one case (tau 0..200, rtol 1e-10)", med["new"] * 1e3, med["old"] * 1e3, "ms", "", None)
+add("simulate one case: against the scipy process (363 ms)", med["new"] * 1e3, 0.0, "ms",
+    "<= 0.1 x scipy (36.3 ms)", med["new"] <= 0.0363, peer=("scipy", 363.0))
 
 # ---- exact frequency response ------------------------------------------------
 exact = {"old": [], "new": []}
@@ -287,6 +294,7 @@ add("  sweep jump locations (sigma1 intervals) identical", 1.0 if same else 0.0,
 # ---- paper job ------------------------------------------------------------------
 cold = {"old": [], "new": []}
 warm = {"old": [], "new": []}
+warm_cpu = {}
 stg = {}
 rss_paper = {}
 for i in range(SLOW if not args.quick else 1):
@@ -297,14 +305,15 @@ for i in range(SLOW if not args.quick else 1):
         cold[w].append(t)
         rss_paper[w] = max(rss_paper.get(w, 0.0), m)
         stg.setdefault(w, []).append(stage_totals(text))
-        t, m, text = run_rss(w, ["cartpend", "run", "-o", out])
+        t, m, text, c = run_rss(w, ["cartpend", "run", "-o", out], cpu=True)
         warm[w].append(t)
+        warm_cpu.setdefault(w, []).append(c)
 c_old, c_new = statistics.median(cold["old"]), statistics.median(cold["new"])
 add("paper job cold (cartpend run, empty OUT)", c_new, c_old, "s", "< 10 s", c_new < 10.0)
 for k in ("simulate", "analyse", "figures", "frames"):
     vo = statistics.median(s.get(k, 0.0) for s in stg["old"])
     vn = statistics.median(s.get(k, 0.0) for s in stg["new"])
-    add(f"  stage {k} (CPU-s summed over workers)", vn, vo, "s", "", None)
+    add(f"  cold, stage {k} (seconds summed over workers)", vn, vo, "s", "", None)
 # CPU seconds per stage (all threads): each command runs the stages before
 # it, so the differences of cumulative commands split the paper job
 cum = {}
@@ -321,9 +330,10 @@ for w in (("old", "new") if args.stages else ()):
         shutil.rmtree(out, ignore_errors=True)
 w_old, w_new = statistics.median(warm["old"]), statistics.median(warm["new"])
 add("paper job warm (nothing changed)", w_new, w_old, "s", "< 0.3 s", w_new < 0.3)
+add("  warm, CPU seconds (user + sys)", statistics.median(warm_cpu["new"]), statistics.median(warm_cpu["old"]), "s", "", None)
 add("peak RSS, paper job cold", rss_paper["new"], rss_paper["old"], "MiB", "stated", None)
 for k, _ in (steps if args.stages else ()):
-    add(f"  paper job CPU (user+sys, all threads): {k}", cum[("new", k)], cum[("old", k)], "s", "", None)
+    add(f"  cold, CPU seconds (user+sys, all threads): {k}", cum[("new", k)], cum[("old", k)], "s", "", None)
 
 # ---- frames ------------------------------------------------------------------------
 fps = {}
@@ -337,6 +347,8 @@ for w in ("old", "new"):
     fps[w] = statistics.median(vals) if vals else float("nan")
 add("frames/s end to end 1280x720 (bench_render)", fps["new"], fps["old"], "1/s", ">= 150 frames/s",
     fps["new"] >= 150)
+add("frames/s: against the 2D matplotlib peer (48.5 frames/s)", fps["new"], 0.0, "1/s", ">= 3 x peer",
+    fps["new"] >= 3 * 48.5, peer=("matplotlib", 48.5))
 rssf = {}
 tf = {}
 for w in ("old", "new"):
@@ -349,21 +361,42 @@ for w in ("old", "new"):
 add("peak RSS, 1000-frame render 1280x720", rssf["new"], rssf["old"], "MiB", "stated", None)
 
 # ---- one figure type ------------------------------------------------------------------
+# the release's job: simulation, the asymptotics (no exact response) and
+# every figure fig02 gets; the new program computes more in it (modal
+# averaging, its figures, CSVs at round-trip precision)
 med, _ = paired(lambda w, i: ["cartpend", "-q", "plot", f"{tmp}/fig02_plot.yaml", "--formats", "png,pdf", "--dpi", "300", "-o",
                               f"{tmp}/plot-{w}-{i}"], 5)
-add("plot fig02 (3 cases, PNG 300 dpi + PDF, whole process)", med["new"], med["old"], "s",
-    "<= 0.078 s (10x matplotlib 0.78 s)", med["new"] <= 0.078)
+add("plot fig02, asymptotics on (3 cases, PNG 300 dpi + PDF)", med["new"], med["old"], "s", "", None)
+# issue 12's job: 3 cases + the 2x2 time-history figure, PNG 300 dpi + PDF,
+# against matplotlib drawing it (0.78 s); the release cannot switch the
+# analysis off, so this row has no old figure
+tim = {"wall": [], "cpu": []}
+for i in range(7):
+    out = f"{tmp}/plot-th-{i}"
+    t, m, text, c = run_rss("new", ["cartpend", "-q", "plot", f"{tmp}/fig02_th.yaml", "--formats", "png,pdf", "--dpi", "300",
+                                    "-o", out], cpu=True)
+    tim["wall"].append(t)
+    tim["cpu"].append(c)
+    shutil.rmtree(out, ignore_errors=True)
+th_wall, th_cpu = statistics.median(tim["wall"]), statistics.median(tim["cpu"])
+add("one figure type: fig02 time history only (analysis off), wall", th_wall, 0.0, "s",
+    "<= 0.078 s (10x matplotlib 0.78 s)", th_wall <= 0.078, peer=("matplotlib", 0.78))
+add("  the same, CPU seconds (user + sys, all threads)", th_cpu, 0.0, "s", "", None)
 
 # ---- table ----------------------------------------------------------------------------
 print(f"\ncartpend benchmark: new = {SRC['new']} vs old = {args.old_name}; "
       f"medians of paired runs ({'quick' if args.quick else 'full'}); machine load {os.getloadavg()[0]:.1f}\n")
-print(f"| {'figure':<62} | {'new':>10} | {'old':>10} | {'new/old':>8} | {'goal':<34} | met |")
-print(f"|{'-' * 64}|{'-' * 12}|{'-' * 12}|{'-' * 10}|{'-' * 36}|-----|")
-for label, n, o, unit, goal, met in rows:
+W = 64
+print(f"| {'goal / figure':<{W}} | {'new':>10} | {'old/peer':>17} | {'ratio':>6} | met? | {'goal':<34} |")
+print(f"|{'-' * (W + 2)}|{'-' * 12}|{'-' * 19}|{'-' * 8}|------|{'-' * 36}|")
+for label, n, o, unit, goal, met, peer in rows:
     fmt = (lambda v: f"{v:.3g} {unit}".strip()) if unit else (lambda v: f"{v:.2e}")
-    ratio = f"{n / o:.3f}" if o else ""
+    if peer:
+        ref, ratio = f"{peer[0]} {fmt(peer[1])}", f"{n / peer[1]:.3f}"
+    else:
+        ref, ratio = (fmt(o), f"{n / o:.3f}") if o else ("", "")
     ms = "" if met is None else ("yes" if met else "NO")
-    print(f"| {label:<62} | {fmt(n):>10} | {fmt(o) if o else '':>10} | {ratio:>8} | {goal:<34} | {ms:<3} |")
+    print(f"| {label:<{W}} | {fmt(n):>10} | {ref:>17} | {ratio:>6} | {ms:<4} | {goal:<34} |")
 print()
 for n in notes:
     print("note:", n)

@@ -5,9 +5,10 @@
 # missed.  A benchmark, not a test (timings on a shared machine are noisy:
 # medians of paired runs).
 #
-# usage: bash bench/compare.sh [--quick] [--stages] [--base REV] [--keep DIR]
-#   --quick   one run of the slow rows instead of three
-#   --stages  also the paper job's CPU seconds per stage (cumulative commands)
+# usage: bash bench/compare.sh [--quick] [--no-stages] [--base REV] [--keep DIR]
+#   --quick      one run of the slow rows instead of three
+#   --no-stages  leave out the paper job's CPU seconds per stage (cumulative
+#                commands: 5 more runs of each program)
 #   --base    the release to compare with (git revision; default v0.1.0)
 #   --keep    leave the outputs of both programs in DIR (else a temporary folder)
 # The baseline is built once into /tmp/cartpend-bench-base-<commit>/ and reused.

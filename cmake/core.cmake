@@ -4,7 +4,8 @@
 pkg_check_modules(NETTLE REQUIRED IMPORTED_TARGET nettle)
 add_library(cp_util STATIC src/util/fs.c src/util/sig.c src/util/log.c src/util/buf.c src/model.c src/linalg.c)
 target_include_directories(cp_util PUBLIC src src/util ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(cp_util PUBLIC cp_warnings PkgConfig::NETTLE ${LAPACK_LIBRARIES} Threads::Threads m)
+# LAPACK is opened on first use (linalg.c: dlopen), not linked: every command starts faster
+target_link_libraries(cp_util PUBLIC cp_warnings PkgConfig::NETTLE Threads::Threads m ${CMAKE_DL_LIBS})
 target_sources(cp_util PRIVATE src/util/csv.c) # full-precision CSV numbers (every CSV writer)
 
 add_library(cp_ode STATIC src/ode.c)
