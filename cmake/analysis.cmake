@@ -26,9 +26,11 @@ if(TARGET cp_exact OR EXISTS ${CMAKE_SOURCE_DIR}/cmake/exact.cmake)
   add_library(cp_analysis STATIC src/analysis/analysis.c src/analysis/methods.c src/analysis/modal_run.c
               src/analysis/hb_run.c)
   target_sources(cp_analysis PRIVATE src/analysis/outputs.c) # exact_at.csv, events.csv
+  target_sources(cp_analysis PRIVATE src/analysis/wide.c) # exact_wide.csv: both coupled modes
   target_link_libraries(cp_analysis PUBLIC cp_slowflow cp_exact cp_core)
   cp_add_test(test_analysis cp_analysis)
   cp_add_test(test_fold2p cp_analysis) # also the stage's hb and fold2p rows
+  cp_add_test(test_wide cp_analysis) # the wide row: both coupled modes, against shooting
 endif()
 
 # modal asymptotics (docs/theory.md §8): coefficients against the model, states,

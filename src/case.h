@@ -68,6 +68,8 @@ typedef struct {
   int hb;                 /* harmonic balance of the full equations (hb.h) beside shooting */
   char fold2p[8];         /* second parameter of the fold and NS curves (fold2p.h; "" none) */
   double fold2p_range[2]; /* its range ([0, 0]: q/4 .. 3q of the case's value) */
+  int wide;               /* also the exact response over both coupled linear frequencies (analysis/wide.c) */
+  double wide_range[2];   /* its sigma1 window ([0, 0]: from the linear frequencies) */
   double shoot_rtol, shoot_atol; /* CVODE tolerances of one shooting period (exact, sweeps, exact_at) */
   double shoot_tol;       /* |y(T) - y(0)|_inf accepted as periodic (Newton, continuation corrector) */
   int shoot_samples;      /* samples per period for harmonics, peak-to-peak and sampled orbits */

@@ -126,6 +126,9 @@ int walk_check_case(walk *w, const cp_case *c, yaml_node_t *root) {
   if (check_time(w, c) != 0) return -1;
   if (c->analysis.sigma1_max <= c->analysis.sigma1_min)
     return walk_fail(w, walk_mark(w, "analysis", "sigma1_max"), "'analysis': sigma1_max must exceed sigma1_min");
+  const double *wr = c->analysis.wide_range;
+  if ((wr[0] != 0.0 || wr[1] != 0.0) && !(wr[0] < wr[1] && wr[0] > -1.0))
+    return walk_fail(w, walk_mark(w, "analysis", "wide_range"), "'analysis': wide_range needs -1 < lower < upper");
   if (check_animation(w, c) != 0 || check_figures(w, c) != 0) return -1;
   if (model_mass_det(&c->par, c->model, c->y0[2]) <= 0.0)
     return walk_fail(w, root->start_mark, "singular mass matrix at the initial angle");

@@ -318,6 +318,66 @@ static int draw_frc_corrected(const fig_job *j, char *err, size_t errsz) {
 
 static int draw_frc_modal(const fig_job *j, char *err, size_t errsz) { return draw_frc(j, ANALYSIS_MODAL, err, errsz); }
 
+/* the exact response over both coupled modes (the wide row), each case's
+ * over its own window, with both linear frequencies marked */
+static int draw_frc_wide(const fig_job *j, char *err, size_t errsz) {
+  static const char *vlab[2] = {"linear ω<sub>a</sub>", "linear ω<sub>b</sub>"};
+  const group_run *gr = j->gr;
+  scratch sc = {0};
+  fig_frc_case *fc = scratch_alloc(&sc, sizeof *fc * (size_t)gr->g->ncase);
+  cp_str evs = {0};
+  int k = 0, rc = -1, nfold = 0, nns = 0;
+  double lo = INFINITY, hi = -INFINITY;
+  if (!fc) goto nomem;
+  for (int i = 0; i < gr->g->ncase; i++) {
+    const case_run *r = &gr->runs[i];
+    if (r->failed || !r->have_an || !study_curve_shown(gr->g, i) || !r->an.out[ANALYSIS_WIDE].done) continue;
+    const analysis_out *w = &r->an.out[ANALYSIS_WIDE];
+    fig_branch *b = scratch_alloc(&sc, sizeof *b * (size_t)w->nbranch);
+    fig_event *ev = scratch_alloc(&sc, sizeof *ev * (size_t)w->nevent);
+    double *vl = scratch_alloc(&sc, sizeof(double) * 2);
+    const char **vn = scratch_alloc(&sc, sizeof(char *) * 2);
+    if (!b || !ev || !vl || !vn) goto nomem;
+    for (int q = 0; q < w->nbranch; q++)
+      if (plot_branch(&sc, &w->br[q], &b[q]) != 0) goto nomem;
+    int nev = 0;
+    frc_events(w, 1, ev, &nev);
+    /* the caption's list, by case when the figure has several */
+    if (gr->g->ncase > 1 && w->nevent > 0 && str_addf(&evs, "%s%s: ", evs.len ? "; " : "", r->c->label) != 0) goto nomem;
+    for (int q = 0; q < w->nevent; q++) {
+      int fold = !strcmp(w->ev[q].kind, "fold");
+      nfold += fold, nns += !fold;
+      if (str_addf(&evs, "%s%s σ₁ = %.5g", q ? ", " : "", fold ? "fold" : "NS", w->ev[q].sigma1) != 0) goto nomem;
+    }
+    cp_scalings s;
+    case_scalings(r->c, &s);
+    int nv = 0;
+    for (int q = 0; q < 2; q++)
+      if (isfinite(s.w_lin[q]) && s.w_lin[q] - 1.0 >= w->smin && s.w_lin[q] - 1.0 <= w->smax)
+        vn[nv] = vlab[q], vl[nv++] = s.w_lin[q] - 1.0;
+    lo = fmin(lo, w->smin), hi = fmax(hi, w->smax);
+    fc[k++] = (fig_frc_case){j->labels[i], 0, NULL, w->nbranch, b, nv, vl, nv ? vn : NULL, nev, ev, 0, NULL};
+  }
+  rc = 1;
+  if (k > 0) {
+    rc = fig_frc(fc, k, "exact over both coupled modes", j->fo, j->base, err, errsz);
+    const cp_case *c0 = &gr->g->cases[0];
+    if (rc == 0 && (fig_var(j->vars, "lo", "%.4g", lo) != 0 || fig_var(j->vars, "hi", "%.4g", hi) != 0 ||
+                    fig_var(j->vars, "smin", "%g", c0->analysis.sigma1_min) != 0 ||
+                    fig_var(j->vars, "smax", "%g", c0->analysis.sigma1_max) != 0 ||
+                    fig_var(j->vars, "events", "%s", nfold + nns ? str_cstr(&evs) : "none") != 0))
+      goto nomem;
+  }
+  goto done;
+nomem:
+  cp_errf(err, errsz, "figures: out of memory");
+  rc = -1;
+done:
+  str_free(&evs);
+  scratch_free(&sc);
+  return rc;
+}
+
 /* the MMS reconstruction of one case against its integration */
 static int draw_mms_vs_exact(const fig_job *j, char *err, size_t errsz) {
   const case_run *r = j->r;
@@ -509,6 +569,16 @@ const fig_type fig_types[] = {
                 "the exact response are in the accuracy table. Steady amplitudes a (of ξ) and b (of θ) against σ₁ "
                 "(p = 1 + σ₁): solid = not unstable, dashed = unstable (eigenvalues of the slow flow's 2×2 "
                 "Jacobian). Open circles: the exact periodic responses, where computed. " FRC_CAPTION_MARKS,
+     .section = "Frequency response", .theory = 8},
+    {.id = "frc_wide", .scope = FIG_GROUP, .draw = draw_frc_wide, .title = "Frequency response over both coupled modes",
+     .caption = "The exact periodic responses of the full equations (harmonic balance, H by a convergence test and "
+                "checked against shooting; first-harmonic amplitudes a of ξ and b of θ) over σ₁ ∈ [{lo}, {hi}], a "
+                "window holding both coupled linear natural frequencies with half their gap on either side "
+                "(analysis.wide_range sets it, analysis.wide: false leaves it out); the case's window [{smin}, {smax}] "
+                "is the figures above. Solid = stable, dashed = unstable (Floquet multipliers). Events: {events}. "
+                "×: folds, ◇: Neimark–Sacker points, in their curve's colour. Dotted vertical lines: the coupled "
+                "linear natural frequencies; the pendulum-like mode's peak leans to lower σ₁ as it grows (a softening "
+                "spring).",
      .section = "Frequency response", .theory = 8},
     {.id = "fold2p", .scope = FIG_CASE, .draw = fig_draw_fold2p, .title = "Folds and Neimark–Sacker points in two parameters",
      .caption = "The {nfold} fold curve(s) (solid) and {nns} Neimark–Sacker curve(s) (long dashes) of the periodic "

@@ -549,7 +549,7 @@ int fig_frc(const fig_frc_case *c, int ncase, const char *flow, const fig_opts *
     ws.marker_pt = 2.6;
     if (pl_figure_add_legend(f, sweep_name[k], &ws)) goto oom;
   }
-  static const char *const ev_name[2] = {"fold", "Neimark–Sacker (slow flow: Hopf)"};
+  const char *const ev_name[2] = {"fold", slow ? "Neimark–Sacker (slow flow: Hopf)" : "Neimark–Sacker"};
   for (int k = 0; k < 2; k++) {
     if (!any_ev[k]) continue;
     evs.marker = k ? PL_MARK_DIAMOND : PL_MARK_CROSS;

@@ -14,13 +14,13 @@
 #include "fs.h"
 #include "log.h"
 
-#define MAGIC "cartpend-result 4\n"
+#define MAGIC "cartpend-result 5\n"
 
 /* Every field of these is written below: a change of the structs must come
  * with a change of res_save/res_load (and MAGIC), or a loaded result would
  * silently lack it.  The sizes are those of x86-64 and aarch64 (LP64). */
 _Static_assert(sizeof(void *) != 8 || sizeof(analysis_out) == 184, "analysis_out changed: update results.c");
-_Static_assert(sizeof(void *) != 8 || sizeof(analysis_result) == 8968,
+_Static_assert(sizeof(void *) != 8 || sizeof(analysis_result) == 9152,
                "analysis_result changed: update results.c");
 _Static_assert(sizeof(void *) != 8 || sizeof(analysis_branch) == 48, "analysis_branch changed: update results.c");
 _Static_assert(sizeof(void *) != 8 || sizeof(analysis_history) == 304, "analysis_history changed: update results.c");

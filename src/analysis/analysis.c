@@ -35,6 +35,7 @@ static int always(const cp_case *c) { return c != NULL; }
 static int exact_on(const cp_case *c) { return c->analysis.exact; }
 static int sweeps_on(const cp_case *c) { return c->analysis.sweeps; }
 static int hb_on(const cp_case *c) { return c->analysis.hb; }
+static int wide_on(const cp_case *c) { return c->analysis.exact && c->analysis.wide; }
 static int fold2p_on(const cp_case *c) { return c->analysis.fold2p[0] != '\0'; }
 static int exact_at_on(const cp_case *c) { return c->analysis.n_exact_at > 0; }
 static int events_on(const cp_case *c) { return c->analysis.exact || c->analysis.hb || fold2p_on(c); }
@@ -53,6 +54,8 @@ const analysis_method analysis_methods[ANALYSIS_NMETHOD] = {
      "sweep_up.csv, sweep_down.csv"},
     {ANALYSIS_HB, "hb", "harmonic balance (full equations)", "HB", ANALYSIS_BRANCHES, hb_on, analysis_run_hb,
      "hb_frc.csv"},
+    {ANALYSIS_WIDE, "wide", "exact over both coupled modes (harmonic balance)", "wide", 0, wide_on, analysis_run_wide,
+     "exact_wide.csv"},
     {ANALYSIS_FOLD2P, "fold2p", "fold and Neimark-Sacker curves (harmonic balance)", "fold2p", 0, fold2p_on,
      analysis_run_fold2p, "folds_2p.csv, ns_2p.csv"},
     {ANALYSIS_EXACT_AT, "exact_at", "exact orbits at chosen sigma1", "exact_at", 0, exact_at_on, analysis_run_exact_at,

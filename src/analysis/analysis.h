@@ -20,6 +20,8 @@
  *   hb         periodic orbits by harmonic balance, H by a convergence test,
  *              Floquet stability, events checked against exact's (hb.h,
  *              docs/theory.md §9);                                  hb_frc.csv
+ *   wide       the exact response (harmonic balance) over a window holding both
+ *              coupled linear frequencies (wide.c);                exact_wide.csv
  *   fold2p     fold and Neimark-Sacker curves in (sigma1, analysis.fold2p),
  *              cusps (fold2p.h, docs/theory.md §10);  folds_2p.csv, ns_2p.csv
  *   exact_at   exact periodic orbits at the sigma1 of analysis.exact_at (with
@@ -53,6 +55,7 @@ typedef enum {
   ANALYSIS_EXACT,
   ANALYSIS_SWEEPS,
   ANALYSIS_HB,
+  ANALYSIS_WIDE,
   ANALYSIS_FOLD2P,
   ANALYSIS_EXACT_AT,
   ANALYSIS_EVENTS,

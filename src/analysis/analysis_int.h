@@ -68,6 +68,14 @@ int analysis_out_from_orbits(analysis_out *m, const shoot_frc *fr, int (*amps)(v
 /* harmonic balance and the two-parameter curves (hb_run.c) */
 int analysis_run_hb(analysis_ctx *x, char *err, size_t errsz);
 int analysis_run_fold2p(analysis_ctx *x, char *err, size_t errsz);
+/* the exact response over both coupled modes (wide.c); its window: 1 and
+ * [*lo, *hi], or 0 when the row has nothing to add (the case's window
+ * holds both linear frequencies, or they are not defined) */
+int analysis_run_wide(analysis_ctx *x, char *err, size_t errsz);
+/* first-harmonic amplitudes of the harmonic-balance orbit X (user: its hb),
+ * analysis_out_from_orbits' amps for hb rows (hb_run.c) */
+int hb_event_amps(void *user, const double *X, double *a, double *b);
+int analysis_wide_window(const cp_case *c, double *lo, double *hi);
 int analysis_run_modal(analysis_ctx *x, char *err, size_t errsz);    /* modal_run.c */
 int analysis_run_accuracy(analysis_ctx *x, char *err, size_t errsz); /* modal_run.c */
 /* exact orbits at analysis.exact_at, events.csv (outputs.c) */

@@ -146,7 +146,7 @@ done:
 }
 
 /* first-harmonic amplitudes of an event's orbit X */
-static int hb_event_amps(void *user, const double *X, double *a, double *b) {
+int hb_event_amps(void *user, const double *X, double *a, double *b) {
   const hb *h = user;
   double c, s;
   hb_coef(h, X, 0, 1, &c, &s);
