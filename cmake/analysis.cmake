@@ -2,7 +2,7 @@
 # and their steady states (cp_slowflow), and the per-case analysis driver
 # (cp_analysis, which also uses the exact periodic responses of cp_exact).
 set(CP_SLOWFLOW_SRC src/analysis/slowflow.c)
-foreach(f mms steady modal)
+foreach(f mms steady steady_quintic modal)
   if(EXISTS ${CMAKE_SOURCE_DIR}/src/analysis/${f}.c)
     list(APPEND CP_SLOWFLOW_SRC src/analysis/${f}.c)
   endif()

@@ -1,7 +1,7 @@
 # exact & continuation: the continuation engine (cont), the corrected slow
 # flow's equilibrium branches (frc), periodic orbits of the full equations by
 # shooting (shoot) and up/down sweeps in time (sweep) -> cp_exact.
-set(CP_EXACT_SRC src/analysis/cont.c)
+set(CP_EXACT_SRC src/analysis/cont.c src/analysis/cont_branch.c)
 foreach(f frc shoot sweep hb fold2p)
   if(EXISTS ${CMAKE_SOURCE_DIR}/src/analysis/${f}.c)
     list(APPEND CP_EXACT_SRC src/analysis/${f}.c)

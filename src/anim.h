@@ -23,8 +23,8 @@
  * when out is too small or i is negative. */
 int anim_frame_name(char *out, size_t n, long i);
 
-/* Largest frame count accepted at all (even with force). */
-#define CP_ANIM_HARD_MAX 10000000L
+/* Largest frame count accepted at all (even with force): the case's limit. */
+#define CP_ANIM_HARD_MAX CP_ANIM_FRAMES_HARD_MAX
 
 /* What a run did; times in seconds, summed over threads where several. */
 typedef struct {

@@ -30,6 +30,8 @@
 #define CP_NAME_LEN_MAX 120           /* a case or page name, in bytes */
 #define CP_ANIM_FRAMES_HARD_MAX 10000000L /* frames of one animation, even with force */
 #define CP_ANIM_MAX_PIXELS (7680L * 4320L) /* one picture (8K UHD) */
+#define CP_ANIM_MIN_SIDE 16           /* a picture's width or height, pixels */
+#define CP_ANIM_MAX_SIDE 8192
 #define CP_FIG_MAX_SIDE_PX 32767      /* a figure PNG's side */
 #define CP_FIG_MAX_PIXELS 1.2e8       /* a figure PNG's area */
 

@@ -127,8 +127,8 @@ const cp_keydef CP_KEYS[] = {
          "also exact_at_orbits.csv: each exact_at orbit sampled shoot_samples times over its period"),
 
     BOOL("animation", "enabled", anim.enabled, 1, "render frames and a still"),
-    INT("animation", "width", anim.width, 1280, 16, 8192, "pixels", "picture width (width x height at most 7680 x 4320 pixels)"),
-    INT("animation", "height", anim.height, 720, 16, 8192, "pixels", "picture height"),
+    INT("animation", "width", anim.width, 1280, CP_ANIM_MIN_SIDE, CP_ANIM_MAX_SIDE, "pixels", "picture width (width x height at most 7680 x 4320 pixels)"),
+    INT("animation", "height", anim.height, 720, CP_ANIM_MIN_SIDE, CP_ANIM_MAX_SIDE, "pixels", "picture height"),
     NUM("animation", "fps", anim.fps, 25, 0, NOLIM, SW | POS, "", "frames per unit of time_unit"),
     ENUM("animation", "time_unit", anim.time_in_tau, 1, W_TIMEUNIT, "unit of start, end, still_at and fps (seconds needs physical parameters)"),
     NUM("animation", "start", anim.t_start, 0, -NOLIM, NOLIM, SW, "", "frame window start (inside the simulated range)"),

@@ -6,6 +6,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
@@ -133,6 +134,29 @@ int main(void) {
     CHECK_MSG(r != NULL, "%s", err);
     CHECK(!fs_exists(left));
     report_destroy(r);
+  }
+
+  /* a writer killed right after creating its staging folder's marker, before
+   * writing a byte into it, leaves an empty marker: still recognised as ours
+   * and removed (the marker is created in one step, never renamed into place,
+   * so no kill leaves a folder holding only the marker's temporary) */
+  {
+    pid_t dead = fork();
+    if (dead == 0) _exit(0);
+    CHECK(dead > 0 && waitpid(dead, NULL, 0) == dead);
+    char left[700], mk[760];
+    snprintf(left, sizeof left, "%s.tmp.%ld", out, (long)dead);
+    snprintf(mk, sizeof mk, "%s/.cartpend-report", left);
+    CHECK(mkdir(left, 0777) == 0);
+    FILE *fp = fopen(mk, "wb");
+    CHECK(fp && fclose(fp) == 0);
+    cp_report *r = report_begin(out, CP_SOURCE_DIR "/templates", err, sizeof err);
+    CHECK_MSG(r != NULL, "%s", err);
+    CHECK_MSG(!fs_exists(left), "an empty marker was not taken as ours: %s left", left);
+    report_destroy(r);
+    char *now = manifest(out);
+    CHECK(now && strcmp(now, v1) == 0);
+    free(now);
   }
 
   /* how long a whole child run takes (fork included), then back to v1 */

@@ -9,8 +9,11 @@
  *   fold:                lam-component of the tangent
  *   real crossing:       prod(lambda_i)       / prod(m_i - 1)
  *   Hopf / NS:           prod_{i<j}(l_i+l_j)  / prod_{i<j}(m_i m_j - 1)
- *   period doubling:     prod(m_i + 1) */
+ *   period doubling:     prod(m_i + 1)
+ * Here: the options, the corrector and the tracing; the branch storage, the
+ * test functions and the event location are in cont_branch.c. */
 #include "cont.h"
+#include "cont_int.h"
 
 #include <complex.h>
 #include <math.h>
@@ -19,7 +22,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "buf.h"
 #include "linalg.h"
 #include "log.h"
 
@@ -80,25 +82,10 @@ int cont_classify(cont_spectrum sp, int neig, const double *wr, const double *wi
   return marginal ? 0 : 1;
 }
 
-/* ---- workspace and evaluation ---------------------------------------- */
 
-typedef struct {
-  const cont_problem *pb;
-  const cont_opts *o;
-  int n, N;          /* N = n + 1 */
-  double w;          /* lam weight */
-  double *J;         /* n x N Jacobian in x, lam (unscaled) */
-  double *A;         /* N x N bordered matrix */
-  double *r;         /* N right-hand side */
-  double *F;         /* n residual */
-  double *x;         /* n scratch state */
-  double *zt;        /* N scratch */
-  double *wr, *wi, *aux; /* test output */
-  double *zo, *Fo;   /* chord corrector: previous iterate (N) and its residual (n) */
-  long nres, njac, ntest;
-} ws_t;
+/* ---- evaluation (the workspace cont_ws is in cont_int.h) --------------- */
 
-static int eval_res(ws_t *ws, const double *z, double *F) {
+static int eval_res(cont_ws *ws, const double *z, double *F) {
   ws->nres++;
   return ws->pb->res(ws->pb->user, z, z[ws->n] / ws->w, F);
 }
@@ -130,7 +117,7 @@ done:
 }
 
 /* Jacobian (unscaled, into ws->J) and residual (into ws->F) at z. */
-static int eval_jac(ws_t *ws, const double *z) {
+static int eval_jac(cont_ws *ws, const double *z) {
   const cont_problem *pb = ws->pb;
   double lam = z[ws->n] / ws->w;
   ws->njac++;
@@ -156,7 +143,7 @@ static double norm_inf(int n, const double *v) {
 }
 
 /* bordered matrix [F_x, F_lam/w; t] into ws->A */
-static void build_bordered(ws_t *ws, const double *t) {
+static void build_bordered(cont_ws *ws, const double *t) {
   int n = ws->n, N = ws->N;
   for (int i = 0; i < n; i++) {
     for (int j = 0; j < n; j++) ws->A[i * N + j] = ws->J[i * N + j];
@@ -167,7 +154,7 @@ static void build_bordered(ws_t *ws, const double *t) {
 
 /* Unit tangent at the point whose Jacobian is in ws->J, oriented by tprev:
  * solve [F_z; tprev] tn = e_N.  Returns 0 or -1 (singular). */
-static int tangent(ws_t *ws, const double *tprev, double *tn) {
+int cont_tangent(cont_ws *ws, const double *tprev, double *tn) {
   int N = ws->N;
   build_bordered(ws, tprev);
   for (int i = 0; i < N; i++) tn[i] = 0.0;
@@ -184,7 +171,7 @@ static int tangent(ws_t *ws, const double *tprev, double *tn) {
 /* Broyden's rank-one update of ws->J (unscaled) from the step z - zo and
  * the residual change F - Fo: superlinear convergence without Jacobians
  * (systems up to 63 unknowns; larger ones iterate on the plain chord). */
-static void broyden(ws_t *ws, const double *z) {
+static void broyden(cont_ws *ws, const double *z) {
   int n = ws->n, N = ws->N;
   double dx[64], dd = 0.0;
   if (N > 64) return;
@@ -206,7 +193,7 @@ static void broyden(ws_t *ws, const double *z) {
  * Broyden updates while F contracts at least 4x per iteration (only F is
  * evaluated), evaluated afresh when it does not, and once more at the
  * converged point (its tangent and the next step start from it). */
-static int correct(ws_t *ws, const double *zp, const double *t, double *z, int *iters) {
+int cont_correct(cont_ws *ws, const double *zp, const double *t, double *z, int *iters) {
   int n = ws->n, N = ws->N, chord = ws->o->chord, fresh = !chord;
   memcpy(z, zp, sizeof(double) * (size_t)N);
   double prev = INFINITY;
@@ -242,7 +229,7 @@ static int correct(ws_t *ws, const double *zp, const double *t, double *z, int *
 }
 
 /* Newton at fixed lam (z[n] held): F_x dx = F. */
-static int newton_fixed(ws_t *ws, double *z, int *iters) {
+static int newton_fixed(cont_ws *ws, double *z, int *iters) {
   int n = ws->n, N = ws->N;
   double prev = INFINITY;
   for (int it = 0; it <= ws->o->newton_max; it++) {
@@ -265,7 +252,7 @@ static int newton_fixed(ws_t *ws, double *z, int *iters) {
   return -1;
 }
 
-static int ws_init(ws_t *ws, const cont_problem *pb, const cont_opts *o) {
+static int ws_init(cont_ws *ws, const cont_problem *pb, const cont_opts *o) {
   memset(ws, 0, sizeof(*ws));
   ws->pb = pb;
   ws->o = o;
@@ -289,11 +276,11 @@ static int ws_init(ws_t *ws, const cont_problem *pb, const cont_opts *o) {
   return 0;
 }
 
-static void ws_free(ws_t *ws) { free(ws->J); }
+static void ws_free(cont_ws *ws) { free(ws->J); }
 
 int cont_newton(const cont_problem *pb, const cont_opts *o, double *x, double lam, int *iters,
                 char *err, size_t errsz) {
-  ws_t ws;
+  cont_ws ws;
   if (ws_init(&ws, pb, o) != 0) {
     cp_errf(err, errsz, "cont_newton: out of memory");
     return -1;
@@ -317,298 +304,12 @@ int cont_newton(const cont_problem *pb, const cont_opts *o, double *x, double la
   return rc;
 }
 
-/* ---- branch storage ---------------------------------------------------- */
-
-static cont_branch *branch_new(const cont_problem *pb) {
-  cont_branch *b = calloc(1, sizeof(*b));
-  if (!b) return NULL;
-  b->n = pb->n;
-  b->neig = (pb->test && pb->spectrum != CONT_SPEC_NONE) ? pb->neig : 0;
-  b->naux = pb->test ? pb->naux : 0;
-  return b;
-}
-
-void cont_branch_destroy(cont_branch *b) {
-  if (!b) return;
-  for (int i = 0; i < b->nev; i++) free(b->ev[i].x);
-  free(b->ev);
-  free(b->lam);
-  free(b->x);
-  free(b->s);
-  free(b->tlam);
-  free(b->nunst);
-  free(b->stable);
-  free(b->wr);
-  free(b->wi);
-  free(b->aux);
-  free(b);
-}
-
-/* Room for need points in every per-point array (they share b->cap). */
-static int branch_reserve(cont_branch *b, int need) {
-  if (need <= b->cap) return 0;
-  size_t n = (size_t)b->n, ne = (size_t)(b->neig ? b->neig : 1), na = (size_t)(b->naux ? b->naux : 1);
-  struct {
-    void **p;
-    size_t elem;  /* bytes per point */
-  } arr[] = {
-      {(void **)&b->lam, sizeof(double)},     {(void **)&b->x, sizeof(double) * n},
-      {(void **)&b->s, sizeof(double)},       {(void **)&b->tlam, sizeof(double)},
-      {(void **)&b->nunst, sizeof(int)},      {(void **)&b->stable, sizeof(int)},
-      {(void **)&b->wr, sizeof(double) * ne}, {(void **)&b->wi, sizeof(double) * ne},
-      {(void **)&b->aux, sizeof(double) * na},
-  };
-  int cap = b->cap;
-  for (size_t i = 0; i < sizeof arr / sizeof arr[0]; i++) {
-    int c = b->cap; /* each from the old capacity: the same rule, the same new one */
-    if (buf_grow_int(arr[i].p, &c, need, arr[i].elem) != 0) return -1;
-    cap = c;
-  }
-  b->cap = cap;
-  return 0;
-}
-
-static int branch_add_event(cont_branch *b, cont_event_kind kind, int index, const double *x, double lam,
-                            double omega, int located) {
-  if (buf_grow_int((void **)&b->ev, &b->evcap, b->nev + 1, sizeof *b->ev) != 0) return -1;
-  cont_event *e = &b->ev[b->nev];
-  e->x = malloc(sizeof(double) * (size_t)b->n);
-  if (!e->x) return -1;
-  memcpy(e->x, x, sizeof(double) * (size_t)b->n);
-  e->kind = kind;
-  e->index = index;
-  e->lam = lam;
-  e->omega = omega;
-  e->located = located;
-  b->nev++;
-  return 0;
-}
-
-/* Evaluate the test callback at z into ws->wr/wi/aux. */
-static int run_test(ws_t *ws, const double *z) {
-  const cont_problem *pb = ws->pb;
-  if (!pb->test) return 0;
-  ws->ntest++;
-  return pb->test(pb->user, z, z[ws->n] / ws->w, ws->wr, ws->wi, ws->aux);
-}
-
-/* Append the point z (scaled) with tangent component tl; runs the test. */
-static int branch_push(ws_t *ws, cont_branch *b, const double *z, double tl) {
-  if (branch_reserve(b, b->np + 1) != 0) return -1;
-  int k = b->np, n = b->n;
-  memcpy(b->x + (size_t)k * (size_t)n, z, sizeof(double) * (size_t)n);
-  b->lam[k] = z[n] / ws->w;
-  b->tlam[k] = tl;
-  if (k == 0) {
-    b->s[k] = 0.0;
-  } else {
-    double d = 0.0;
-    const double *xp = b->x + (size_t)(k - 1) * (size_t)n;
-    for (int i = 0; i < n; i++) d += (z[i] - xp[i]) * (z[i] - xp[i]);
-    double dl = ws->w * (b->lam[k] - b->lam[k - 1]);
-    b->s[k] = b->s[k - 1] + sqrt(d + dl * dl);
-  }
-  b->nunst[k] = -1;
-  b->stable[k] = -2;
-  if (ws->pb->test) {
-    if (run_test(ws, z) != 0) return -2;
-    if (b->neig) {
-      memcpy(b->wr + (size_t)k * (size_t)b->neig, ws->wr, sizeof(double) * (size_t)b->neig);
-      memcpy(b->wi + (size_t)k * (size_t)b->neig, ws->wi, sizeof(double) * (size_t)b->neig);
-      b->stable[k] = cont_classify(ws->pb->spectrum, b->neig, ws->wr, ws->wi, ws->o->stab_tol, &b->nunst[k]);
-    }
-    if (b->naux) memcpy(b->aux + (size_t)k * (size_t)b->naux, ws->aux, sizeof(double) * (size_t)b->naux);
-  }
-  b->np++;
-  return 0;
-}
-
-/* ---- test functions ----------------------------------------------------- */
-
-enum { TF_FOLD = 0, TF_REAL, TF_CPLX, TF_PD, TF_COUNT };
-
-/* Signed test functions of a spectrum: [TF_REAL, TF_CPLX, TF_PD]. */
-static void spectrum_tests(cont_spectrum sp, int m, const double *wr, const double *wi, double out[TF_COUNT]) {
-  double complex pr = 1.0, pc = 1.0, pd = 1.0;
-  for (int i = 0; i < m; i++) {
-    double complex li = wr[i] + I * wi[i];
-    if (sp == CONT_SPEC_FLOQUET) {
-      pr *= (li - 1.0);
-      pd *= (li + 1.0);
-    } else {
-      pr *= li;
-    }
-    for (int j = i + 1; j < m; j++) {
-      double complex lj = wr[j] + I * wi[j];
-      pc *= (sp == CONT_SPEC_FLOQUET) ? (li * lj - 1.0) : (li + lj);
-    }
-  }
-  out[TF_FOLD] = 0.0;
-  out[TF_REAL] = creal(pr);
-  out[TF_CPLX] = creal(pc);
-  out[TF_PD] = (sp == CONT_SPEC_FLOQUET) ? creal(pd) : 1.0;
-}
-
-/* number of unstable eigenvalues with nonzero imaginary part */
-static int unstable_complex(cont_spectrum sp, int m, const double *wr, const double *wi, double tol) {
-  int c = 0;
-  for (int i = 0; i < m; i++) {
-    if (wi[i] == 0.0) continue;
-    double g = (sp == CONT_SPEC_FLOQUET) ? hypot(wr[i], wi[i]) - 1.0 : wr[i];
-    if (g > tol) c++;
-  }
-  return c;
-}
-
-static int sgn(double v) { return (v > 0.0) - (v < 0.0); }
-
-/* Evaluate test function `which` at the point obtained by correcting
- * zk + h tk (border tk); the corrected point goes to zout. */
-static int tf_at(ws_t *ws, const double *zk, const double *tk, double h, int which, double *zout, double *g) {
-  int N = ws->N, it = 0;
-  for (int i = 0; i < N; i++) ws->zt[i] = zk[i] + h * tk[i];
-  double *zp = malloc(sizeof(double) * (size_t)(2 * N));
-  if (!zp) return -1;
-  memcpy(zp, ws->zt, sizeof(double) * (size_t)N);
-  int rc = correct(ws, zp, tk, zout, &it);
-  if (rc == 0) {
-    if (which == TF_FOLD) {
-      double *tn = zp + N;
-      rc = tangent(ws, tk, tn);
-      if (rc == 0) *g = tn[N - 1];
-    } else {
-      rc = run_test(ws, zout);
-      if (rc == 0) {
-        double v[TF_COUNT];
-        spectrum_tests(ws->pb->spectrum, ws->pb->neig, ws->wr, ws->wi, v);
-        *g = v[which];
-      }
-    }
-  }
-  free(zp);
-  return rc;
-}
-
-/* Locate a root of test function `which` between h = 0 (value g0) and h1
- * (value g1) by the Illinois method; the point goes to zev.  Returns 1 when
- * located to tolerance, 0 when only interpolated (the corrector can fail
- * close to a branch point, where the bordered Jacobian is singular: then the
- * tightest bracket found is interpolated linearly). */
-static int locate(ws_t *ws, const double *zk, const double *zk1, const double *tk, double h1, double g0,
-                  double g1, int which, double *zev) {
-  int N = ws->N;
-  double *mem = malloc(sizeof(double) * (size_t)(3 * N));
-  if (!mem) {
-    double frac = (g0 != g1) ? g0 / (g0 - g1) : 0.5;
-    for (int i = 0; i < N; i++) zev[i] = zk[i] + frac * (zk1[i] - zk[i]);
-    return 0;
-  }
-  double *za = mem, *zb = mem + N, *zt = mem + 2 * N;
-  memcpy(za, zk, sizeof(double) * (size_t)N);
-  memcpy(zb, zk1, sizeof(double) * (size_t)N);
-  double a = 0.0, b = h1, ga = g0, gb = g1, ga0 = g0, gb0 = g1; /* ga0, gb0: unscaled by Illinois */
-  int ok = 0, side = 0;
-  for (int it = 0; ws->o->locate && it < 40; it++) {
-    double h = b - gb * (b - a) / (gb - ga);
-    if (!(h > fmin(a, b) && h < fmax(a, b))) h = 0.5 * (a + b);
-    double g;
-    if (tf_at(ws, zk, tk, h, which, zt, &g) != 0) break;
-    if (g == 0.0) {
-      memcpy(za, zt, sizeof(double) * (size_t)N);
-      ga0 = 0.0;
-      ok = 1;
-      break;
-    }
-    if (sgn(g) == sgn(gb)) {
-      b = h;
-      gb = gb0 = g;
-      memcpy(zb, zt, sizeof(double) * (size_t)N);
-      if (side == -1) ga *= 0.5;
-      side = -1;
-    } else {
-      a = h;
-      ga = ga0 = g;
-      memcpy(za, zt, sizeof(double) * (size_t)N);
-      if (side == 1) gb *= 0.5;
-      side = 1;
-    }
-    if (fabs(b - a) < ws->o->locate_tol) {
-      ok = 1;
-      break;
-    }
-  }
-  double frac = (ga0 != gb0) ? ga0 / (ga0 - gb0) : 0.5;
-  for (int i = 0; i < N; i++) zev[i] = za[i] + frac * (zb[i] - za[i]);
-  free(mem);
-  return ok;
-}
-
-/* Critical frequency at an event point: the complex eigenvalue closest to
- * the imaginary axis (Hopf: its |Im|) or to the unit circle (NS: its angle). */
-static double critical_omega(ws_t *ws, const double *zev, cont_event_kind kind) {
-  if (run_test(ws, zev) != 0) return NAN;
-  double best = INFINITY, om = 0.0;
-  for (int i = 0; i < ws->pb->neig; i++) {
-    if (ws->wi[i] == 0.0) continue;
-    double d = (kind == CONT_EV_NS) ? fabs(hypot(ws->wr[i], ws->wi[i]) - 1.0) : fabs(ws->wr[i]);
-    if (d < best) {
-      best = d;
-      om = (kind == CONT_EV_NS) ? fabs(atan2(ws->wi[i], ws->wr[i])) : fabs(ws->wi[i]);
-    }
-  }
-  return om;
-}
-
-/* Compare points k and k+1 of b (reached from zk with tangent tk and step h)
- * and record the events between them. */
-static int detect_events(ws_t *ws, cont_branch *b, const double *zk, const double *tk, const double *zk1,
-                         double h) {
-  int k = b->np - 2, N = ws->N;
-  double *zev = malloc(sizeof(double) * (size_t)N);
-  if (!zev) return -1;
-  int rc = 0, fold = 0;
-  /* fold: lam-component of the tangent changes sign */
-  if (sgn(b->tlam[k]) != sgn(b->tlam[k + 1]) && b->tlam[k] != 0.0) {
-    fold = 1;
-    int loc = locate(ws, zk, zk1, tk, h, b->tlam[k], b->tlam[k + 1], TF_FOLD, zev);
-    rc = branch_add_event(b, CONT_EV_FOLD, k, zev, zev[ws->n] / ws->w, 0.0, loc);
-  }
-  if (rc == 0 && b->neig > 0) {
-    int m = b->neig;
-    const double *wr0 = b->wr + (size_t)k * (size_t)m, *wi0 = b->wi + (size_t)k * (size_t)m;
-    const double *wr1 = wr0 + m, *wi1 = wi0 + m;
-    double v0[TF_COUNT], v1[TF_COUNT];
-    spectrum_tests(ws->pb->spectrum, m, wr0, wi0, v0);
-    spectrum_tests(ws->pb->spectrum, m, wr1, wi1, v1);
-    /* real eigenvalue through 0 / multiplier through +1: part of the fold if one lies here */
-    if (!fold && sgn(v0[TF_REAL]) != sgn(v1[TF_REAL]) && b->nunst[k] != b->nunst[k + 1]) {
-      int loc = locate(ws, zk, zk1, tk, h, v0[TF_REAL], v1[TF_REAL], TF_REAL, zev);
-      rc = branch_add_event(b, CONT_EV_BRANCH, k, zev, zev[ws->n] / ws->w, 0.0, loc);
-    }
-    /* complex pair through the axis / circle: the unstable complex count changes */
-    double tol = ws->o->stab_tol;
-    int c0 = unstable_complex(ws->pb->spectrum, m, wr0, wi0, tol);
-    int c1 = unstable_complex(ws->pb->spectrum, m, wr1, wi1, tol);
-    if (rc == 0 && sgn(v0[TF_CPLX]) != sgn(v1[TF_CPLX]) && c0 != c1) {
-      cont_event_kind kind = (ws->pb->spectrum == CONT_SPEC_FLOQUET) ? CONT_EV_NS : CONT_EV_HOPF;
-      int loc = locate(ws, zk, zk1, tk, h, v0[TF_CPLX], v1[TF_CPLX], TF_CPLX, zev);
-      rc = branch_add_event(b, kind, k, zev, zev[ws->n] / ws->w, critical_omega(ws, zev, kind), loc);
-    }
-    if (rc == 0 && ws->pb->spectrum == CONT_SPEC_FLOQUET && sgn(v0[TF_PD]) != sgn(v1[TF_PD])) {
-      int loc = locate(ws, zk, zk1, tk, h, v0[TF_PD], v1[TF_PD], TF_PD, zev);
-      rc = branch_add_event(b, CONT_EV_PD, k, zev, zev[ws->n] / ws->w, 0.0, loc);
-    }
-  }
-  free(zev);
-  return rc;
-}
-
 /* ---- tracing ------------------------------------------------------------ */
 
 /* Trace from the converged z0 (ws->J holds its Jacobian) in direction dir
  * into b (which receives z0 as its first point).  Returns 0, -1 on memory or
  * test-callback failure. */
-static int trace_dir(ws_t *ws, const double *z0, const double *J0, int dir, cont_branch *b, cont_stop *stop) {
+static int trace_dir(cont_ws *ws, const double *z0, const double *J0, int dir, cont_branch *b, cont_stop *stop) {
   const cont_opts *o = ws->o;
   int n = ws->n, N = ws->N;
   size_t nJ = (size_t)n * (size_t)N;
@@ -627,11 +328,11 @@ static int trace_dir(ws_t *ws, const double *z0, const double *J0, int dir, cont
   /* initial tangent: border with the lam direction; fall back to each x axis */
   for (int i = 0; i < N; i++) zp[i] = 0.0;
   zp[n] = 1.0;
-  int ok = (tangent(ws, zp, t) == 0);
+  int ok = (cont_tangent(ws, zp, t) == 0);
   for (int j = 0; !ok && j < n; j++) {
     for (int i = 0; i < N; i++) zp[i] = (i == j) ? 1.0 : 0.0;
     memcpy(ws->J, J0, sizeof(double) * nJ);
-    ok = (tangent(ws, zp, t) == 0);
+    ok = (cont_tangent(ws, zp, t) == 0);
   }
   if (!ok) {
     *stop = CONT_STOP_FAIL;
@@ -642,7 +343,7 @@ static int trace_dir(ws_t *ws, const double *z0, const double *J0, int dir, cont
     for (int i = 0; i < N; i++) t[i] = -t[i];
   memcpy(t0, t, sizeof(double) * (size_t)N);
   memcpy(Jk, J0, sizeof(double) * nJ);
-  if (branch_push(ws, b, z, t[n]) != 0) {
+  if (cont_branch_push(ws, b, z, t[n]) != 0) {
     free(mem);
     return -1;
   }
@@ -658,8 +359,8 @@ static int trace_dir(ws_t *ws, const double *z0, const double *J0, int dir, cont
     } else if (o->chord) {
       memcpy(ws->J, Jk, sizeof(double) * nJ);
     }
-    int cr = correct(ws, zp, t, zn, &it);
-    if (cr == 0) cr = tangent(ws, t, tn);
+    int cr = cont_correct(ws, zp, t, zn, &it);
+    if (cr == 0) cr = cont_tangent(ws, t, tn);
     if (cr == 0) {
       double dot = 0.0;
       for (int i = 0; i < N; i++) dot += t[i] * tn[i];
@@ -680,9 +381,9 @@ static int trace_dir(ws_t *ws, const double *z0, const double *J0, int dir, cont
       if (fabs(z[n] - bound) > 1e-14 * (1.0 + fabs(bound))) {
         for (int i = 0; i < N; i++) zp[i] = z[i] + fr * (zn[i] - z[i]);
         zp[n] = bound;
-        if (newton_fixed(ws, zp, &it) == 0 && tangent(ws, t, tn) == 0) {
-          rc = branch_push(ws, b, zp, tn[n]);
-          if (rc == 0) rc = detect_events(ws, b, z, t, zp, fr * ds);
+        if (newton_fixed(ws, zp, &it) == 0 && cont_tangent(ws, t, tn) == 0) {
+          rc = cont_branch_push(ws, b, zp, tn[n]);
+          if (rc == 0) rc = cont_detect_events(ws, b, z, t, zp, fr * ds);
         }
       }
       *stop = CONT_STOP_BOUND;
@@ -691,8 +392,8 @@ static int trace_dir(ws_t *ws, const double *z0, const double *J0, int dir, cont
     /* the converged point's own Jacobian, before events overwrite ws->J */
     memcpy(Jk1, Jk, sizeof(double) * nJ);
     memcpy(Jk, ws->J, sizeof(double) * nJ);
-    rc = branch_push(ws, b, zn, tn[n]);
-    if (rc == 0) rc = detect_events(ws, b, z, t, zn, ds);
+    rc = cont_branch_push(ws, b, zn, tn[n]);
+    if (rc == 0) rc = cont_detect_events(ws, b, z, t, zn, ds);
     if (rc != 0) break;
     /* closed curve: back near the start, heading the same way */
     if (o->detect_loop && b->np > 4) {
@@ -733,10 +434,10 @@ static int trace_dir(ws_t *ws, const double *z0, const double *J0, int dir, cont
 
 /* Join the reverse of bb (its first point = start) with bf into a new branch. */
 static cont_branch *join(const cont_problem *pb, const cont_branch *bb, const cont_branch *bf) {
-  cont_branch *b = branch_new(pb);
+  cont_branch *b = cont_branch_new(pb);
   if (!b) return NULL;
   int nb = bb->np, nf = bf->np, n = b->n, ne = b->neig, na = b->naux;
-  if (branch_reserve(b, nb + nf - 1) != 0) {
+  if (cont_branch_reserve(b, nb + nf - 1) != 0) {
     cont_branch_destroy(b);
     return NULL;
   }
@@ -763,14 +464,14 @@ static cont_branch *join(const cont_problem *pb, const cont_branch *bb, const co
   /* events: backward ones reversed and re-indexed, then forward ones shifted */
   for (int e = bb->nev - 1; e >= 0; e--) {
     const cont_event *ev = &bb->ev[e];
-    if (branch_add_event(b, ev->kind, nb - 2 - ev->index, ev->x, ev->lam, ev->omega, ev->located) != 0) {
+    if (cont_branch_add_event(b, ev->kind, nb - 2 - ev->index, ev->x, ev->lam, ev->omega, ev->located) != 0) {
       cont_branch_destroy(b);
       return NULL;
     }
   }
   for (int e = 0; e < bf->nev; e++) {
     const cont_event *ev = &bf->ev[e];
-    if (branch_add_event(b, ev->kind, ev->index + nb - 1, ev->x, ev->lam, ev->omega, ev->located) != 0) {
+    if (cont_branch_add_event(b, ev->kind, ev->index + nb - 1, ev->x, ev->lam, ev->omega, ev->located) != 0) {
       cont_branch_destroy(b);
       return NULL;
     }
@@ -787,7 +488,7 @@ int cont_trace(const cont_problem *pb, const cont_opts *o, const double *x0, dou
     cp_errf(err, errsz, "cont_trace: invalid problem");
     return -1;
   }
-  ws_t ws;
+  cont_ws ws;
   if (ws_init(&ws, pb, o) != 0) {
     cp_errf(err, errsz, "cont_trace: out of memory");
     return -1;
@@ -811,7 +512,7 @@ int cont_trace(const cont_problem *pb, const cont_opts *o, const double *x0, dou
   }
   memcpy(J0, ws.J, sizeof(double) * nJ);
 
-  bf = branch_new(pb);
+  bf = cont_branch_new(pb);
   if (!bf) {
     cp_errf(err, errsz, "cont_trace: out of memory");
     goto done;
@@ -823,7 +524,7 @@ int cont_trace(const cont_problem *pb, const cont_opts *o, const double *x0, dou
     goto done;
   }
   if (o->dir == 0 && bf->stop[0] != CONT_STOP_LOOP) {
-    bb = branch_new(pb);
+    bb = cont_branch_new(pb);
     if (!bb || trace_dir(&ws, z0, J0, -1, bb, &bb->stop[0]) != 0) {
       cp_errf(err, errsz, "cont_trace: out of memory or test callback failed (backward)");
       goto done;

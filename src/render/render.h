@@ -55,10 +55,10 @@ void render_scene_defaults(cp_scene *s, double l_m);
  * 1 FXAA after the read-back, 0 no anti-aliasing. */
 void render_opts_defaults(cp_anim_opts *o);
 
-/* Limits on the picture size, pixels. */
-#define CP_RENDER_MIN_DIM 16
-#define CP_RENDER_MAX_DIM 8192
-#define CP_RENDER_MAX_PIXELS (7680 * 4320)
+/* Limits on the picture size, pixels: the case's (case.h, one definition). */
+#define CP_RENDER_MIN_DIM CP_ANIM_MIN_SIDE
+#define CP_RENDER_MAX_DIM CP_ANIM_MAX_SIDE
+#define CP_RENDER_MAX_PIXELS ((int)CP_ANIM_MAX_PIXELS)
 
 /* 0 if a w x h picture is within the limits above, else -1 with the size
  * and the limit in err. */

@@ -26,6 +26,14 @@ static int pid_alive(long pid) { return pid > 0 && (kill((pid_t)pid, 0) == 0 || 
  * next run still recognises (and an empty one, which rmdir takes). */
 static int remove_ours(const char *path) { return fs_remove_tree_last(path, REPORT_MARKER); }
 
+/* The marker, created in one step (fs_create_marker): a writer killed while
+ * making a staging folder leaves it empty or marked, never holding only the
+ * marker's temporary (which no later run could tell as ours). */
+static int write_marker(const char *path, char *err, size_t errsz) {
+  static const char text[] = "cartpend report folder: replaced as a whole by the next run\n";
+  return fs_create_marker(path, text, sizeof text - 1, err, errsz);
+}
+
 /* 1 if folder path is a cartpend report folder: no link, holding our marker
  * as a regular file (a staging folder gets it first thing; a report swapped
  * out of OUT carries its own). */
@@ -121,8 +129,7 @@ cp_report *report_begin(const char *out_dir, const char *templates_dir, char *er
     goto fail;
   }
   /* first thing in the folder: clean_leftovers removes only folders that hold it */
-  const char *mtext = "cartpend report folder: replaced as a whole by the next run\n";
-  if (fs_write_atomic(marker.s, mtext, strlen(mtext), err, errsz) != 0) {
+  if (write_marker(marker.s, err, errsz) != 0) {
     remove_ours(r->tmp.s);
     goto fail;
   }
@@ -199,12 +206,11 @@ static int replaceable(const char *path, char *err, size_t errsz) {
 int report_claim_folder(const char *out, char *err, size_t errsz) {
   if (replaceable(out, err, errsz) < 0 || fs_mkdirs(out, err, errsz) != 0) return -1;
   cp_str marker = {0};
-  const char *mtext = "cartpend report folder: replaced as a whole by the next run\n";
   int rc = -1;
   if (str_path(&marker, out, REPORT_MARKER) != 0)
     cp_errf(err, errsz, "report: out of memory");
-  else /* several shards may do this at once: same bytes, atomic rename */
-    rc = fs_exists(marker.s) ? 0 : fs_write_atomic(marker.s, mtext, strlen(mtext), err, errsz);
+  else /* several shards may do this at once: the first creates it, the rest find it */
+    rc = write_marker(marker.s, err, errsz);
   str_free(&marker);
   return rc;
 }

@@ -5,9 +5,10 @@
 #define CP_REPORT_INT_H
 
 #include "buf.h"
+#include "outpath.h"
 #include "report.h"
 
-#define REPORT_MARKER ".cartpend-report" /* marks a folder as ours, so commit may replace it */
+#define REPORT_MARKER CP_REPORT_MARKER /* outpath.h: marks a folder as ours, so commit may replace it */
 
 /* One line of the index, copied from its page. */
 typedef struct {

@@ -307,6 +307,39 @@ int fs_write_atomic(const char *path, const void *data, size_t n, char *err, siz
   return ofile_commit(&o, err, errsz);
 }
 
+int fs_create_marker(const char *path, const void *data, size_t n, char *err, size_t errsz) {
+  const char *base;
+  int dfd = open_parent(path, &base, err, errsz);
+  if (dfd < 0) return -1;
+  pthread_mutex_lock(&gate); /* like any new file: none appears once the signal thread holds it */
+  int fd = openat(dfd, base, O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
+  int e = errno;
+  pthread_mutex_unlock(&gate);
+  close(dfd);
+  if (fd < 0) {
+    if (e == EEXIST) return 0; /* another writer's (a shard beside us): the same marker */
+    out_fail(err, errsz, path, "cannot create", e);
+    return -1;
+  }
+  const char *p = data;
+  while (n > 0) {
+    ssize_t w = write(fd, p, n);
+    if (w < 0 && errno == EINTR) continue;
+    if (w <= 0) {
+      out_fail(err, errsz, path, "write failed", w < 0 ? errno : EIO);
+      close(fd);
+      return -1;
+    }
+    p += w;
+    n -= (size_t)w;
+  }
+  if (close(fd) != 0) {
+    out_fail(err, errsz, path, "write failed", errno);
+    return -1;
+  }
+  return 0;
+}
+
 int fs_read_all(const char *path, char **data, size_t *n, char *err, size_t errsz) {
   *data = NULL;
   *n = 0;

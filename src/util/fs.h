@@ -43,6 +43,12 @@ void ofile_abort(cp_ofile *o);
 /* Write a whole buffer atomically to path. */
 int fs_write_atomic(const char *path, const void *data, size_t n, char *err, size_t errsz);
 
+/* Create path in one step (O_EXCL: its name appears at once, or it was
+ * there already: kept, success) and write data into it.  For marker files,
+ * whose presence is what counts: a writer killed at any instant leaves the
+ * marker or nothing, never only a temporary of it.  0 or -1 + err. */
+int fs_create_marker(const char *path, const void *data, size_t n, char *err, size_t errsz);
+
 /* Read a whole file; caller frees *data.  Adds a terminating NUL (not in *n). */
 int fs_read_all(const char *path, char **data, size_t *n, char *err, size_t errsz);
 
