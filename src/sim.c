@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "csv.h"
 #include "fs.h"
 #include "log.h"
 #include "ode.h"
@@ -138,7 +139,8 @@ int sim_write_csv(const cp_case *c, const cp_traj *tr, const char *path, char *e
   fputs(c->physical ? "tau,xi,xi_dot,theta,theta_dot,t,X\n" : "tau,xi,xi_dot,theta,theta_dot\n", o.fp);
   for (size_t i = 0; i < tr->n; i++) {
     const double *y = tr->y + 4 * i;
-    fprintf(o.fp, "%.10g,%.17g,%.17g,%.17g,%.17g", tr->tau[i], y[0], y[1], y[2], y[3]);
+    csv_num(o.fp, tr->tau[i]); /* shortest round trip: 0.05, not 0.050000000000000003 */
+    fprintf(o.fp, ",%.17g,%.17g,%.17g,%.17g", y[0], y[1], y[2], y[3]);
     if (c->physical) fprintf(o.fp, ",%.17g,%.17g", tr->tau[i] / c->phys.omega1, y[0] * c->phys.l);
     fputc('\n', o.fp);
   }

@@ -320,11 +320,11 @@ static int write_summary(const cp_case *c, const char *outdir, const analysis_re
   FILE *fp = f.fp;
   fprintf(fp, "{\n  \"case\": ");
   json_string(fp, c->name);
-  fprintf(fp, ",\n  \"params\": {\"mu\": %.10g, \"alpha\": %.10g, \"K\": %.10g, \"c1\": %.10g, \"c2\": %.10g, \"f\": %.10g, "
-              "\"p\": %.10g, \"sigma1\": %.10g, \"sigma2\": %.10g, \"sigma2_mismatch\": %.10g, \"eps\": %.10g},\n",
+  fprintf(fp, ",\n  \"params\": {\"mu\": %.17g, \"alpha\": %.17g, \"K\": %.17g, \"c1\": %.17g, \"c2\": %.17g, \"f\": %.17g, "
+              "\"p\": %.17g, \"sigma1\": %.17g, \"sigma2\": %.17g, \"sigma2_mismatch\": %.17g, \"eps\": %.17g},\n",
           c->par.mu, c->par.alpha, c->par.K, c->par.c1, c->par.c2, c->par.f, c->par.p, r->sf.sigma1, r->sf.sigma2,
           fabs(1.0 - c->par.K - r->sf.sigma2), r->eps);
-  fprintf(fp, "  \"sigma1_range\": [%.10g, %.10g],\n", c->analysis.sigma1_min, c->analysis.sigma1_max);
+  fprintf(fp, "  \"sigma1_range\": [%.17g, %.17g],\n", c->analysis.sigma1_min, c->analysis.sigma1_max);
   fprintf(fp, "  \"mms\": {\"order\": 2, \"samples\": %zu, \"max_abs_err_xi\": ", r->n_mms);
   json_number(fp, r->mms_err_xi);
   fprintf(fp, ", \"max_abs_err_theta\": ");
