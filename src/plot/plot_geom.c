@@ -201,3 +201,37 @@ long pli_legend_hits(const pl_axes *a, const double b[4], double colw) {
   }
   return hits;
 }
+
+long pli_vlabel_hits(const pl_axes *a, const double b[4], double colw, double X) {
+  double pb[4] = {b[0] - 1.0, b[1] - 1.0, b[2] + 1.0, b[3] + 1.0}; /* line widths, antialiasing */
+  long hits = 0;
+  for (int k = 0; k < a->ns; k++) {
+    const series *s = &a->s[k];
+    for (int want = 0; s->st.width_pt > 0.0 && want < 2; want++) {
+      seg_sink sk;
+      memset(&sk, 0, sizeof sk);
+      memcpy(sk.box, pb, sizeof sk.box);
+      pli_walk_series(a, s, colw, want, &sk);
+      hits += 1000 * sk.hits;
+    }
+    if (s->st.marker == PL_MARK_NONE && s->st.width_pt > 0.0) continue;
+    size_t every = s->st.marker_every > 0 ? (size_t)s->st.marker_every : (s->n + 39) / 40;
+    double r = 0.5 * (s->st.marker_pt > 0 ? s->st.marker_pt : 1.0) + 1.0;
+    for (size_t i = 0; i < s->n; i += every > 0 ? every : 1) {
+      if (!pli_valid_x(s->x[i]) || !pli_valid_y(a, s->y[i])) continue;
+      double Xm = pli_map_x(a, s->x[i]), Ym = pli_map_y(a, s->y[i]);
+      hits += 1000 * (Xm >= b[0] - r && Xm <= b[2] + r && Ym >= b[1] - r && Ym <= b[3] + r);
+    }
+  }
+  for (size_t k = 0; k < a->narr; k++) {
+    const arrow *w = &a->arr[k];
+    if (!pli_valid_y(a, w->y0) || !pli_valid_y(a, w->y1)) continue;
+    double x0 = pli_map_x(a, w->x0), y0 = pli_map_y(a, w->y0), x1 = pli_map_x(a, w->x1), y1 = pli_map_y(a, w->y1);
+    hits += 1000 * clip_segment(pb, &x0, &y0, &x1, &y1);
+  }
+  for (int k = 0; k < a->nv; k++) {
+    double Xq = pli_map_x(a, a->v[k].x);
+    hits += fabs(Xq - X) >= 0.5 && Xq >= b[0] - 1.0 && Xq <= b[2] + 1.0;
+  }
+  return hits;
+}
