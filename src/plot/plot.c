@@ -346,7 +346,7 @@ int pl_axes_add_vline(pl_axes *a, double x, const char *label, const pl_style *s
     cp_errf(err, errsz, "pl_axes_add_vline: out of memory");
     return -1;
   }
-  vline v = {x, NULL, *st};
+  vline v = {x, NULL, *st, 0};
   if (label && !(v.label = dup_or_null(label))) {
     cp_errf(err, errsz, "pl_axes_add_vline: out of memory");
     return -1;
@@ -503,6 +503,8 @@ int pl_axes_frame(const pl_axes *a, double r[4]) {
   r[3] = a->ph;
   return 0;
 }
+
+int pl_axes_vline_labelled(const pl_axes *a, int k) { return a && k >= 0 && k < a->nv && a->v[k].labelled; }
 
 int pl_axes_vline_label_boxes(const pl_axes *a, double (*r)[4], int max) {
   int n = 0;
