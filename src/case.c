@@ -190,6 +190,30 @@ static int check_csv(walk *w, yaml_node_t *n, const cp_keydef *k, const char *s)
   return 0;
 }
 
+/* CP_KF_CASES: first, all, none, auto or case indices */
+static int check_cases(walk *w, yaml_node_t *n, const cp_keydef *k, const char *s) {
+  char msg[200];
+  int mx;
+  if (case_sel_check(s, &mx, msg, sizeof msg) != 0) return walk_fail(w, n->start_mark, "'%s': %s", k->key, msg);
+  return 0;
+}
+
+/* CP_KF_CASES given as a YAML list of indices: kept as their comma list */
+static int set_cases_list(walk *w, yaml_node_t *n, const cp_keydef *k, char *f) {
+  size_t used = 0;
+  f[0] = '\0';
+  for (yaml_node_item_t *it = n->data.sequence.items.start; it < n->data.sequence.items.top; it++) {
+    yaml_node_t *e = yaml_document_get_node(w->doc, *it);
+    if (!e || e->type != YAML_SCALAR_NODE) return walk_fail(w, e ? e->start_mark : n->start_mark, "'%s': expected case indices", k->key);
+    int np = snprintf(f + used, k->size - used, "%s%s", used ? "," : "", scalar(e));
+    if (np < 0 || used + (size_t)np >= k->size)
+      return walk_fail(w, n->start_mark, "'%s': longer than %zu bytes", k->key, k->size - 1);
+    used += (size_t)np;
+  }
+  if (used == 0) return walk_fail(w, n->start_mark, "'%s': empty case list", k->key);
+  return check_cases(w, n, k, f);
+}
+
 static int set_key(walk *w, cp_case *c, const cp_keydef *k, yaml_node_t *val) {
   char *f = (char *)c + k->off;
   yaml_node_t *n = val;
@@ -221,6 +245,7 @@ static int set_key(walk *w, cp_case *c, const cp_keydef *k, yaml_node_t *val) {
       if (n->type != YAML_SCALAR_NODE) return walk_fail(w, n->start_mark, "'%s': expected a word", k->key);
       return parse_word(w, n, k, scalar(n), (int *)(void *)f);
     case CP_KEY_STR: {
+      if ((k->flags & CP_KF_CASES) && n->type == YAML_SEQUENCE_NODE) return set_cases_list(w, n, k, f);
       if (n->type != YAML_SCALAR_NODE) return walk_fail(w, n->start_mark, "'%s': expected a string", k->key);
       const char *s = scalar(n);
       if (n->data.scalar.length >= k->size)
@@ -228,6 +253,7 @@ static int set_key(walk *w, cp_case *c, const cp_keydef *k, yaml_node_t *val) {
       int v;
       if (k->words && !(k->flags & CP_KF_CSV) && parse_word(w, n, k, s, &v) != 0) return -1;
       if (k->words && (k->flags & CP_KF_CSV) && check_csv(w, n, k, s) != 0) return -1;
+      if ((k->flags & CP_KF_CASES) && check_cases(w, n, k, s) != 0) return -1;
       memcpy(f, s, n->data.scalar.length + 1);
       return 0;
     }
@@ -633,7 +659,21 @@ int case_load_buffer(const char *path, const char *text, size_t len, cp_group *g
       memcpy(c->outdir, c->name, sizeof c->name);
     }
     order[idx] = c;
+    c->index = (int)idx;
+    c->ngroup = (int)total;
     g->ncase++;
+  }
+  /* a case selection lists cases of this group only */
+  for (size_t i = 0; i < NKEYS; i++) {
+    if (!(KEYS[i].flags & CP_KF_CASES) || !w.have[i]) continue;
+    int mx;
+    char msg[200];
+    const char *sel = (const char *)g->cases + KEYS[i].off;
+    if (case_sel_check(sel, &mx, msg, sizeof msg) == 0 && mx >= total) {
+      walk_fail(&w, w.mark[i], "'%s': case %d does not exist (the file has %ld case%s, 0 to %ld)", KEYS[i].key, mx, total,
+                total == 1 ? "" : "s", total - 1);
+      goto done;
+    }
   }
 
   /* two sweep values, one name (e.g. a value listed twice) */

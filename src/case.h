@@ -97,6 +97,7 @@ typedef struct {
   long max_frames;        /* refuse more unless forced */
   int force;              /* allow past max_frames */
   char backend[16];       /* "osmesa", "egl" or "" (auto / CARTPEND_GL) */
+  char cases[64];         /* the cases of the group that render frames (case_sel_has) */
 } cp_anim_opts;
 
 /* Figure options. */
@@ -108,6 +109,7 @@ typedef struct {
   double font_pt;
   double dpi;
   double windows[2];      /* tau windows of the time histories (paper: 100, 200) */
+  char cases[64];         /* the cases of the group that draw their own figures (case_sel_has) */
 } cp_plot_opts;
 
 /* One read-only case. */
@@ -129,6 +131,7 @@ typedef struct {
   int nsweep;                   /* sweep keys of the group (a study: 2 or more); the first CP_STUDY_KEYS below */
   char sweep_keys[CP_STUDY_KEYS][64];  /* in the case file's order */
   double sweep_values[CP_STUDY_KEYS];  /* this case's values of them (enum keys: the enum's number) */
+  int index, ngroup;            /* this case's place in its group (0-based) and the group's size */
   unsigned long name_line, name_col; /* where the name or output that decides outdir was given (1-based; 1:1 if from the file name) */
 
   cp_given given;
@@ -187,7 +190,8 @@ enum {
   CP_KF_PARAM = 2u,   /* a physical/paper/dimensionless parameter (form decided after reading) */
   CP_KF_CSV = 4u,     /* CP_KEY_STR: a comma list of the words */
   CP_KF_LO_OPEN = 8u, /* the lower bound itself is excluded (value > lo) */
-  CP_KF_ZERO_OK = 16u /* 0 is allowed besides [lo, hi] ("0: automatic") */
+  CP_KF_ZERO_OK = 16u, /* 0 is allowed besides [lo, hi] ("0: automatic") */
+  CP_KF_CASES = 32u    /* CP_KEY_STR: a case selection (case_sel_check), also given as a YAML list of indices */
 };
 
 typedef struct {
@@ -211,6 +215,15 @@ typedef struct {
 
 /* The table: *n rows.  Read-only. */
 const cp_keydef *case_keys(size_t *n);
+
+/* A case selection (figures.cases, animation.cases): "first", "all",
+ * "none", "auto" (all when the group has at most 8 cases, else the
+ * first) or a comma list of 0-based case indices ("0, 5, 9").
+ * case_sel_check: 0, or -1 with why in msg; *max_index the largest index
+ * listed (-1: none).  case_sel_has: 1 when case `index` of a group of
+ * `ncase` is selected. */
+int case_sel_check(const char *sel, int *max_index, char *msg, size_t n);
+int case_sel_has(const char *sel, int index, int ncase);
 
 /* The key reference as Markdown (one table per section), as README shows it.
  * Caller owns *out (free()).  Returns 0 or -1 (out of memory). */

@@ -38,6 +38,7 @@ static const double D_WINDOWS[2] = {100.0, 200.0};
   {s, k, CP_KEY_INT, FLD(field), .dflt = d, .lo = l, .hi = h, .flags = SW, .unit = u, .help = hp}
 #define BOOL(s, k, field, d, hp) {s, k, CP_KEY_BOOL, FLD(field), .dflt = d, .lo = 0, .hi = 1, .help = hp}
 #define STR(s, k, field, d, hp) {s, k, CP_KEY_STR, FLD(field), .sdflt = d, .help = hp}
+#define CASES(s, k, field, d, hp) {s, k, CP_KEY_STR, FLD(field), .sdflt = d, .flags = CP_KF_CASES, .help = hp}
 #define WORDS(s, k, field, d, w, fl, hp) {s, k, CP_KEY_STR, FLD(field), .sdflt = d, .words = w, .flags = fl, .help = hp}
 #define ENUM(s, k, field, d, w, hp) {s, k, CP_KEY_ENUM, FLD(field), .dflt = d, .words = w, .flags = SW, .help = hp}
 #define VEC(s, k, field, n, d, l, h, fl, hp) \
@@ -152,6 +153,7 @@ const cp_keydef CP_KEYS[] = {
         "refuse more frames unless force"),
     BOOL("animation", "force", anim.force, 0, "allow more than max_frames (never past 10^7)"),
     WORDS("animation", "backend", anim.backend, "", W_BACKEND, 0, "render back end (empty: automatic or CARTPEND_GL)"),
+    CASES("animation", "cases", anim.cases, "first", "the cases of a sweep or study whose frames are rendered (a list: [0, 5] or \"0, 5\")"),
 
     STR("paper_figures", "time_history", pfig_time_history, "", "paper figure the time histories reproduce, e.g. Fig. 2"),
     STR("paper_figures", "modulation", pfig_modulation, "", "e.g. Figs 6-7"),
@@ -165,6 +167,7 @@ const cp_keydef CP_KEYS[] = {
     NUM("figures", "font_pt", plot.font_pt, 8, 4, 30, SW, "pt", "font size"),
     NUM("figures", "dpi", plot.dpi, 300, 50, 2400, SW, "", "PNG resolution (at most 32767 pixels a side, 1.2e8 in all)"),
     VEC("figures", "windows", plot.windows, 2, D_WINDOWS, 0, NOLIM, POS, "tau windows of the two time-history rows"),
+    CASES("figures", "cases", plot.cases, "auto", "the cases that draw their own figures (MMS vs exact, fold2p, the still); the group figures and maps are drawn in any case"),
 };
 const size_t CP_NKEYS = sizeof CP_KEYS / sizeof CP_KEYS[0];
 #define KEYS CP_KEYS
@@ -233,6 +236,51 @@ int key_check_csv(const cp_keydef *k, const char *s, char *msg, size_t n) {
   }
   if (ntok == 0) return snprintf(msg, n, "empty list"), -1;
   return 0;
+}
+
+/* ---- case selections ---------------------------------------------------- */
+
+#define SEL_AUTO_ALL 8 /* "auto": every case of a group this small */
+
+/* Check the comma list sel; *hit = 1 when it lists want (hit NULL: check
+ * only); *max_index its largest.  0, or -1 + msg. */
+static int sel_list(const char *sel, int want, int *hit, int *max_index, char *msg, size_t n) {
+  int count = 0;
+  *max_index = -1;
+  for (const char *p = sel; *p;) {
+    while (*p == ',' || isspace((unsigned char)*p)) p++;
+    if (!*p) break;
+    if (!isdigit((unsigned char)*p))
+      return snprintf(msg, n, "expected first, all, none, auto or case indices from 0, got '%.40s'", p), -1;
+    char *e;
+    long v = strtol(p, &e, 10);
+    if (v > CP_GROUP_MAX_CASES || (*e && *e != ',' && !isspace((unsigned char)*e)))
+      return snprintf(msg, n, "'%.40s' is not a case index", p), -1;
+    if (v > *max_index) *max_index = (int)v;
+    if (hit && v == want) *hit = 1;
+    count++;
+    p = e;
+  }
+  if (count == 0) return snprintf(msg, n, "empty case list"), -1;
+  return 0;
+}
+
+static int sel_word(const char *sel, const char *w) { return strcmp(sel, w) == 0; }
+
+int case_sel_check(const char *sel, int *max_index, char *msg, size_t n) {
+  *max_index = -1;
+  if (sel_word(sel, "first") || sel_word(sel, "all") || sel_word(sel, "none") || sel_word(sel, "auto")) return 0;
+  return sel_list(sel, -1, NULL, max_index, msg, n);
+}
+
+int case_sel_has(const char *sel, int index, int ncase) {
+  if (sel_word(sel, "all")) return 1;
+  if (sel_word(sel, "none")) return 0;
+  if (sel_word(sel, "first")) return index == 0;
+  if (sel_word(sel, "auto")) return ncase <= SEL_AUTO_ALL || index == 0;
+  int hit = 0, mx;
+  char msg[8];
+  return sel_list(sel, index, &hit, &mx, msg, sizeof msg) == 0 && hit;
 }
 
 /* ---- defaults ---------------------------------------------------------- */
@@ -357,7 +405,9 @@ static void key_range_text(const cp_keydef *k, cp_str *s) {
     case CP_KEY_BOOL: str_add(s, "true, false"); break;
     case CP_KEY_ENUM: words_text(s, k->words, 1, "`"); break;
     case CP_KEY_STR:
-      if (k->words) {
+      if (k->flags & CP_KF_CASES) {
+        str_add(s, "`first`, `all`, `none`, `auto` (all up to 8 cases, else first) or a list of case indices from 0");
+      } else if (k->words) {
         if (k->flags & CP_KF_CSV) str_add(s, "comma list of ");
         words_text(s, k->words, 0, "`");
       } else {

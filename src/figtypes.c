@@ -382,6 +382,7 @@ done:
 }
 
 int stage_case_figures(const pipe_opts *o, case_run *r) {
+  if (!case_sel_has(r->c->plot.cases, r->c->index, r->c->ngroup)) return 0; /* figures.cases */
   fig_opts fo;
   if (fig_options(o, r->c, &fo, r->err, sizeof r->err) != 0) return -1;
   for (size_t i = 0; i < n_fig_types; i++) {

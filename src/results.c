@@ -451,10 +451,58 @@ int res_load(const char *path, cp_traj *t, cp_sim_stats *st, analysis_result *an
 
 /* ---- the store ------------------------------------------------------------- */
 
+/* Sections whose keys only shape pictures and pages, never the stored
+ * simulation and analysis results: left out of the key, so that editing a
+ * figure or animation option reuses every stored case. */
+static int key_section_stored(const char *section) {
+  return strcmp(section, "animation") != 0 && strcmp(section, "figures") != 0 && strcmp(section, "paper_figures") != 0;
+}
+
+int res_case_canon(const cp_case *c, cp_str *s) {
+  /* what the stored files name (meta.json: case, group, source) and where they live */
+  int bad = str_addf(s, "name=%s\ngroup=%s\nsource=%s\noutput=%s\n", c->name, c->group, c->source, c->outdir) != 0;
+  /* the parameters as integrated (the form they were given in and both sets) */
+  const cp_params *P = &c->par;
+  bad |= str_addf(s, "given=%d physical=%d\npar=%a %a %a %a %a %a %a\n", (int)c->given, c->physical, P->mu, P->alpha,
+                  P->K, P->c1, P->c2, P->f, P->p) != 0;
+  const cp_physical *Q = &c->phys;
+  if (c->physical)
+    bad |= str_addf(s, "phys=%a %a %a %a %a %a %a %a %a\n", Q->M, Q->m, Q->l, Q->k, Q->b1, Q->b2, Q->F, Q->Omega,
+                    Q->g) != 0;
+  /* every other key of the table that the simulation or analysis reads, resolved (defaults included) */
+  size_t nk = 0;
+  const cp_keydef *K = case_keys(&nk);
+  for (size_t i = 0; i < nk && !bad; i++) {
+    const cp_keydef *k = &K[i];
+    if ((k->flags & CP_KF_PARAM) || !key_section_stored(k->section) || (k->section[0] == '\0' && k->type == CP_KEY_STR))
+      continue; /* parameters above; top-level texts are titles and labels, output above */
+    const char *f = (const char *)c + k->off;
+    bad |= str_addf(s, "%s.%s=", k->section, k->key) != 0;
+    switch (k->type) {
+      case CP_KEY_NUM: bad |= str_addf(s, "%a", *(const double *)(const void *)f) != 0; break;
+      case CP_KEY_INT:
+        bad |= str_addf(s, "%ld", k->size == sizeof(long) ? *(const long *)(const void *)f
+                                                          : (long)*(const int *)(const void *)f) != 0;
+        break;
+      case CP_KEY_BOOL:
+      case CP_KEY_ENUM: bad |= str_addf(s, "%d", *(const int *)(const void *)f) != 0; break;
+      case CP_KEY_STR: bad |= str_addf(s, "%.*s", (int)k->size, f) != 0; break;
+      case CP_KEY_LIST:
+        for (int j = 0; j < k->nmax; j++)
+          bad |= str_addf(s, "%s%a", j ? " " : "", ((const double *)(const void *)f)[j]) != 0;
+        break;
+    }
+    bad |= str_add(s, "\n") != 0;
+  }
+  return bad ? -1 : 0;
+}
+
 void res_case_key(const char *program_id, const cp_group *g, const cp_case *c, char out[65]) {
+  (void)g; /* not the file's bytes: an edit elsewhere in it leaves this case's key */
   cp_str s = {0};
-  if (str_addf(&s, "%s\n%s\n%s\n", program_id ? program_id : "", g->sha256, c->name) != 0) {
+  if (str_addf(&s, "cartpend-store 2\n%s\n", program_id ? program_id : "") != 0 || res_case_canon(c, &s) != 0) {
     /* out of memory: a key nothing matches, so the case is computed */
+    str_free(&s);
     snprintf(out, 65, "%064d", 0);
     return;
   }

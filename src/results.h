@@ -37,8 +37,16 @@ int res_save(const char *path, const cp_traj *t, const cp_sim_stats *st, const a
  * caller recomputes), never an error. */
 int res_load(const char *path, cp_traj *t, cp_sim_stats *st, analysis_result *an, int *have_an);
 
-/* The store key of a case: SHA-256 (hex) of the program's identity, the
- * case file's SHA-256 and the case's name (unique in its file). */
+/* The canonical text of what decides a case's stored results: its name,
+ * group, source path and output folder (the stored files name them), the
+ * parameters as integrated, and every resolved key of the sections the
+ * simulation and analysis read (all but animation, figures, paper_figures
+ * and the top-level texts), numbers exact (%a).  Appended to s; 0 or -1. */
+int res_case_canon(const cp_case *c, cp_str *s);
+
+/* The store key of a case: SHA-256 (hex) of the program's identity and
+ * res_case_canon.  Not the case file's bytes: editing one swept value
+ * changes the keys of the cases it touches only, so a run reuses the rest. */
 void res_case_key(const char *program_id, const cp_group *g, const cp_case *c, char out[65]);
 
 /* out = root/.results/<key> (the entry) or root/.results/.tmp.<host>.<pid>.<n> (fresh). */

@@ -123,7 +123,7 @@ done:
   return rc;
 }
 
-/* frames: the group's animation (first case only) and the still */
+/* frames: the group's animation (animation.cases, default the first case) and the still */
 int stage_frames(const pipe_opts *o, case_run *r) {
   const cp_case *c = r->c;
   cp_anim_opts a = c->anim;
@@ -142,8 +142,10 @@ int stage_frames(const pipe_opts *o, case_run *r) {
   double tw = cp_now();
   pthread_mutex_lock(&render_lock);
   r->t_wait = cp_now() - tw; /* the stage's time excludes the wait for another case's frames */
-  if (r->first_in_group && !o->no_frames && write_animation(o, r, &a, &scene, unit, &p) != 0) goto done;
-  if (a.still_at >= 0) {
+  /* frames and the still only for the cases asked for (animation.cases, figures.cases) */
+  if (case_sel_has(a.cases, c->index, c->ngroup) && !o->no_frames && write_animation(o, r, &a, &scene, unit, &p) != 0)
+    goto done;
+  if (a.still_at >= 0 && case_sel_has(c->plot.cases, c->index, c->ngroup)) {
     cp_frame f1;
     double ts = a.still_at * unit;
     if (ts < c->tau0 || ts > c->tau1) {

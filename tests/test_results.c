@@ -154,6 +154,32 @@ static void test_roundtrip(const char *dir) {
   res_case_key("prog", &g, c, k2);
   res_case_key("prog2", &g, c, k3);
   CHECK(strcmp(k1, k2) == 0 && strcmp(k1, k3) != 0 && strlen(k1) == 64);
+  /* keyed by the case's own resolved values, not the file's bytes: what
+   * the simulation or analysis reads changes it, pictures and pages do not */
+  cp_case e = *c;
+  char k4[65];
+  e.par.f = nextafter(e.par.f, 1.0); /* one ulp of a parameter */
+  res_case_key("prog", &g, &e, k4);
+  CHECK(strcmp(k1, k4) != 0);
+  e = *c;
+  e.analysis.sigma1_points++;
+  res_case_key("prog", &g, &e, k4);
+  CHECK(strcmp(k1, k4) != 0);
+  e = *c;
+  e.rtol *= 0.5;
+  res_case_key("prog", &g, &e, k4);
+  CHECK(strcmp(k1, k4) != 0);
+  e = *c;
+  e.name[0] = e.name[0] == 'x' ? 'y' : 'x';
+  res_case_key("prog", &g, &e, k4);
+  CHECK(strcmp(k1, k4) != 0);
+  e = *c;
+  e.plot.dpi = 77;
+  e.anim.fps = 3;
+  snprintf(e.title, sizeof e.title, "another title");
+  snprintf(g.sha256, sizeof g.sha256, "%064d", 7); /* another file's bytes */
+  res_case_key("prog", &g, &e, k4);
+  CHECK(strcmp(k1, k4) == 0);
   traj_free(&t);
   analysis_result_free(&an);
   group_free(&g);

@@ -172,8 +172,12 @@ static int page_figures(cp_report *rep, const group_run *gr, report_case *page) 
 
 /* ------------------------------------------------------------ animation */
 
+/* The player shows the first case that rendered frames (animation.cases);
+ * the frames of any other selected case stay in its data folder. */
 static int page_frames(cp_report *rep, const group_run *gr, report_case *page) {
-  const case_run *ra = &gr->runs[0];
+  int first = 0;
+  while (first + 1 < gr->g->ncase && gr->runs[first].nframes <= 0) first++;
+  const case_run *ra = &gr->runs[first];
   if (ra->nframes <= 0) return 0;
   const char **files = report_alloc(rep, sizeof(char *) * (size_t)ra->nframes);
   if (!files) return -1;
@@ -373,11 +377,13 @@ static int page_provenance(const pipe_opts *o, cp_report *rep, const group_run *
   if (tm[RUN_T_FIGURES].seconds >= 0) tm[RUN_T_FIGURES].seconds += gr->t_figs;
   page->timings = tm;
   page->ntiming = RUN_NT;
-  if (gr->runs[0].nframes > 0 || gr->runs[0].have_still) {
+  int rd = 0; /* the first case that rendered anything */
+  while (rd + 1 < g->ncase && !(gr->runs[rd].nframes > 0 || gr->runs[rd].have_still)) rd++;
+  if (gr->runs[rd].nframes > 0 || gr->runs[rd].have_still) {
     report_kv *kv = report_alloc(rep, sizeof(report_kv) * 2);
     if (!kv) return -1;
     kv[0] = (report_kv){"renderer",
-                        report_fmt(rep, "%s back end", gr->runs[0].anst.backend[0] ? gr->runs[0].anst.backend : "GL")};
+                        report_fmt(rep, "%s back end", gr->runs[rd].anst.backend[0] ? gr->runs[rd].anst.backend : "GL")};
     page->provenance = kv;
     page->nprov = 1;
   }
