@@ -58,7 +58,10 @@ int main(void) {
   analysis_result res;
   run_wide(&c, dir, &res);
   const analysis_out *wo = &res.out[ANALYSIS_WIDE];
-  CHECK(wo->done && wo->nbranch >= 1 && wo->smin == lo && wo->smax == hi);
+  /* the lower end moved down while the lower mode's loop was open there */
+  CHECK_MSG(wo->done && wo->nbranch == 1 && wo->smin <= lo && wo->smin >= 0.5 * w[0] - 1.0 && wo->smax == hi,
+            "window [%g, %g], %d branch(es)", wo->smin, wo->smax, wo->nbranch);
+  lo = wo->smin;
   CHECK_MSG(res.nwarn == 0, "warning: %s", res.nwarn ? res.warn[0] : "");
   shoot_opts so;
   analysis_shoot_opts(&c, &so);

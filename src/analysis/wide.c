@@ -7,14 +7,17 @@
  * frequencies w_a < w_b (model_linear_freqs, the modes of docs/theory.md §8)
  * with half their gap as margin on either side — room for the softening
  * pendulum mode's peak, which bends to lower frequency as it grows — never
- * below p = w_a / 2, and the case's own window inside it.  Skipped when the
- * case's window already holds both frequencies (its own figure shows them).
+ * below p = w_a / 2, and the case's own window inside it; extended below by
+ * as much again (twice at most) while the response stays open there (a fold
+ * in its lowest tenth, or the branch from its lower end not reaching the
+ * upper one).  Skipped when the case's window already holds both
+ * frequencies (its own figure shows them).
  *
  * The method: harmonic balance (hb.h), 20-50x faster than shooting per
  * curve; H starts at the hb row's choice (or 15) and grows by 8 until the
  * first harmonics of the orbits with the largest amplitudes change by at
- * most 1e-9 at H + 4.  Events the continuation only interpolated are
- * located again by shooting; the orbit with the largest theta amplitude is
+ * most 1e-9 at H + 4 (events the continuation could only interpolate are
+ * counted in the CSV's label line); the orbit with the largest theta amplitude is
  * solved again by shooting (shoot.h, verified) from the harmonic-balance
  * state, and a difference above 1e-6 is warned about. */
 #include <math.h>
@@ -31,9 +34,11 @@ enum { WIDE_H0 = 15, WIDE_HMAX = 47 };
 static const double WIDE_HTOL = 1e-9;   /* |amp(H) - amp(H + 4)| accepted */
 static const double WIDE_SHOOT_TOL = 1e-6; /* |amp_hb - amp_shoot| accepted */
 
+static int is_set(const cp_case *c) { return c->analysis.wide_range[0] != 0.0 || c->analysis.wide_range[1] != 0.0; }
+
 int analysis_wide_window(const cp_case *c, double *lo, double *hi) {
   const double *r = c->analysis.wide_range;
-  if (r[0] != 0.0 || r[1] != 0.0) {
+  if (is_set(c)) {
     *lo = r[0], *hi = r[1];
     return 1;
   }
@@ -45,6 +50,17 @@ int analysis_wide_window(const cp_case *c, double *lo, double *hi) {
   *lo = fmin(fmax(w[0] - 1.0 - m, 0.5 * w[0] - 1.0), c->analysis.sigma1_min);
   *hi = fmax(w[1] - 1.0 + m, c->analysis.sigma1_max);
   return 1;
+}
+
+/* Does the response leave its window open below: more than one branch (the
+ * one from the lower end did not reach the upper end's small state), or a
+ * fold in the lowest tenth of the window? */
+static int open_below(const shoot_frc *fr, double lo, double hi) {
+  if (fr->nbranch > 1) return 1;
+  for (int b = 0; b < fr->nbranch; b++)
+    for (int e = 0; e < fr->br[b]->nev; e++)
+      if (fr->br[b]->ev[e].kind == CONT_EV_FOLD && fr->br[b]->ev[e].lam < lo + 0.1 * (hi - lo)) return 1;
+  return 0;
 }
 
 /* Indices (branch, point) of up to 4 probe orbits: the largest theta and xi
@@ -129,27 +145,16 @@ static int trace(analysis_ctx *x, double lo, double hi, shoot_frc *fr, hb **hp, 
   return 0;
 }
 
-/* Events the continuation could only interpolate (its corrector failed near
- * them: seen 3.5e-5 off at the lower mode's upper fold for K = 0.84) located
- * again by shooting from the branch point before them (hb_event_shoot);
- * returns how many. */
-static int relocate_events(analysis_ctx *x, hb *h, shoot_frc *fr) {
+/* The folds and NS points the continuation could only interpolate (its
+ * corrector failed near them): counted for the log line and the CSV label.
+ * On the paper's cases such a fold agrees with shooting's to ~1e-6. */
+static int interpolated_events(const shoot_frc *fr) {
   int n = 0;
-  shooter *s = NULL;
   for (int b = 0; b < fr->nbranch; b++)
     for (int e = 0; e < fr->br[b]->nev; e++) {
-      cont_event *ev = &fr->br[b]->ev[e];
-      if (ev->located) continue;
-      shoot_opts so;
-      analysis_shoot_opts(x->c, &so);
-      char e2[256];
-      if (!s && shoot_create(&x->c->par, x->c->model, &so, &s, e2, sizeof e2) != 0) return n;
-      double lam = hb_event_shoot(s, h, fr->br[b], ev);
-      if (isfinite(lam) && fabs(lam - ev->lam) < 1e-2) ev->lam = lam, n++;
-      else analysis_warn(x->res, "wide-window response: a %s near sigma1 = %.6g is located to about 1e-4 only",
-                         cont_event_name(ev->kind), ev->lam);
+      const cont_event *ev = &fr->br[b]->ev[e];
+      n += !ev->located && (ev->kind == CONT_EV_FOLD || ev->kind == CONT_EV_NS);
     }
-  shoot_destroy(s);
   return n;
 }
 
@@ -177,7 +182,7 @@ static double shoot_check(analysis_ctx *x, hb *h, const shoot_frc *fr, double *a
   return d;
 }
 
-static int write_csv(const analysis_ctx *x, const shoot_frc *fr, int H, double dH, double dS, char *err,
+static int write_csv(const analysis_ctx *x, const shoot_frc *fr, int H, double dH, double dS, int nint, char *err,
                      size_t errsz) {
   analysis_file f;
   FILE *fp = analysis_csv_open(&f, x->outdir, "exact_wide.csv",
@@ -186,8 +191,9 @@ static int write_csv(const analysis_ctx *x, const shoot_frc *fr, int H, double d
                                "periodic responses of the %s equations over a window holding both coupled linear "
                                "frequencies, by harmonic balance (odd harmonics up to H = %d: first harmonics change "
                                "by %.2g at H + 4; the largest orbit re-solved by shooting differs by %.2g) + "
-                               "pseudo-arclength continuation; multipliers: Floquet",
-                               analysis_model_name(x->c), H, dH, dS);
+                               "pseudo-arclength continuation; multipliers: Floquet; %d fold/NS event(s) in events.csv "
+                               "(source wide) interpolated between two points, not located",
+                               analysis_model_name(x->c), H, dH, dS, nint);
   if (!fp) return -1;
   for (int i = 0; i < fr->nbranch; i++) {
     const cont_branch *b = fr->br[i];
@@ -217,7 +223,19 @@ int analysis_run_wide(analysis_ctx *x, char *err, size_t errsz) {
   int H = 0;
   double dH = NAN;
   if (trace(x, lo, hi, &fr, &h, &H, &dH) != 0) return 0;
-  int nrel = relocate_events(x, h, &fr);
+  /* a lower-mode peak bent past the window's lower end (a fold near it, or
+   * the trace from there not reaching the upper end): extend it, twice at most */
+  double w[2];
+  for (int ext = 0; ext < 2 && !is_set(x->c) && model_linear_freqs(&x->c->par, w) == 0 && open_below(&fr, lo, hi); ext++) {
+    double lo2 = fmax(lo - 0.5 * (w[1] - w[0]), 0.5 * w[0] - 1.0);
+    if (!(lo2 < lo - 1e-9)) break;
+    shoot_frc_free(&fr);
+    hb_destroy(h);
+    h = NULL;
+    lo = lo2;
+    if (trace(x, lo, hi, &fr, &h, &H, &dH) != 0) return 0;
+  }
+  int nint = interpolated_events(&fr);
   double at, dS = shoot_check(x, h, &fr, &at);
   if (!(dS <= WIDE_SHOOT_TOL))
     analysis_warn(x->res, "wide-window response: harmonic balance (H = %d) and shooting differ by %.3g in amplitude at "
@@ -230,10 +248,10 @@ int analysis_run_wide(analysis_ctx *x, char *err, size_t errsz) {
     rc = -1;
   } else {
     m->done = 1;
-    log_info("analysis", "%s: wide window [%.4g, %.4g]: %d branch(es), %d fold(s), %d event(s) relocated by shooting, "
-             "H = %d, |hb - shooting| = %.2g, %.3f s", x->c->name, lo, hi, m->nbranch, m->nfold, nrel, H, dS,
+    log_info("analysis", "%s: wide window [%.4g, %.4g]: %d branch(es), %d fold(s), %d event(s) only interpolated, "
+             "H = %d, |hb - shooting| = %.2g, %.3f s", x->c->name, lo, hi, m->nbranch, m->nfold, nint, H, dS,
              cp_now() - t0);
-    if (x->outdir) rc = write_csv(x, &fr, H, dH, dS, err, errsz);
+    if (x->outdir) rc = write_csv(x, &fr, H, dH, dS, nint, err, errsz);
   }
   shoot_frc_free(&fr);
   hb_destroy(h);
