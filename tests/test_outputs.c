@@ -17,6 +17,7 @@
  *   response; exact_at_orbits.csv samples them (sim_run at the same tau);
  *   with analysis.exact off, Newton from the linear response finds the
  *   same orbit outside the interval;
+ * - sweep_*.csv: the stage's doubles; settled points lie on the exact response;
  * - steady_paper34.csv: rows with off_grid = 0 lie exactly on the case's
  *   sigma1 grid, the others within one grid step of a located fold;
  * - the keys: shoot_samples, shoot_rtol and slowflow_rtol reach the
@@ -164,8 +165,8 @@ static const char *CASE_TEXT =
     "initial: {xi: 0.01, theta: 0.01}\n"
     "time: {tau_end: 20, dtau: 0.05}\n"
     "analysis: {exact: true, sigma1_min: -0.45, sigma1_max: -0.2, sigma1_points: 51, sigma2: 0.1, hb: true,\n"
-    "           fold2p: f, fold2p_range: [0.003, 0.012], exact_at: [-0.3, -0.42], exact_at_orbits: true,\n"
-    "           shoot_samples: 64}\n";
+    "           fold2p: f, fold2p_range: [0.003, 0.012], exact_at: [-0.3, -0.42, -0.45, -0.325, -0.2], exact_at_orbits: true,\n"
+    "           shoot_samples: 64, sweeps: true, sweep_points: 3}\n";
 
 static int load(const char *text, cp_group *g, char *err, size_t errsz) {
   return case_load_buffer("t.yaml", text, strlen(text), g, err, errsz);
@@ -348,8 +349,9 @@ static void check_exact_at(const cp_case *c, const analysis_result *r, const cha
     for (int k = 0; k < n; k++) hit |= fabs(a[k] - num(&t, i, "amp_xi")) < 2e-3 * (1 + a[k]);
     CHECK_MSG(hit, "exact_at orbit at %g (amp %g) is not on the exact response", sg, num(&t, i, "amp_xi"));
   }
-  printf("exact_at.csv: %d orbits at sigma1 = -0.3 (inside the hysteresis interval), %d at -0.42\n", n3, n42);
-  CHECK(n3 == 3 && n42 == 1);
+  printf("exact_at.csv: %d orbits at sigma1 = -0.3 (inside the hysteresis interval), %d at -0.42; %d in all\n", n3,
+         n42, t.nrow);
+  CHECK(n3 == 3 && n42 == 1 && t.nrow == 3 + 1 + 1 + 3 + 1);
   /* the sampled orbits: 65 rows each (64 samples and the closing state), as sim_run gives them */
   CHECK(o.nrow == 65 * t.nrow);
   double worst = 0.0;
@@ -366,6 +368,38 @@ static void check_exact_at(const cp_case *c, const analysis_result *r, const cha
   CHECK_MSG(worst < 1e-7, "exact_at_orbits.csv against sim_run: %.3g", worst);
   table_free(&t);
   table_free(&o);
+}
+
+/* sweep_up.csv, sweep_down.csv: the stage's doubles; where a sweep settled,
+ * the orbit it settled on is one of the exact orbits at that sigma1
+ * (exact_at.csv: time integration against shooting) */
+static void check_sweeps(const analysis_result *r, const char *dir) {
+  const analysis_out *sw = &r->out[ANALYSIS_SWEEPS];
+  CHECK(sw->done && sw->nbranch == 2);
+  table at;
+  CHECK(table_read(dir, "exact_at.csv", &at) == 0);
+  int settled = 0;
+  double worst = 0.0;
+  for (int d = 0; d < 2 && sw->nbranch == 2; d++) {
+    table t;
+    CHECK(table_read(dir, d ? "sweep_down.csv" : "sweep_up.csv", &t) == 0);
+    CHECK(t.nrow == sw->br[d].n);
+    for (int i = 0; i < t.nrow && i < sw->br[d].n; i++) {
+      CHECK(num(&t, i, "sigma1") == sw->br[d].sigma1[i] && num(&t, i, "amp_xi") == sw->br[d].a[i] &&
+            num(&t, i, "amp_theta") == sw->br[d].b[i]);
+      if (num(&t, i, "converged") != 1) continue;
+      double best = INFINITY;
+      for (int k = 0; k < at.nrow; k++)
+        if (num(&at, k, "sigma1") == sw->br[d].sigma1[i])
+          best = fmin(best, fabs(num(&at, k, "amp_xi") - sw->br[d].a[i]) / num(&at, k, "amp_xi"));
+      worst = fmax(worst, best);
+      settled++;
+    }
+    table_free(&t);
+  }
+  printf("sweep_*.csv: %d settled points, on exact orbits to %.2g (relative, amp_xi)\n", settled, worst);
+  CHECK(settled >= 2 && worst < 1e-6);
+  table_free(&at);
 }
 
 static double grid_value(const cp_analysis_opts *a, int k) {
@@ -414,6 +448,7 @@ static void test_hysteresis(void) {
   check_events(&r, dir);
   check_exact_at(c, &r, dir);
   check_off_grid(c, &r, dir);
+  check_sweeps(&r, dir);
   table t;
   CHECK(table_read(dir, "exact_frc.csv", &t) == 0);
   CHECK_STR_CONTAINS(t.label, "64 samples per period");
