@@ -6,6 +6,7 @@ add_library(cp_pipeline STATIC src/pipeline.c src/stages.c src/figtypes.c src/fi
 target_include_directories(cp_pipeline PUBLIC src src/report)
 cp_add_test(test_cache cp_pipeline)
 cp_add_test(test_figtypes cp_pipeline)
+cp_add_test(test_report_study cp_pipeline)
 target_link_libraries(cp_pipeline PUBLIC cp_core cp_analysis cp_figures cp_report_params cp_anim cp_study)
 add_executable(cartpend src/main.c)
 target_link_libraries(cartpend PRIVATE cp_pipeline cp_figures cp_warnings)

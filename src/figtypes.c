@@ -444,6 +444,8 @@ STUDY_MAP(4, peak_a_corrected)
 STUDY_MAP(5, peak_a_paper34)
 STUDY_MAP(6, err34_peak)
 STUDY_MAP(7, mms_err_xi)
+STUDY_MAP(8, sim_max_xi)
+STUDY_MAP(9, sim_max_theta)
 
 /* ------------------------------------------------------------ the registry */
 
@@ -527,6 +529,7 @@ const fig_type fig_types[] = {
      .section = "Multiple scales vs exact integration", .theory = 2},
     MAP_ROW(peak_a_exact), MAP_ROW(peak_b_exact), MAP_ROW(stable_orbits), MAP_ROW(hysteresis_width),
     MAP_ROW(peak_a_corrected), MAP_ROW(peak_a_paper34), MAP_ROW(err34_peak), MAP_ROW(mms_err_xi),
+    MAP_ROW(sim_max_xi), MAP_ROW(sim_max_theta),
 };
 const size_t n_fig_types = sizeof fig_types / sizeof fig_types[0];
 const fig_type *const fig_type_model = &fig_types[0];

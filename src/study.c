@@ -93,6 +93,17 @@ static double err34_peak(const case_run *r) {
 
 static double mms_err(const case_run *r) { return !r->failed && r->have_an ? r->an.mms_err_xi : NAN; }
 
+/* The largest |y_k| of the integrated trajectory (no analysis needed). */
+static double traj_absmax(const case_run *r, int k) {
+  if (r->failed || r->traj.n == 0) return NAN;
+  double m = 0;
+  for (size_t q = 0; q < r->traj.n; q++) m = fmax(m, fabs(r->traj.y[4 * q + (size_t)k]));
+  return m;
+}
+
+static double sim_max_xi(const case_run *r) { return traj_absmax(r, 0); }
+static double sim_max_theta(const case_run *r) { return traj_absmax(r, 2); }
+
 const study_quantity study_quantities[] = {
     {"peak_a_exact", "peak <i>a</i> (exact)", "Peak exact amplitude of ξ", peak_a_exact},
     {"peak_b_exact", "peak <i>b</i> (exact, rad)", "Peak exact amplitude of θ", peak_b_exact},
@@ -102,6 +113,8 @@ const study_quantity study_quantities[] = {
     {"peak_a_paper34", "peak <i>a</i> (34)", "Peak amplitude of ξ, paper's (34)", peak_a_paper34},
     {"err34_peak", "|(34) − exact| / exact", "Relative error of (34)'s peak against the exact peak", err34_peak},
     {"mms_err_xi", "max |<i>ξ</i><sub>MMS</sub> − <i>ξ</i>|", "MMS against the integration, max error in ξ", mms_err},
+    {"sim_max_xi", "max |<i>ξ</i>| (integration)", "Largest |ξ| of the integrated trajectory", sim_max_xi},
+    {"sim_max_theta", "max |<i>θ</i>| (integration, rad)", "Largest |θ| of the integrated trajectory", sim_max_theta},
 };
 const size_t n_study_quantities = sizeof study_quantities / sizeof study_quantities[0];
 
@@ -193,16 +206,120 @@ int study_axes_text(const cp_group *g, cp_str *out) {
     int n = 0;
     double *v = distinct(g, k, &n);
     if (!v) return -1;
-    char lo[PL_LABEL_MAX], hi[PL_LABEL_MAX];
-    pl_format_number(v[0], 6, lo, sizeof lo);
-    pl_format_number(v[n - 1], 6, hi, sizeof hi);
-    int rc = str_addf(out, "%s%s (%d value%s, %s … %s)", k ? " × " : "", short_key(c0->sweep_keys[k]), n,
-                      n == 1 ? "" : "s", lo, hi);
+    /* plain text (the page escapes it), not the figures' markup */
+    int rc = str_addf(out, "%s%s (%d value%s, %.6g … %.6g)", k ? " × " : "", short_key(c0->sweep_keys[k]), n,
+                      n == 1 ? "" : "s", v[0], v[n - 1]);
     free(v);
     if (rc != 0) return -1;
   }
   if (c0->nsweep > nk && str_addf(out, " and %d more key(s)", c0->nsweep - nk) != 0) return -1;
   return str_add(out, study_is(g) ? "; the maps are over the first two keys." : ".");
+}
+
+/* ---- fold curves over the maps --------------------------------------------- */
+
+/* 1 when case c lies in the panel of third-key value `third` (NaN: no third
+ * key) with the fourth key at its first value. */
+static int in_panel(const cp_group *g, const cp_case *c, double third) {
+  int nk = c->nsweep < CP_STUDY_KEYS ? c->nsweep : CP_STUDY_KEYS;
+  if (nk >= 3 && c->sweep_values[2] != third) return 0;
+  return nk < 4 || c->sweep_values[3] == g->cases[0].sweep_values[3];
+}
+
+static const f2p_result *case_f2p(const case_run *r) {
+  return !r->failed && r->have_an && r->an.fold2p.ncurve > 0 ? &r->an.fold2p : NULL;
+}
+
+static int cmp_pt(const void *a, const void *b) {
+  const double *x = a, *y = b;
+  return x[0] < y[0] ? -1 : x[0] > y[0] ? 1 : x[1] < y[1] ? -1 : x[1] > y[1];
+}
+
+int study_overlay(const group_run *gr, double third, hm_curve **out, int *nout, double **pts, char *label,
+                  size_t labelsz) {
+  const cp_group *g = gr->g;
+  *out = NULL, *nout = 0, *pts = NULL, label[0] = '\0';
+  if (!study_is(g)) return 0;
+  const char *kx = short_key(g->cases[0].sweep_keys[0]), *ky = short_key(g->cases[0].sweep_keys[1]);
+  const case_run *src = NULL;
+  for (int i = 0; i < g->ncase && !src; i++)
+    if (in_panel(g, gr->runs[i].c, third) && case_f2p(&gr->runs[i])) src = &gr->runs[i];
+  if (!src) return 0;
+  const f2p_result *f = case_f2p(src);
+  const char *q = f2p_param_name(f->param);
+  int swap = !strcmp(kx, q); /* q on x: the other key on y */
+  if ((!strcmp(kx, "p") && !strcmp(ky, q)) || (!strcmp(ky, "p") && !strcmp(kx, q))) {
+    /* the map is over (p, q): the fold curves themselves, sigma1 = p - 1 */
+    size_t np = 0;
+    int nc = 0;
+    for (int c = 0; c < f->ncurve; c++)
+      if (f->c[c].kind == F2P_FOLD) np += (size_t)f->c[c].np, nc++;
+    if (nc == 0) return 0;
+    *out = calloc((size_t)nc, sizeof **out);
+    *pts = malloc(2 * (np ? np : 1) * sizeof **pts);
+    if (!*out || !*pts) goto nomem;
+    double *x = *pts, *y = *pts + np;
+    for (int c = 0; c < f->ncurve; c++) {
+      const f2p_curve *cv = &f->c[c];
+      if (cv->kind != F2P_FOLD) continue;
+      for (int k = 0; k < cv->np; k++) {
+        double pv = 1.0 + cv->sigma1[k], qv = cv->q[k];
+        x[k] = swap ? qv : pv;
+        y[k] = swap ? pv : qv;
+      }
+      (*out)[(*nout)++] = (hm_curve){(size_t)cv->np, x, y};
+      x += cv->np, y += cv->np;
+    }
+    snprintf(label, labelsz, "fold curves in (σ₁ = p − 1, %s), case %s", q, src->c->label);
+    return 0;
+  }
+  if (strcmp(kx, q) != 0 && strcmp(ky, q) != 0) return 0;
+  /* one axis is q: each row's cusp (where its folds merge), joined row to
+   * row; a row with several cusps gives its smallest q */
+  double *rows = malloc(2 * (size_t)g->ncase * sizeof *rows);
+  int n = 0;
+  if (!rows) goto nomem;
+  for (int i = 0; i < g->ncase; i++) {
+    const case_run *r = &gr->runs[i];
+    const f2p_result *fr = case_f2p(r);
+    if (!fr || fr->param != f->param || fr->ncusp == 0 || !in_panel(g, r->c, third)) continue;
+    double other = r->c->sweep_values[swap ? 1 : 0], best = INFINITY;
+    for (int u = 0; u < fr->ncusp; u++) best = fmin(best, fr->cusp[u].q);
+    rows[2 * n] = other, rows[2 * n + 1] = best, n++;
+  }
+  if (n == 0) {
+    free(rows);
+    return 0;
+  }
+  /* by row (then q: a row's cases agree up to the continuation's accuracy), one point a row */
+  qsort(rows, (size_t)n, 2 * sizeof *rows, cmp_pt);
+  int m = 0;
+  for (int k = 0; k < n; k++)
+    if (m == 0 || rows[2 * k] != rows[2 * (m - 1)]) rows[2 * m] = rows[2 * k], rows[2 * m + 1] = rows[2 * k + 1], m++;
+  n = m;
+  *out = calloc(1, sizeof **out);
+  *pts = malloc(2 * (size_t)n * sizeof **pts);
+  if (!*out || !*pts) {
+    free(rows);
+    goto nomem;
+  }
+  for (int k = 0; k < n; k++) {
+    (*pts)[k] = swap ? rows[2 * k + 1] : rows[2 * k];
+    (*pts)[n + k] = swap ? rows[2 * k] : rows[2 * k + 1];
+  }
+  free(rows);
+  (*out)[0] = (hm_curve){(size_t)n, *pts, *pts + n};
+  *nout = 1;
+  /* more forcing or less damping bends the peak over: the side hysteresis lies on */
+  const char *side = f->param == F2P_F ? "larger" : f->param == F2P_C1 || f->param == F2P_C2 ? "smaller" : NULL;
+  if (side) snprintf(label, labelsz, "cusp of the fold curve in (σ₁, %s): hysteresis on its %s-%s side", q, side, q);
+  else snprintf(label, labelsz, "cusp of the fold curve in (σ₁, %s), where its two folds merge", q);
+  return 0;
+nomem:
+  free(*out);
+  free(*pts);
+  *out = NULL, *pts = NULL, *nout = 0;
+  return -1;
 }
 
 int study_map(const group_run *gr, size_t q, const fig_opts *fo, const char *outbase, char *err, size_t errsz) {
@@ -216,6 +333,9 @@ int study_map(const group_run *gr, size_t q, const fig_opts *fo, const char *out
   hm_panel pn[HM_MAX_PANELS];
   char titles[HM_MAX_PANELS][160], xl[96], yl[96], tl[96];
   int pick[HM_MAX_PANELS], np = nt < HM_MAX_PANELS ? nt : HM_MAX_PANELS;
+  hm_curve *ov[HM_MAX_PANELS] = {0};
+  double *ovp[HM_MAX_PANELS] = {0};
+  char ovl[160], curve_label[160] = "";
   if (!xv || !yv || (nk >= 3 && !tv)) goto nomem;
   /* more values of the third key than panels: evenly chosen, ends kept */
   for (int p = 0; p < np; p++) pick[p] = np > 1 ? (int)lround((double)p * (nt - 1) / (np - 1)) : 0;
@@ -251,6 +371,9 @@ int study_map(const group_run *gr, size_t q, const fig_opts *fo, const char *out
       snprintf(titles[p], sizeof titles[p], "%s = %s", tl, num);
     }
     pn[p] = (hm_panel){nk >= 3 ? titles[p] : NULL, nk >= 3 ? tv[pick[p]] : NAN, z + (size_t)p * cells, 0, NULL};
+    if (study_overlay(gr, nk >= 3 ? tv[pick[p]] : NAN, &ov[p], &pn[p].ncurve, &ovp[p], ovl, sizeof ovl) != 0) goto nomem;
+    pn[p].curve = ov[p];
+    if (ovl[0]) snprintf(curve_label, sizeof curve_label, "%s", ovl);
   }
   hm_map m;
   memset(&m, 0, sizeof m);
@@ -260,6 +383,7 @@ int study_map(const group_run *gr, size_t q, const fig_opts *fo, const char *out
   m.qname = study_quantities[q].id;
   m.qlabel = study_quantities[q].label;
   m.missing_label = "not computed / failed";
+  m.curve_label = curve_label[0] ? curve_label : NULL;
   m.zlo = m.zhi = NAN;
   m.npanel = np;
   m.panel = pn;
@@ -276,6 +400,7 @@ done:
   free(yv);
   free(tv);
   free(z);
+  for (int p = 0; p < HM_MAX_PANELS; p++) free(ov[p]), free(ovp[p]);
   return rc;
 }
 
@@ -380,6 +505,10 @@ static int write_pages(const group_run *gr, const char *dir, int per, char *err,
   int npage = (g->ncase + per - 1) / per;
   cp_str path = {0};
   int rc = 0;
+  /* columns only for the quantities some case has (study.csv keeps all) */
+  int has[sizeof study_quantities / sizeof study_quantities[0]] = {0};
+  for (size_t q = 0; q < n_study_quantities; q++)
+    for (int i = 0; i < g->ncase && !has[q]; i++) has[q] = isfinite(study_quantities[q].value(&gr->runs[i]));
   for (int p = 0; p < npage && rc == 0; p++) {
     cp_ofile of;
     if (page_name(&path, dir, p) != 0) {
@@ -409,19 +538,21 @@ static int write_pages(const group_run *gr, const char *dir, int per, char *err,
       fputs("</th>", fp);
     }
     fputs("<th>status</th>", fp);
-    for (size_t q = 0; q < n_study_quantities; q++) fprintf(fp, "<th>%s</th>", study_quantities[q].id);
+    for (size_t q = 0; q < n_study_quantities; q++)
+      if (has[q]) fprintf(fp, "<th>%s</th>", study_quantities[q].id);
     fputs("</tr></thead>\n<tbody>\n", fp);
     int end = (p + 1) * per < g->ncase ? (p + 1) * per : g->ncase;
     for (int i = p * per; i < end; i++) {
       const case_run *r = &gr->runs[i];
       fputs("<tr><td><a href=\"../data/", fp);
       html_text(fp, r->c->outdir);
-      fputs("/summary.json\">", fp);
+      fputs(r->have_an ? "/summary.json\">" : "/meta.json\">", fp); /* the case's own record */
       html_text(fp, r->c->name);
       fputs("</a></td>", fp);
       for (int k = 0; k < nk; k++) fprintf(fp, "<td>%.6g</td>", r->c->sweep_values[k]);
       fputs(r->failed ? "<td class=\"failed\">failed</td>" : "<td>ok</td>", fp);
       for (size_t q = 0; q < n_study_quantities; q++) {
+        if (!has[q]) continue;
         double v = study_quantities[q].value(r);
         if (isfinite(v)) fprintf(fp, "<td data-v=\"%.17g\">%.4g</td>", v, v);
         else fputs("<td>—</td>", fp);

@@ -15,6 +15,7 @@
 
 #include "buf.h"
 #include "figures.h"
+#include "heatmap.h"
 #include "run.h"
 
 /* One headline number of a case. */
@@ -60,6 +61,17 @@ int study_has_table(const cp_group *g);
 
 /* "N cases over f (10 values, 0.002 … 0.02) × p (...); ..." into out.  0 or -1. */
 int study_axes_text(const cp_group *g, cp_str *out);
+
+/* The curves drawn over the map panel of third-key value `third` (NaN: no
+ * third key), from the cases' two-parameter fold curves (analysis.fold2p,
+ * parameter q): a map over (p, q) gets the fold curves of the panel's
+ * first case with them (sigma1 = p - 1); a map with q on one axis and
+ * another key on the other gets each row's cusp (the smallest q where
+ * that row's folds merge), joined row to row.  *out holds *n curves whose
+ * points are in *pts (caller frees both); label: their legend text ("" when
+ * none).  0 (possibly no curve) or -1 out of memory. */
+int study_overlay(const group_run *gr, double third, hm_curve **out, int *n, double **pts, char *label,
+                  size_t labelsz);
 
 /* study.csv (one row per case: name, swept values, status, every
  * quantity at full precision) and the table pages study.html,

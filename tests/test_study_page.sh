@@ -100,3 +100,18 @@ YAML
 [ "$(find "$tmp/two/data" -name 'frame_*.png' | sed 's#.*/data/##; s#/frames/.*##' | sort -u)" = "two-f=0.004" ] ||
   fail "frames rendered for: $(find "$tmp/two/data" -name 'frame_*.png' | sed 's#.*/data/##; s#/frames/.*##' | sort -u)"
 [ "$(grep -c 'two/frames/frame_0' "$tmp/two/two.html")" -ge 3 ] || fail "the page does not play case 1's frames"
+
+# the integration's largest |xi| and |theta| in study.csv, against the case's
+# own trajectory.csv (a second reading of the same numbers, printed at %.17g)
+csv=$tmp/fresh/wide/study.csv
+for c in 'wide-f=0.003-p=0.75' 'wide-f=0.01-p=0.9'; do
+  want=$(awk -F, '!/^#/ && $1 != "tau" { x = $2 < 0 ? -$2 : $2; t = $4 < 0 ? -$4 : $4; if (x > mx) mx = x; if (t > mt) mt = t }
+                  END { printf "%.12g %.12g", mx, mt }' "$tmp/fresh/data/$c/trajectory.csv")
+  got=$(awk -F, -v c="$c" 'NR == 1 { for (i = 1; i <= NF; i++) col[$i] = i }
+                           $1 == c { printf "%.12g %.12g", $col["sim_max_xi"], $col["sim_max_theta"] }' "$csv")
+  [ -n "$got" ] && [ "$got" = "$want" ] || fail "$c: study.csv max |xi|, |theta| = '$got', trajectory.csv gives '$want'"
+done
+# no analysis: the table links each case's meta.json and has no column of numbers no case has
+grep -q 'href="../data/wide-f=0.001-p=0.6/meta.json"' "$tmp/fresh/wide/study.html" || fail "table does not link meta.json"
+grep -q '<th>peak_a_exact</th>' "$tmp/fresh/wide/study.html" && fail "table shows a column no case has"
+true

@@ -1,0 +1,117 @@
+/* test_report_study.c: what a study page draws over its maps and in its
+ * line figures: the two-parameter fold curves where the map's axes are
+ * (p, q) (sigma1 = p - 1), the cusp of each row where one axis is q, none
+ * for other axes; and at most 8 cases a line figure, first and last among
+ * them (a rule of 9 fails here). */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "check.h"
+#include "study.h"
+
+static int load(const char *yaml, cp_group *g) {
+  char err[512];
+  int rc = case_load_buffer("t.yaml", yaml, strlen(yaml), g, err, sizeof err);
+  CHECK_MSG(rc == 0, "%s", err);
+  return rc;
+}
+
+/* Every case gets one fold curve in (sigma1, f) and one cusp at f = cusp_q(case). */
+static double sig[3] = {-0.3, -0.25, -0.2}, qv[3] = {0.004, 0.006, 0.008};
+static f2p_curve curve;
+static f2p_cusp cusps[64];
+
+static void fake_fold2p(group_run *gr, case_run *runs, double (*cusp_q)(const cp_case *)) {
+  curve = (f2p_curve){.kind = F2P_FOLD, .param = F2P_F, .np = 3, .sigma1 = sig, .q = qv};
+  for (int i = 0; i < gr->g->ncase && i < 64; i++) {
+    memset(&runs[i], 0, sizeof runs[i]);
+    runs[i].c = &gr->g->cases[i];
+    runs[i].have_an = 1;
+    cusps[i] = (f2p_cusp){.sigma1 = -0.3, .q = cusp_q(runs[i].c)};
+    runs[i].an.fold2p = (f2p_result){.param = F2P_F, .ncurve = 1, .c = &curve, .ncusp = 1, .cusp = &cusps[i]};
+  }
+  gr->runs = runs;
+}
+
+static double cusp_by_c1(const cp_case *c) { return 0.005 + 0.1 * c->par.c1; }
+
+int main(void) {
+  static case_run runs[64];
+  cp_group g;
+  group_run gr;
+  hm_curve *cv;
+  double *pts;
+  int n;
+  char label[160];
+
+  /* (f, c1), fold2p in f: one curve through each c1 row's cusp, in c1 order */
+  if (load("parameters: {mu: 0.1, alpha: 15, K: 0.9, c2: 0.04, p: 0.7, f: [0.002, 0.006, 0.01], c1: [0.07, 0.03]}\n"
+           "analysis: {enabled: false}\n",
+           &g) == 0) {
+    memset(&gr, 0, sizeof gr);
+    gr.g = &g;
+    fake_fold2p(&gr, runs, cusp_by_c1);
+    CHECK(study_overlay(&gr, NAN, &cv, &n, &pts, label, sizeof label) == 0);
+    CHECK(n == 1 && cv && cv[0].n == 2);
+    if (n == 1 && cv[0].n == 2) {
+      CHECK(cv[0].y[0] == 0.03 && cv[0].y[1] == 0.07); /* rows sorted */
+      CHECK(fabs(cv[0].x[0] - (0.005 + 0.003)) < 1e-15 && fabs(cv[0].x[1] - (0.005 + 0.007)) < 1e-15);
+    }
+    CHECK_STR_CONTAINS(label, "cusp");
+    free(cv);
+    free(pts);
+    group_free(&g);
+  }
+
+  /* (p, f): the fold curves themselves, x = 1 + sigma1 */
+  if (load("parameters: {mu: 0.1, alpha: 15, K: 0.9, c1: 0.05, c2: 0.04, p: [0.7, 0.75, 0.8], f: [0.004, 0.008]}\n"
+           "analysis: {enabled: false}\n",
+           &g) == 0) {
+    memset(&gr, 0, sizeof gr);
+    gr.g = &g;
+    fake_fold2p(&gr, runs, cusp_by_c1);
+    CHECK(study_overlay(&gr, NAN, &cv, &n, &pts, label, sizeof label) == 0);
+    CHECK(n == 1 && cv && cv[0].n == 3);
+    for (int k = 0; n == 1 && k < 3; k++) CHECK(cv[0].x[k] == 1.0 + sig[k] && cv[0].y[k] == qv[k]);
+    CHECK_STR_CONTAINS(label, "fold curves in (σ₁ = p − 1, f)");
+    free(cv);
+    free(pts);
+    group_free(&g);
+  }
+
+  /* (c1, K): the curves are not in these axes, nothing is drawn */
+  if (load("parameters: {mu: 0.1, alpha: 15, c2: 0.04, p: 0.7, f: 0.005, c1: [0.03, 0.05], K: [0.85, 0.9]}\n"
+           "analysis: {enabled: false}\n",
+           &g) == 0) {
+    memset(&gr, 0, sizeof gr);
+    gr.g = &g;
+    fake_fold2p(&gr, runs, cusp_by_c1);
+    CHECK(study_overlay(&gr, NAN, &cv, &n, &pts, label, sizeof label) == 0);
+    CHECK(n == 0 && label[0] == '\0');
+    free(cv);
+    free(pts);
+    group_free(&g);
+  }
+
+  /* line figures: 8 of 9 cases (the first and the last), all of 8 */
+  if (load("parameters: {mu: 0.1, alpha: 15, K: 0.9, c2: 0.04, p: 0.7, c1: 0.05, f: [1, 2, 3, 4, 5, 6, 7, 8, 9]}\n", &g) ==
+      0) {
+    int shown = 0;
+    for (int i = 0; i < g.ncase; i++) shown += study_curve_shown(&g, i);
+    CHECK(shown == STUDY_MAX_CURVES && STUDY_MAX_CURVES == 8);
+    CHECK(study_curve_shown(&g, 0) && study_curve_shown(&g, 8));
+    cp_str t = {0};
+    CHECK(study_shown_text(&g, &t) == 0);
+    CHECK_STR_CONTAINS(str_cstr(&t), "8 of 9 cases shown");
+    CHECK_STR_CONTAINS(str_cstr(&t), "first and last included");
+    str_free(&t);
+    group_free(&g);
+  }
+  if (load("parameters: {mu: 0.1, alpha: 15, K: 0.9, c2: 0.04, p: 0.7, c1: 0.05, f: [1, 2, 3, 4, 5, 6, 7, 8]}\n", &g) == 0) {
+    for (int i = 0; i < g.ncase; i++) CHECK(study_curve_shown(&g, i));
+    group_free(&g);
+  }
+  CHECK_DONE();
+}
