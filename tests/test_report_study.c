@@ -37,63 +37,59 @@ static void fake_fold2p(group_run *gr, case_run *runs, double (*cusp_q)(const cp
 
 static double cusp_by_c1(const cp_case *c) { return 0.005 + 0.1 * c->par.c1; }
 
-int main(void) {
+/* The overlay of the study in yaml, every case given the fake fold2p
+ * results; its curves stay in cv/pts (freed by the caller).  -1 when it
+ * does not load. */
+static int overlay_of(const char *yaml, hm_curve **cv, int *n, double **pts, char *label, size_t labelsz) {
   static case_run runs[64];
   cp_group g;
   group_run gr;
-  hm_curve *cv;
-  double *pts;
-  int n;
+  if (load(yaml, &g) != 0) return -1;
+  memset(&gr, 0, sizeof gr);
+  gr.g = &g;
+  fake_fold2p(&gr, runs, cusp_by_c1);
+  int rc = study_overlay(&gr, NAN, cv, n, pts, label, labelsz);
+  group_free(&g);
+  return rc;
+}
+
+int main(void) {
+  cp_group g;
+  hm_curve *cv = NULL;
+  double *pts = NULL;
+  int n = 0;
   char label[160];
 
   /* (f, c1), fold2p in f: one curve through each c1 row's cusp, in c1 order */
-  if (load("parameters: {mu: 0.1, alpha: 15, K: 0.9, c2: 0.04, p: 0.7, f: [0.002, 0.006, 0.01], c1: [0.07, 0.03]}\n"
-           "analysis: {enabled: false}\n",
-           &g) == 0) {
-    memset(&gr, 0, sizeof gr);
-    gr.g = &g;
-    fake_fold2p(&gr, runs, cusp_by_c1);
-    CHECK(study_overlay(&gr, NAN, &cv, &n, &pts, label, sizeof label) == 0);
-    CHECK(n == 1 && cv && cv[0].n == 2);
-    if (n == 1 && cv[0].n == 2) {
-      CHECK(cv[0].y[0] == 0.03 && cv[0].y[1] == 0.07); /* rows sorted */
-      CHECK(fabs(cv[0].x[0] - (0.005 + 0.003)) < 1e-15 && fabs(cv[0].x[1] - (0.005 + 0.007)) < 1e-15);
-    }
-    CHECK_STR_CONTAINS(label, "cusp");
-    free(cv);
-    free(pts);
-    group_free(&g);
+  CHECK(overlay_of("parameters: {mu: 0.1, alpha: 15, K: 0.9, c2: 0.04, p: 0.7, f: [0.002, 0.006, 0.01], c1: [0.07, 0.03]}\n"
+                   "analysis: {enabled: false}\n",
+                   &cv, &n, &pts, label, sizeof label) == 0);
+  CHECK(n == 1 && cv && cv[0].n == 2);
+  if (n == 1 && cv[0].n == 2) {
+    CHECK(cv[0].y[0] == 0.03 && cv[0].y[1] == 0.07); /* rows sorted */
+    CHECK(fabs(cv[0].x[0] - (0.005 + 0.003)) < 1e-15 && fabs(cv[0].x[1] - (0.005 + 0.007)) < 1e-15);
   }
+  CHECK_STR_CONTAINS(label, "cusp of the fold curve in (σ₁, f): hysteresis on its larger-f side");
+  free(cv);
+  free(pts);
 
   /* (p, f): the fold curves themselves, x = 1 + sigma1 */
-  if (load("parameters: {mu: 0.1, alpha: 15, K: 0.9, c1: 0.05, c2: 0.04, p: [0.7, 0.75, 0.8], f: [0.004, 0.008]}\n"
-           "analysis: {enabled: false}\n",
-           &g) == 0) {
-    memset(&gr, 0, sizeof gr);
-    gr.g = &g;
-    fake_fold2p(&gr, runs, cusp_by_c1);
-    CHECK(study_overlay(&gr, NAN, &cv, &n, &pts, label, sizeof label) == 0);
-    CHECK(n == 1 && cv && cv[0].n == 3);
-    for (int k = 0; n == 1 && k < 3; k++) CHECK(cv[0].x[k] == 1.0 + sig[k] && cv[0].y[k] == qv[k]);
-    CHECK_STR_CONTAINS(label, "fold curves in (σ₁ = p − 1, f)");
-    free(cv);
-    free(pts);
-    group_free(&g);
-  }
+  CHECK(overlay_of("parameters: {mu: 0.1, alpha: 15, K: 0.9, c1: 0.05, c2: 0.04, p: [0.7, 0.75, 0.8], f: [0.004, 0.008]}\n"
+                   "analysis: {enabled: false}\n",
+                   &cv, &n, &pts, label, sizeof label) == 0);
+  CHECK(n == 1 && cv && cv[0].n == 3);
+  for (int k = 0; n == 1 && k < 3; k++) CHECK(cv[0].x[k] == 1.0 + sig[k] && cv[0].y[k] == qv[k]);
+  CHECK_STR_CONTAINS(label, "fold curves in (σ₁ = p − 1, f)");
+  free(cv);
+  free(pts);
 
   /* (c1, K): the curves are not in these axes, nothing is drawn */
-  if (load("parameters: {mu: 0.1, alpha: 15, c2: 0.04, p: 0.7, f: 0.005, c1: [0.03, 0.05], K: [0.85, 0.9]}\n"
-           "analysis: {enabled: false}\n",
-           &g) == 0) {
-    memset(&gr, 0, sizeof gr);
-    gr.g = &g;
-    fake_fold2p(&gr, runs, cusp_by_c1);
-    CHECK(study_overlay(&gr, NAN, &cv, &n, &pts, label, sizeof label) == 0);
-    CHECK(n == 0 && label[0] == '\0');
-    free(cv);
-    free(pts);
-    group_free(&g);
-  }
+  CHECK(overlay_of("parameters: {mu: 0.1, alpha: 15, c2: 0.04, p: 0.7, f: 0.005, c1: [0.03, 0.05], K: [0.85, 0.9]}\n"
+                   "analysis: {enabled: false}\n",
+                   &cv, &n, &pts, label, sizeof label) == 0);
+  CHECK(n == 0 && label[0] == '\0');
+  free(cv);
+  free(pts);
 
   /* line figures: 8 of 9 cases (the first and the last), all of 8 */
   if (load("parameters: {mu: 0.1, alpha: 15, K: 0.9, c2: 0.04, p: 0.7, c1: 0.05, f: [1, 2, 3, 4, 5, 6, 7, 8, 9]}\n", &g) ==
