@@ -2,7 +2,7 @@
 # and their steady states (cp_slowflow), and the per-case analysis driver
 # (cp_analysis, which also uses the exact periodic responses of cp_exact).
 set(CP_SLOWFLOW_SRC src/analysis/slowflow.c)
-foreach(f mms steady modal)
+foreach(f mms steady steady_quintic modal)
   if(EXISTS ${CMAKE_SOURCE_DIR}/src/analysis/${f}.c)
     list(APPEND CP_SLOWFLOW_SRC src/analysis/${f}.c)
   endif()
@@ -26,9 +26,11 @@ if(TARGET cp_exact OR EXISTS ${CMAKE_SOURCE_DIR}/cmake/exact.cmake)
   add_library(cp_analysis STATIC src/analysis/analysis.c src/analysis/methods.c src/analysis/modal_run.c
               src/analysis/hb_run.c)
   target_sources(cp_analysis PRIVATE src/analysis/outputs.c) # exact_at.csv, events.csv
+  target_sources(cp_analysis PRIVATE src/analysis/wide.c) # exact_wide.csv: both coupled modes
   target_link_libraries(cp_analysis PUBLIC cp_slowflow cp_exact cp_core)
   cp_add_test(test_analysis cp_analysis)
   cp_add_test(test_fold2p cp_analysis) # also the stage's hb and fold2p rows
+  cp_add_test(test_wide cp_analysis) # the wide row: both coupled modes, against shooting
 endif()
 
 # modal asymptotics (docs/theory.md §8): coefficients against the model, states,

@@ -30,6 +30,8 @@
 #define CP_NAME_LEN_MAX 120           /* a case or page name, in bytes */
 #define CP_ANIM_FRAMES_HARD_MAX 10000000L /* frames of one animation, even with force */
 #define CP_ANIM_MAX_PIXELS (7680L * 4320L) /* one picture (8K UHD) */
+#define CP_ANIM_MIN_SIDE 16           /* a picture's width or height, pixels */
+#define CP_ANIM_MAX_SIDE 8192
 #define CP_FIG_MAX_SIDE_PX 32767      /* a figure PNG's side */
 #define CP_FIG_MAX_PIXELS 1.2e8       /* a figure PNG's area */
 
@@ -68,6 +70,8 @@ typedef struct {
   int hb;                 /* harmonic balance of the full equations (hb.h) beside shooting */
   char fold2p[8];         /* second parameter of the fold and NS curves (fold2p.h; "" none) */
   double fold2p_range[2]; /* its range ([0, 0]: q/4 .. 3q of the case's value) */
+  int wide;               /* also the exact response over both coupled linear frequencies (analysis/wide.c) */
+  double wide_range[2];   /* its sigma1 window ([0, 0]: from the linear frequencies) */
   double shoot_rtol, shoot_atol; /* CVODE tolerances of one shooting period (exact, sweeps, exact_at) */
   double shoot_tol;       /* |y(T) - y(0)|_inf accepted as periodic (Newton, continuation corrector) */
   int shoot_samples;      /* samples per period for harmonics, peak-to-peak and sampled orbits */
