@@ -75,20 +75,6 @@ static void print_table(int markdown) {
   }
 }
 
-/* least-squares slope of log y against log x over the finite positive pairs (NAN if < 3) */
-static double loglog_slope(const double *x, const double *y, int n) {
-  double sx = 0, sy = 0, sxx = 0, sxy = 0;
-  int k = 0;
-  for (int i = 0; i < n; i++) {
-    if (!(y[i] > 0.0) || !isfinite(y[i])) continue;
-    double lx = log(x[i]), ly = log(y[i]);
-    sx += lx, sy += ly, sxx += lx * lx, sxy += lx * ly;
-    k++;
-  }
-  if (k < 3) return NAN;
-  return (k * sxy - sx * sy) / (k * sxx - sx * sx);
-}
-
 static void pct(char *b, size_t n, double v) {
   if (isnan(v))
     snprintf(b, n, "—");
@@ -135,7 +121,7 @@ int main(int argc, char **argv) {
       double smin = c->analysis.sigma1_min, smax = c->analysis.sigma1_max, s2 = c->analysis.sigma2;
       int npts = c->analysis.sigma1_points;
       mc_metrics base[MC_NMETH];
-      int nfe = 0, k0 = 0;
+      int nfe = 0;
       double A0;
       if (mc_run_all(&c->par, c->model, s2, smin, smax, npts, base, &nfe, &A0, err, sizeof err) != 0) {
         fprintf(stderr, "modal_accuracy: %s: %s\n", c->name, err);
@@ -145,39 +131,11 @@ int main(int argc, char **argv) {
       double slope_a[MC_NMETH], slope_f[MC_NMETH], frange[2] = {NAN, NAN};
       for (int k = 0; k < MC_NMETH; k++) slope_a[k] = slope_f[k] = NAN;
       if (slopes) {
-        /* the distinguished limit about the resonant mode's linear frequency */
-        md_system s;
-        if (md_system_init(&s, &c->par, c->model, 0, err, sizeof err) != 0) return 1;
-        double sr = s.modes.w[md_nearest_mode(&s.modes, 1.0 + smin, 1.0 + smax)] - 1.0;
-        double fx[4], ea[MC_NMETH][4], ef[MC_NMETH][4];
-        /* start where the exact swings are small: theta amplitude ~ q^(1/3) along the family */
-        while (A0 * pow(0.5, k0 / 3.0) > 0.3 && k0 < 30) k0++;
-        for (int k = 0; k < 4; k++) {
-          double q = pow(0.5, k0 + k), q23 = pow(q, 2.0 / 3.0), A;
-          cp_params P = c->par;
-          P.f *= q;
-          P.c1 *= q23;
-          P.c2 *= q23;
-          mc_metrics mk[MC_NMETH];
-          int nf;
-          if (mc_run_all(&P, c->model, s2, sr + (smin - sr) * q23, sr + (smax - sr) * q23, npts, mk, &nf, &A, err,
+        if (verbose) fprintf(stderr, "%s:\n", c->name);
+        if (mc_slopes(&c->par, c->model, s2, smin, smax, npts, A0, slope_a, slope_f, frange, verbose ? stderr : NULL, err,
                       sizeof err) != 0) {
-            fprintf(stderr, "modal_accuracy: %s at f = %g: %s\n", c->name, P.f, err);
-            return 1;
-          }
-          fx[k] = P.f;
-          frange[k == 0 ? 0 : 1] = P.f;
-          if (verbose)
-            fprintf(stderr, "%s k=%d f=%g: exact theta peak %.3g, folds %d; modal peak err %.3g fold err %.3g\n", c->name,
-                    k0 + k, P.f, A, nf, mk[0].peak_a, mk[0].fold);
-          for (int m = 0; m < MC_NMETH; m++) {
-            ea[m][k] = mk[m].peak_a;
-            ef[m][k] = nf > 0 ? mk[m].fold : NAN;
-          }
-        }
-        for (int m = 0; m < MC_NMETH; m++) {
-          slope_a[m] = loglog_slope(fx, ea[m], 4);
-          slope_f[m] = loglog_slope(fx, ef[m], 4);
+          fprintf(stderr, "modal_accuracy: %s: %s\n", c->name, err);
+          return 1;
         }
       }
       for (int m = 0; m < MC_NMETH; m++) {

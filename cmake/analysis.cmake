@@ -2,7 +2,7 @@
 # and their steady states (cp_slowflow), and the per-case analysis driver
 # (cp_analysis, which also uses the exact periodic responses of cp_exact).
 set(CP_SLOWFLOW_SRC src/analysis/slowflow.c)
-foreach(f mms steady modal)
+foreach(f mms steady modal modal_trace)
   if(EXISTS ${CMAKE_SOURCE_DIR}/src/analysis/${f}.c)
     list(APPEND CP_SLOWFLOW_SRC src/analysis/${f}.c)
   endif()
@@ -37,6 +37,7 @@ if(TARGET cp_exact OR EXISTS ${CMAKE_SOURCE_DIR}/cmake/exact.cmake)
   # each method's frequency response beside the exact one, and the errors
   add_library(cp_modal_cmp STATIC src/analysis/modal_cmp.c)
   target_link_libraries(cp_modal_cmp PUBLIC cp_slowflow cp_exact)
+  target_link_libraries(cp_analysis PUBLIC cp_modal_cmp) # the accuracy row's slopes in f (mc_slopes)
   cp_add_test(test_modal cp_modal_cmp)
   # the accuracy table of docs/theory.md §8 (a study program, not a test)
   add_executable(modal_accuracy bench/modal_accuracy.c)

@@ -2,7 +2,7 @@
 # flow's equilibrium branches (frc), periodic orbits of the full equations by
 # shooting (shoot) and up/down sweeps in time (sweep) -> cp_exact.
 set(CP_EXACT_SRC src/analysis/cont.c)
-foreach(f frc shoot sweep hb hb_orbit hb_frc fold2p)
+foreach(f frc shoot sweep hb hb_orbit hb_frc fold2p modal_two)
   if(EXISTS ${CMAKE_SOURCE_DIR}/src/analysis/${f}.c)
     list(APPEND CP_EXACT_SRC src/analysis/${f}.c)
   endif()

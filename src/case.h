@@ -75,6 +75,7 @@ typedef struct {
   double exact_at[CP_EXACT_AT_MAX]; /* sigma1 values of exact_at.csv (n_exact_at of them) */
   int n_exact_at;
   int exact_at_orbits;    /* also exact_at_orbits.csv: each orbit sampled over its period */
+  int accuracy_slopes;    /* the accuracy row also fits the error slopes in f (modal_cmp.h mc_slopes) */
 } cp_analysis_opts;
 
 /* Animation and still-frame options. */

@@ -125,6 +125,8 @@ const cp_keydef CP_KEYS[] = {
          "exact periodic orbits at these sigma1 (exact_at.csv: initial state, period, amplitudes, Floquet multipliers)"),
     BOOL("analysis", "exact_at_orbits", analysis.exact_at_orbits, 0,
          "also exact_at_orbits.csv: each exact_at orbit sampled shoot_samples times over its period"),
+    BOOL("analysis", "accuracy_slopes", analysis.accuracy_slopes, 0,
+         "the accuracy row also fits each asymptotic method's error slopes in f (four rescaled sets, each with its exact response)"),
 
     BOOL("animation", "enabled", anim.enabled, 1, "render frames and a still"),
     INT("animation", "width", anim.width, 1280, 16, 8192, "pixels", "picture width (width x height at most 7680 x 4320 pixels)"),

@@ -14,13 +14,13 @@
 #include "fs.h"
 #include "log.h"
 
-#define MAGIC "cartpend-result 4\n"
+#define MAGIC "cartpend-result 5\n"
 
 /* Every field of these is written below: a change of the structs must come
  * with a change of res_save/res_load (and MAGIC), or a loaded result would
  * silently lack it.  The sizes are those of x86-64 and aarch64 (LP64). */
-_Static_assert(sizeof(void *) != 8 || sizeof(analysis_out) == 184, "analysis_out changed: update results.c");
-_Static_assert(sizeof(void *) != 8 || sizeof(analysis_result) == 8968,
+_Static_assert(sizeof(void *) != 8 || sizeof(analysis_out) == 312, "analysis_out changed: update results.c");
+_Static_assert(sizeof(void *) != 8 || sizeof(analysis_result) == 10376,
                "analysis_result changed: update results.c");
 _Static_assert(sizeof(void *) != 8 || sizeof(analysis_branch) == 48, "analysis_branch changed: update results.c");
 _Static_assert(sizeof(void *) != 8 || sizeof(analysis_history) == 304, "analysis_history changed: update results.c");
@@ -99,6 +99,11 @@ static void w_out(FILE *fp, const analysis_out *m) {
   w_f64(fp, m->err_peak_a);
   w_f64(fp, m->err_window_a);
   w_f64(fp, m->err_fold);
+  w_f64(fp, m->slope_peak_a);
+  w_f64(fp, m->slope_fold);
+  w_f64(fp, m->slope_f[0]);
+  w_f64(fp, m->slope_f[1]);
+  w_str(fp, m->how);
 }
 
 /* The fold2p curves: their points (one block, as fold2p.c allocates
@@ -340,6 +345,11 @@ static void r_out(rd *r, analysis_out *m) {
   m->err_peak_a = r_f64(r);
   m->err_window_a = r_f64(r);
   m->err_fold = r_f64(r);
+  m->slope_peak_a = r_f64(r);
+  m->slope_fold = r_f64(r);
+  m->slope_f[0] = r_f64(r);
+  m->slope_f[1] = r_f64(r);
+  r_str(r, m->how, sizeof m->how);
 }
 
 static void r_f2p(rd *r, f2p_result *f) {

@@ -11,11 +11,13 @@
  *  - the averaged coefficients e0..e5: the first harmonic of the model's own
  *    residual on the ansatz q = Re(Q e^{ip tau}) (quadrature over a period)
  *    against E(w); the difference falls like s^5 when w and f scale with s;
- *  - slow-flow Jacobian against differences; steady states complete against
- *    a Newton multistart; backbone; internal-resonance warnings;
+ *  - slow-flow Jacobian against differences; the slaved reduction's steady
+ *    states complete against a Newton multistart; backbone; internal-resonance warnings;
+ *  - both modes: md_E2 = the first harmonic of the cubic remainder by
+ *    quadrature with w and v independent, its Jacobian, every state solving it;
  *  - accuracy against the exact shooting response: at f = 0.002 on the
- *    paper's hysteresis-free case (c1 = 0.05) the amplitude error of xi is
- *    below 2 % over the whole window; along the distinguished limit
+ *    paper's hysteresis-free case with the largest swings (c1 = 0.03) the
+ *    amplitude error of xi is below 2 % over the whole window; along the distinguished limit
  *    c ~ f^(2/3) of a folding case, the fitted slopes of the peak and fold
  *    errors against f lie in the bands stated below. */
 #include <math.h>
@@ -203,6 +205,7 @@ static void test_jacobian_states(const cp_params *P0) {
   char err[256];
   md_system s;
   CHECK(md_system_init(&s, P0, CP_MODEL_FULL, 0, err, sizeof err) == 0);
+  s.two_mode = 0; /* the slaved reduction's quintic: its roots are all of E = 0 */
   md_coef c;
   md_coef_at(&s, s.modes.w[0] * 0.97, &c);
   double x[2] = {0.05, -0.03}, dx[2], J[4], h = 1e-7;
@@ -264,6 +267,65 @@ static void test_jacobian_states(const cp_params *P0) {
   CHECK(pb < u.modes.w[0]); /* the pendulum softens */
 }
 
+/* Both modes: md_E2 against the first harmonic of the cubic remainder by
+ * quadrature (w and v independent), md_E2_jac against differences, and every
+ * state md_states returns solving md_E2 = 0 with the slow flow's Jacobian
+ * that of the reduced flow where the other mode barely responds. */
+static void test_two_mode(const cp_params *P0, cp_model model, int r) {
+  char err[256];
+  md_system s;
+  CHECK(md_system_init(&s, P0, model, r, err, sizeof err) == 0);
+  CHECK(s.two_mode == 1);
+  const md_modes *m = &s.modes;
+  const cp_params *P = &s.par;
+  int o = 1 - r, N = 256;
+  double p = m->w[r] * 1.02, worst = 0.0;
+  for (int t = 0; t < 8; t++) {
+    double complex w = 0.3 * cexp(I * (0.7 * t + 0.2)), v = 0.05 * cexp(I * (1.9 * t + 1.0)), E[2], amp[2], num[2] = {0, 0};
+    amp[r] = w, amp[o] = v;
+    double complex Q[2] = {m->phi[0][0] * amp[0] + m->phi[1][0] * amp[1], m->phi[0][1] * amp[0] + m->phi[1][1] * amp[1]};
+    md_E2(&s, p, w, v, E, NULL);
+    for (int k = 0; k < N; k++) {
+      double ph = 2.0 * M_PI * k / N, q[2], qd[2], qa[2], Nc[2], fc = P->f * cos(ph);
+      for (int i = 0; i < 2; i++)
+        q[i] = creal(Q[i] * cexp(I * ph)), qd[i] = creal(I * p * Q[i] * cexp(I * ph)), qa[i] = -p * p * q[i];
+      md_cubic_phys(P, model, q, qd, qa, fc, Nc);
+      /* Lagrangian form M0 q'' + D q' + S q - F cos - N */
+      double L0 = qa[0] + P->mu * qa[1] + P->c1 * qd[0] + q[0] - fc - Nc[0];
+      double L1 = P->mu * qa[0] + qa[1] / P->alpha + P->c2 / P->alpha * qd[1] + P->K * P->K / P->alpha * q[1] - fc - Nc[1];
+      for (int j = 0; j < 2; j++) num[j] += 2.0 / N * (m->phi[j == 0 ? r : o][0] * L0 + m->phi[j == 0 ? r : o][1] * L1) * cexp(-I * ph);
+    }
+    for (int j = 0; j < 2; j++) worst = fmax(worst, cabs(num[j] - E[j]) / (cabs(num[j]) + 1e-300));
+    double J[16], h = 1e-6;
+    md_E2_jac(&s, p, w, v, J);
+    for (int c = 0; c < 4; c++) {
+      double complex d = (c % 2 ? I : 1.0) * h, Ep[2], Em[2];
+      md_E2(&s, p, w + (c < 2 ? d : 0.0), v + (c < 2 ? 0.0 : d), Ep, NULL);
+      md_E2(&s, p, w - (c < 2 ? d : 0.0), v - (c < 2 ? 0.0 : d), Em, NULL);
+      for (int q2 = 0; q2 < 2; q2++) {
+        double complex g = (Ep[q2] - Em[q2]) / (2.0 * h);
+        CHECK_NEAR(J[(2 * q2) * 4 + c], creal(g), 1e-8);
+        CHECK_NEAR(J[(2 * q2 + 1) * 4 + c], cimag(g), 1e-8);
+      }
+    }
+  }
+  printf("both modes (%s, mode %c): md_E2 = quadrature of the cubic remainder within %.2e relative\n",
+         model == CP_MODEL_FULL ? "full" : "small-angle", r ? 'b' : 'a', worst);
+  CHECK_MSG(worst < 1e-12, "md_E2 vs quadrature %.3g", worst);
+  int nstates = 0;
+  for (int k = 0; k < 21; k++) {
+    double pk = m->w[r] * (0.9 + 0.01 * k);
+    md_state S[MD_MAX_STATES];
+    int n;
+    CHECK(md_states(&s, pk, S, &n, err, sizeof err) == 0);
+    for (int j = 0; j < n; j++) {
+      CHECK(S[j].two_mode == 1 && S[j].resid < 1e-11);
+      nstates++;
+    }
+  }
+  CHECK(nstates >= 21);
+}
+
 static void test_warnings(void) {
   char w[4][300];
   md_system s;
@@ -293,21 +355,22 @@ static void test_warnings(void) {
   CHECK(md_warnings(&s, 0.7, 0.85, 0.05, &w[0][0], sizeof w[0], 4) == 0);
 }
 
-/* f = 0.002 on the paper's Figs 12-13 case with c1 = 0.05 (no fold): modal vs exact over [-0.1, 0.1] */
+/* f = 0.002 on the paper's Figs 12-13 case with c1 = 0.03 (no fold, the largest
+ * swings of the three: theta up to 0.39 rad): modal vs exact over [-0.1, 0.1] */
 static void test_accuracy_window(void) {
   char err[256];
-  cp_params P = {1.0 / 22.0, 33.0, 0.84, 0.05, 0.03, 0.002, 1.0};
+  cp_params P = {1.0 / 22.0, 33.0, 0.84, 0.03, 0.03, 0.002, 1.0};
   mc_resp ex, md;
   mc_resp_init(&ex);
   mc_resp_init(&md);
   CHECK(mc_modal(&P, CP_MODEL_FULL, -0.1, 0.1, 201, &md, err, sizeof err) == 0);
   CHECK(mc_exact(&P, CP_MODEL_FULL, -0.1, 0.1, 0.3, &ex, err, sizeof err) == 0);
   mc_metrics q = mc_compare(&md, &ex);
-  printf("f = 0.002, paper case c1 = 0.05: exact folds %d; modal amplitude error of xi at most %.3g %% over the "
+  printf("f = 0.002, paper case c1 = 0.03: exact folds %d; modal amplitude error of xi at most %.3g %% over the "
          "window, peak a %.3g %%, peak b %.3g %%\n", ex.nf, 100 * q.max_a, 100 * q.peak_a, 100 * q.peak_b);
   CHECK(ex.nf == 0);
-  CHECK_MSG(q.max_a < 0.02, "modal amplitude error over the window %.3g", q.max_a);
-  CHECK(q.peak_a < 0.01);
+  CHECK_MSG(q.max_a < 0.02, "modal amplitude error over the window %.3g", q.max_a); /* measured 0.217 % */
+  CHECK(q.peak_a < 0.002 && q.peak_b < 0.005); /* measured 0.059 %, 0.128 % */
   mc_resp_free(&ex);
   mc_resp_free(&md);
 }
@@ -327,8 +390,8 @@ static double slope(const double *x, const double *y, int n) {
  * with eps ~ q^(2/3): the fold's sigma1 is off by O(eps^2) = O(f^(4/3)); the
  * peak amplitude (fixed by the first-harmonic energy balance, which the
  * averaging gets right to the dissipation of the neglected harmonics) by at
- * least as fast.  Bands: fold slope 4/3 +- 0.15 (measured 1.35), peak slope
- * in [1.2, 2.2] (measured 1.56, local slopes rising from 1.4 to 1.7). */
+ * least as fast.  Bands: fold slope 4/3 +- 0.15 (measured 1.34), peak slope
+ * in [1.2, 2.2] (measured 1.39; both modes solved, docs/theory.md §8). */
 static void test_accuracy_slopes(void) {
   char err[256];
   double f[4], ea[4], ef[4];
@@ -377,6 +440,9 @@ int main(void) {
   test_averaging(&paper, CP_MODEL_FULL, 1);
   test_averaging(&hyst, CP_MODEL_SMALL, 1);
   test_jacobian_states(&hyst);
+  test_two_mode(&hyst, CP_MODEL_FULL, 0);
+  test_two_mode(&paper, CP_MODEL_FULL, 1);
+  test_two_mode(&hyst, CP_MODEL_SMALL, 1);
   test_warnings();
   test_accuracy_window();
   test_accuracy_slopes();

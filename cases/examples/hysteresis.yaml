@@ -17,6 +17,6 @@ initial: {xi: 0.01, theta: 0.01}
 time: {tau_end: 200, dtau: 0.05}
 # hb: harmonic balance beside shooting; fold2p: the folds and NS points continued in f (the
 # hysteresis region closes at a cusp near f = 0.0039, the modulated band above f = 0.0083)
-analysis: {exact: true, sweeps: true, sigma1_min: -0.45, sigma1_max: -0.2, sigma1_points: 51, sigma2: 0.1,
+analysis: {exact: true, sweeps: true, accuracy_slopes: true, sigma1_min: -0.45, sigma1_max: -0.2, sigma1_points: 51, sigma2: 0.1,
            hb: true, fold2p: f, fold2p_range: [0.002, 0.03]}
 animation: {width: 640, height: 360, time_unit: tau, start: 0, end: 60, fps: 4}

@@ -15,7 +15,7 @@ paper_claim: >
 paper_figures: {frequency_response: "Figs 12 and 13"}
 model: full
 parameters: {omega1: 2.5, omega2: 2.1, c1: [0.03, 0.04, 0.05], c2: 0.03, M: 1.0, m: 0.1, f: 0.002, p: 1.0}
-analysis: {sigma1_min: -0.1, sigma1_max: 0.1, sigma1_points: 201, sigma2: 0.003, exact: true, sweeps: true}
+analysis: {sigma1_min: -0.1, sigma1_max: 0.1, sigma1_points: 201, sigma2: 0.003, exact: true, sweeps: true, accuracy_slopes: true}
 initial: {xi: 0.05, xi_dot: 0, theta: 0.1, theta_dot: 0}
 time: {tau_end: 200, dtau: 0.05}
 solver: {method: adams, rtol: 1.0e-10, atol: 1.0e-12}

@@ -282,7 +282,22 @@ static void json_out(FILE *fp, const analysis_out *m) {
     json_number(fp, m->err_window_a);
     fprintf(fp, ", \"fold_sigma1\": ");
     json_number(fp, m->err_fold);
+    if (m->slope_f[0] > 0.0) { /* analysis.accuracy_slopes */
+      fprintf(fp, ", \"slope_peak_a\": ");
+      json_number(fp, m->slope_peak_a);
+      fprintf(fp, ", \"slope_fold\": ");
+      json_number(fp, m->slope_fold);
+      fprintf(fp, ", \"slope_f\": [");
+      json_number(fp, m->slope_f[0]);
+      fprintf(fp, ", ");
+      json_number(fp, m->slope_f[1]);
+      fputc(']', fp);
+    }
     fputc('}', fp);
+  }
+  if (m->how[0]) {
+    fprintf(fp, ", \"how\": ");
+    json_string(fp, m->how);
   }
   fprintf(fp, ", \"intervals_text\": ");
   json_string(fp, str_cstr(&text));

@@ -125,6 +125,11 @@ typedef struct {
   double err_peak_a;          /*   |peak a - exact peak a| / exact peak a */
   double err_window_a;        /*   largest relative error of a over the window (md_lines_max_relerr) */
   double err_fold;            /*   largest distance of an exact fold to the nearest fold (NaN: exact has none) */
+  double slope_peak_a, slope_fold; /*   log-log slopes of the peak-a and fold errors against f over four
+                               *   rescaled parameter sets (analysis.accuracy_slopes; NaN: no fit) */
+  double slope_f[2];          /*   the largest and smallest f of that fit (0, 0: not attempted) */
+  char how[96];               /* what exactly computed the branches, for studies and pages ("harmonic
+                               * balance, H = 19 odd harmonics", "shooting + continuation", ...; "" unset) */
 } analysis_out;
 
 /* Everything the figures and the report need.  Free with analysis_result_free. */

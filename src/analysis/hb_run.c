@@ -170,6 +170,8 @@ int analysis_run_hb(analysis_ctx *x, char *err, size_t errsz) {
     rc = oom(err, errsz, "harmonic balance");
   } else {
     m->done = 1;
+    snprintf(m->how, sizeof m->how, "harmonic balance, odd harmonics up to H = %d (|amp(H) - amp(H+4)| = %.2g)", H,
+             hc.err);
     check_against_exact(x, m, H);
     if (x->outdir) rc = write_hb_csv(x, &fr, &hc, H, err, errsz);
   }

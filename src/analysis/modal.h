@@ -55,6 +55,9 @@ typedef struct {
   cp_model model;
   md_modes modes;
   int r;             /* resonant mode: 0 (a, lower) or 1 (b, upper) */
+  int two_mode;      /* 1 (md_system_init's default): steady states solve both modes' averaged
+                      * equations (md_E2), the slaved reduction's roots only as starting points;
+                      * 0: the slaved reduction E(w) = 0 alone */
 } md_system;
 
 /* Prepare: modes, resonant mode r.  Returns 0 or -1 + err. */
@@ -79,6 +82,25 @@ void md_coef_at(const md_system *s, double p, md_coef *c);
 double complex md_E(const md_coef *c, double complex w);
 void md_dE(const md_coef *c, double complex w, double complex *Ew, double complex *Ewb);
 
+/* Both modes' averaged first-harmonic equations at p (docs/theory.md §8, "both
+ * modes"): with Q = Phi_r w + Phi_s v and Nhat the first harmonics of the cubic
+ * remainder on it (every cross term of the two modes),
+ *   E[0] = (w_r^2 - p^2 + i p d_rr) w + i p d_rs v - f g_r - Phi_r^T Nhat,
+ *   E[1] = (w_s^2 - p^2 + i p d_ss) v + i p d_sr w - f g_s - Phi_s^T Nhat;
+ * scale[2] (optional): the sums of the terms' moduli. */
+void md_E2(const md_system *s, double p, double complex w, double complex v, double complex E[2], double scale[2]);
+
+/* The 4x4 real Jacobian of (Re E0, Im E0, Re E1, Im E1) in (Re w, Im w, Re v,
+ * Im v), by central differences (E2 is a cubic polynomial: the difference error
+ * is h^2 times its third derivatives, far below what Newton and the stability
+ * test need). */
+void md_E2_jac(const md_system *s, double p, double complex w, double complex v, double J[16]);
+
+/* Newton on md_E2 = 0 from (w, v) (updated).  J (optional) receives the 4x4
+ * real Jacobian of (Re E0, Im E0, Re E1, Im E1) in (Re w, Im w, Re v, Im v).
+ * Returns 0 when |E| <= 1e-12 of the terms' size, -1 otherwise. */
+int md_polish2(const md_system *s, double p, double complex *w, double complex *v, double J[16]);
+
 /* Slow flow w' = (i/(2p)) E in real coordinates x = (Re w, Im w): rates dx and,
  * if J non-NULL, the 2x2 Jacobian (row-major). */
 void md_rhs(const md_coef *c, const double x[2], double dx[2], double J[4]);
@@ -96,12 +118,14 @@ const char *md_class_name(md_class k);
 typedef struct {
   double sigma1;            /* p - 1 */
   double complex w;         /* resonant modal amplitude (complex) */
+  double complex ws;        /* the other mode's (two_mode: solved with w; else the slaved response) */
+  int two_mode;             /* 1: (w, ws) solve md_E2 = 0; 0: w solves the slaved E = 0 */
   double amp_mode;          /* |w| */
   double amp_xi, amp_th;    /* first-harmonic amplitudes of xi and theta (slaved mode and its cubic response included) */
   double phase_xi, phase_th;/* x ~ amp cos(p tau - phase) (rad), as shoot.h */
   double trace, det;        /* of the 2x2 slow-flow Jacobian */
   double eig_re[2], eig_im[2];
-  double resid;             /* |E| / (sum of the terms' moduli) */
+  double resid;             /* |E| / (sum of the terms' moduli); two_mode: the larger of md_E2's */
   md_class cls;
   int fold;                 /* 1: a located fold (det = 0) */
   int valid;                /* amp_th <= MD_THETA_MAX: inside the cubic truncation's range */
@@ -164,6 +188,20 @@ typedef struct {
 int md_diagram_trace(const md_system *s, double smin, double smax, int npts, md_diagram *d, char *err,
                      size_t errsz);
 void md_diagram_free(md_diagram *d);
+
+/* The branches of both modes' averaged equations md_E2 = 0 over [smin, smax]
+ * (src/analysis/modal_two.c): pseudo-arclength continuation (cont.h) in
+ * (w, v, sigma1) through folds, the fold and Hopf points located by the
+ * engine; the states from md_states (the slaved reduction's quintic roots,
+ * each polished on both modes) at npts grid values are the starting points
+ * and the completeness certificate (each must lie on a traced branch, else
+ * a branch is traced from it).  Stability: the slow flow of w with v
+ * following quasi-statically (md_describe).  Free with md_diagram_free. */
+int md_diagram_trace2(const md_system *s, double smin, double smax, int npts, md_diagram *d, char *err,
+                      size_t errsz);
+
+/* md_diagram_trace2 when s->two_mode, else md_diagram_trace (the slaved reduction). */
+int md_trace(const md_system *s, double smin, double smax, int npts, md_diagram *d, char *err, size_t errsz);
 
 /* Largest amp_xi (which = 0) or amp_th (which = 1) over the valid states of all branches, and its sigma1. */
 double md_diagram_peak(const md_diagram *d, int which, double *sigma1);

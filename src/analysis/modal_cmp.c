@@ -84,6 +84,17 @@ static double modal_amp(void *u, double s) {
   int j = (s - B->pt[e->i].sigma1) * (B->pt[e->i + 1].sigma1 - B->pt[e->i].sigma1) >= 0.0 ? e->i : e->i - 1;
   double t = (s - B->pt[j].sigma1) / (B->pt[j + 1].sigma1 - B->pt[j].sigma1);
   double complex guess = B->pt[j].w + t * (B->pt[j + 1].w - B->pt[j].w);
+  if (e->d->sys.two_mode) { /* Newton on both modes from the branch's own interpolated state */
+    md_state st;
+    memset(&st, 0, sizeof st);
+    st.sigma1 = s;
+    st.w = guess;
+    st.ws = B->pt[j].ws + t * (B->pt[j + 1].ws - B->pt[j].ws);
+    st.two_mode = 1;
+    if (md_polish2(&e->d->sys, 1.0 + s, &st.w, &st.ws, NULL) != 0) return -INFINITY;
+    md_describe(&e->d->sys, &st);
+    return e->which == 0 ? st.amp_xi : st.amp_th;
+  }
   md_state S[MD_MAX_STATES];
   int n, best = 0;
   char err[256];
@@ -163,7 +174,7 @@ int mc_modal(const cp_params *P, cp_model model, double smin, double smax, int n
   if (md_system_init(&s, P, model, 0, err, errsz) != 0) return -1;
   s.r = md_nearest_mode(&s.modes, 1.0 + smin, 1.0 + smax);
   md_diagram d;
-  if (md_diagram_trace(&s, smin, smax, npts, &d, err, errsz) != 0) return -1;
+  if (md_trace(&s, smin, smax, npts, &d, err, errsz) != 0) return -1;
   md_line La[MC_MAXL], Lb[MC_MAXL];
   double *ba = NULL, *bb = NULL;
   int na = md_diagram_lines(&d, 0, La, MC_MAXL, &ba), nb = md_diagram_lines(&d, 1, Lb, MC_MAXL, &bb), rc = 0;
@@ -286,4 +297,56 @@ done:
   mc_resp_free(&ex);
   for (int k = 0; k < MC_NMETH; k++) mc_resp_free(&m[k]);
   return rc;
+}
+
+/* least-squares slope of log y against log x over the finite positive pairs (NAN if < 3) */
+static double loglog_slope(const double *x, const double *y, int n) {
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  int k = 0;
+  for (int i = 0; i < n; i++) {
+    if (!(y[i] > 0.0) || !isfinite(y[i])) continue;
+    double lx = log(x[i]), ly = log(y[i]);
+    sx += lx, sy += ly, sxx += lx * lx, sxy += lx * ly;
+    k++;
+  }
+  if (k < 3) return NAN;
+  return (k * sxy - sx * sy) / (k * sxx - sx * sx);
+}
+
+int mc_slopes(const cp_params *P0, cp_model model, double sigma2, double smin, double smax, int npts, double A0,
+              double slope_a[MC_NMETH], double slope_f[MC_NMETH], double frange[2], FILE *verbose, char *err,
+              size_t errsz) {
+  md_system s;
+  if (md_system_init(&s, P0, model, 0, err, errsz) != 0) return -1;
+  double sr = s.modes.w[md_nearest_mode(&s.modes, 1.0 + smin, 1.0 + smax)] - 1.0;
+  double fx[4], ea[MC_NMETH][4], ef[MC_NMETH][4];
+  int k0 = 0;
+  /* start where the exact swings are small: theta amplitude ~ q^(1/3) along the family */
+  while (A0 * pow(0.5, k0 / 3.0) > 0.3 && k0 < 30) k0++;
+  for (int k = 0; k < 4; k++) {
+    double q = pow(0.5, k0 + k), q23 = pow(q, 2.0 / 3.0), A;
+    cp_params P = *P0;
+    P.f *= q;
+    P.c1 *= q23;
+    P.c2 *= q23;
+    mc_metrics mk[MC_NMETH];
+    int nf;
+    if (mc_run_all(&P, model, sigma2, sr + (smin - sr) * q23, sr + (smax - sr) * q23, npts, mk, &nf, &A, err,
+                   errsz) != 0)
+      return -1;
+    fx[k] = P.f;
+    frange[k == 0 ? 0 : 1] = P.f;
+    if (verbose)
+      fprintf(verbose, "k=%d f=%g: exact theta peak %.3g, folds %d; modal peak err %.3g fold err %.3g\n", k0 + k, P.f,
+              A, nf, mk[0].peak_a, mk[0].fold);
+    for (int m = 0; m < MC_NMETH; m++) {
+      ea[m][k] = mk[m].peak_a;
+      ef[m][k] = nf > 0 ? mk[m].fold : NAN;
+    }
+  }
+  for (int m = 0; m < MC_NMETH; m++) {
+    slope_a[m] = loglog_slope(fx, ea[m], 4);
+    slope_f[m] = loglog_slope(fx, ef[m], 4);
+  }
+  return 0;
 }

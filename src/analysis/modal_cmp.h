@@ -13,6 +13,7 @@
 #define CP_MODAL_CMP_H
 
 #include <stddef.h>
+#include <stdio.h>
 
 #include "modal.h"
 
@@ -63,5 +64,18 @@ mc_metrics mc_compare(const mc_resp *m, const mc_resp *ex);
  * response is an error.  Returns 0 or -1 + err. */
 int mc_run_all(const cp_params *P, cp_model model, double sigma2, double smin, double smax, int npts,
                mc_metrics out[MC_NMETH], int *nfold_exact, double *peak_th, char *err, size_t errsz);
+
+/* The slopes in f along the distinguished limit of first-order averaging about
+ * the resonant mode's linear frequency w_r (docs/theory.md §8, "Orders"): the
+ * parameter set rescaled by q = 2^-k (f ~ q, c1, c2 ~ q^(2/3), the window's
+ * offset from w_r - 1 ~ q^(2/3)), four values of k from the first where the
+ * exact theta amplitude (A0 at q = 1, ~ q^(1/3) along the family) is below
+ * 0.3 rad; least-squares slopes of log peak-a error and log fold error
+ * against log f per method (NAN: fewer than 3 usable values), f range into
+ * frange (largest, smallest).  verbose (optional): one line per set.
+ * Returns 0 or -1 + err (an exact response failed). */
+int mc_slopes(const cp_params *P, cp_model model, double sigma2, double smin, double smax, int npts, double A0,
+              double slope_a[MC_NMETH], double slope_f[MC_NMETH], double frange[2], FILE *verbose, char *err,
+              size_t errsz);
 
 #endif

@@ -1,12 +1,14 @@
 /* modal_run.c: the analysis stage's rows for the modal averaging (docs/theory.md §8)
  * and for every branch method's errors against the exact response. */
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "analysis_int.h"
 #include "log.h"
 #include "modal.h"
+#include "modal_cmp.h"
 
 static int class_of(md_class k) {
   return k == MD_STABLE ? ANALYSIS_STABLE : k == MD_NEUTRAL ? ANALYSIS_NEUTRAL : ANALYSIS_UNSTABLE;
@@ -118,7 +120,7 @@ int analysis_run_modal(analysis_ctx *x, char *err, size_t errsz) {
   int nw = md_warnings(&s, 1.0 + smin, 1.0 + smax, 0.05, &w[0][0], sizeof w[0], 4);
   for (int i = 0; i < nw; i++) analysis_warn(x->res, "%s", w[i]);
   md_diagram d;
-  if (md_diagram_trace(&s, smin, smax, c->analysis.sigma1_points, &d, e2, sizeof e2) != 0) {
+  if (md_trace(&s, smin, smax, c->analysis.sigma1_points, &d, e2, sizeof e2) != 0) {
     analysis_warn(x->res, "modal averaging failed: %s", e2);
     return 0;
   }
@@ -133,6 +135,8 @@ int analysis_run_modal(analysis_ctx *x, char *err, size_t errsz) {
                   "(beyond the cubic truncation; kept in steady_modal.csv with valid = 0)",
                   ninvalid, MD_THETA_MAX);
   m->done = 1;
+  snprintf(m->how, sizeof m->how, "modal averaging, both modes, resonant mode %c (w = %.5g)", s.r ? 'b' : 'a',
+           s.modes.w[s.r]);
   rc = x->outdir ? (write_modal_csv(x, &d, err, errsz) != 0 || write_backbone_csv(x, &s, err, errsz) != 0 ? -1 : 0) : 0;
 done:
   md_diagram_free(&d);
@@ -169,5 +173,29 @@ int analysis_run_accuracy(analysis_ctx *x, char *err, size_t errsz) {
     m->err_fold = nfe > 0 ? md_fold_error(fm, nfm, fe, nfe) : NAN;
     m->have_err = 1;
   }
+  if (!x->c->analysis.accuracy_slopes) return 0;
+  /* the slopes in f of modal, (34) and the corrected flow, each against its own
+   * exact responses along the distinguished limit (modal_cmp.h) */
+  const cp_case *c = x->c;
+  static const int id[MC_NMETH] = {[MC_MODAL] = ANALYSIS_MODAL, [MC_PAPER34] = ANALYSIS_PAPER34,
+                                   [MC_CORR] = ANALYSIS_CORRECTED};
+  md_line lb[64];
+  for (int i = 0; i < nle; i++) lb[i] = (md_line){(size_t)ex->br[i].n, ex->br[i].sigma1, ex->br[i].b};
+  double sa[MC_NMETH], sf[MC_NMETH], fr[2] = {0.0, 0.0}, t0 = cp_now();
+  char e2[256] = "";
+  if (mc_slopes(&c->par, c->model, c->analysis.sigma2, c->analysis.sigma1_min, c->analysis.sigma1_max,
+                c->analysis.sigma1_points, md_lines_peak(lb, nle, NULL), sa, sf, fr, NULL, e2, sizeof e2) != 0) {
+    analysis_warn(x->res, "accuracy slopes skipped: %s", e2);
+    return 0;
+  }
+  for (int k = 0; k < MC_NMETH; k++) {
+    analysis_out *m = &x->res->out[id[k]];
+    m->slope_peak_a = sa[k];
+    m->slope_fold = sf[k];
+    m->slope_f[0] = fr[0];
+    m->slope_f[1] = fr[1];
+  }
+  log_info("analysis", "%s: accuracy slopes in f (%.3g ... %.3g): modal peak %.3g, fold %.3g (%.1f s)", c->name, fr[0],
+           fr[1], sa[MC_MODAL], sf[MC_MODAL], cp_now() - t0);
   return 0;
 }

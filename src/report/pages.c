@@ -234,7 +234,16 @@ static int page_stability(cp_report *rep, const group_run *gr, report_case *page
   return 0;
 }
 
+/* the accuracy row's slopes in f (analysis.accuracy_slopes), or "" */
+static const char *slopes_text(cp_report *rep, const analysis_out *am) {
+  if (!(am->slope_f[0] > 0.0)) return "";
+  const char *sf = isnan(am->slope_fold) ? "" : report_fmt(rep, ", fold %.2f", am->slope_fold);
+  return report_fmt(rep, "; slopes in f (%.2g … %.2g): peak %.2f%s", am->slope_f[0], am->slope_f[1], am->slope_peak_a,
+                    sf ? sf : "");
+}
+
 /* MMS errors, and the resonance peak of every method with branches */
+
 static int page_accuracy(cp_report *rep, const group_run *gr, report_case *page) {
   const cp_group *g = gr->g;
   int meth[ANALYSIS_NMETHOD], nm = 0;
@@ -261,9 +270,10 @@ static int page_accuracy(cp_report *rep, const group_run *gr, report_case *page)
       const analysis_out *am = &a->out[meth[k]];
       row[3 + k] = !am->done || am->nbranch == 0 ? "—"
                    : !am->have_err ? report_fmt(rep, "%.4g (%.4g)", am->peak_a, am->peak_sigma1)
-                                   : report_fmt(rep, "%.4g (%.4g); vs exact: peak %.3g\u00a0%%, window %.3g\u00a0%%%s", am->peak_a,
+                                   : report_fmt(rep, "%.4g (%.4g); vs exact: peak %.3g\u00a0%%, window %.3g\u00a0%%%s%s", am->peak_a,
                                                 am->peak_sigma1, 100 * am->err_peak_a, 100 * am->err_window_a,
-                                                isnan(am->err_fold) ? "" : report_fmt(rep, ", fold Δσ₁ %.3g", am->err_fold));
+                                                isnan(am->err_fold) ? "" : report_fmt(rep, ", fold Δσ₁ %.3g", am->err_fold),
+                                                slopes_text(rep, am));
     }
     nrow++;
   }
@@ -272,8 +282,10 @@ static int page_accuracy(cp_report *rep, const group_run *gr, report_case *page)
                                       report_fmt(rep, "%s%s", "MMS errors over the whole integration window; peak amplitude of ξ on any branch "
                                       "in the σ₁ range, and where; against the exact response (where computed): the "
                                       "relative error of that peak, the largest relative error of a over the window, "
-                                      "and the largest distance of an exact fold to the method's nearest "
-                                      "(theory §8).", shown_note(rep, g)),
+                                      "and the largest distance of an exact fold to the method's nearest; with "
+                                      "analysis.accuracy_slopes, the log-log slopes of the peak and fold errors "
+                                      "against f over four rescaled sets (f ~ q, dampings ~ q^(2/3); theory: 4/3 "
+                                      "for the modal averaging) (theory §8).", shown_note(rep, g)),
                                       ncol, nrow, head, cells};
   return 0;
 }
