@@ -428,11 +428,14 @@ int pli_draw_axes(textctx *tc, cairo_t *cr, pl_axes *a, int index, double colw) 
   }
 
   /* marker-line labels, reading upwards beside their line, each where it
-   * overlaps no earlier label and crosses the least data (collision test
-   * over both sides of its line and every height); left out if no place */
+   * overlaps no earlier label nor the legend, and covers no curve, marker or
+   * arrow (collision test over both sides of its line and every height;
+   * crossing another marker line only counts as a tie-break); left out
+   * where there is no such place (pl_axes_vline_labelled says so) */
   a->nlab = 0;
   for (int k = 0; k < a->nv; k++) {
-    const vline *v = &a->v[k];
+    vline *v = &a->v[k];
+    v->labelled = 0;
     if (!v->label || v->x < a->x0 || v->x > a->x1 || a->nlab >= PL_MAX_VLABELS) continue;
     text t;
     if (pli_text_make(tc, v->label, 0.8 * fs, 0, &t)) return -1;
@@ -443,20 +446,17 @@ int pli_draw_axes(textctx *tc, cairo_t *cr, pl_axes *a, int index, double colw) 
         double x0 = side ? X + 1.0 : X - 1.0 - t.h;
         double b[4] = {x0, y0, x0 + t.h, y0 + t.w};
         if (b[0] < L + 1.0 || b[2] > Rr - 1.0) continue;
-        int clash = 0;
+        int clash = a->lw > 0.0 && b[0] < a->lx + a->lw && b[2] > a->lx && b[1] < a->ly + a->lh && b[3] > a->ly;
         for (int q = 0; q < a->nlab && !clash; q++)
           clash = b[0] < a->lab[q][2] + 1.0 && b[2] > a->lab[q][0] - 1.0 && b[1] < a->lab[q][3] + 1.0 &&
                   b[3] > a->lab[q][1] - 1.0;
         if (clash) continue;
-        long hits = pli_legend_hits(a, b, colw);
-        for (int q = 0; q < a->nv; q++) { /* legend_hits counts the marker lines: not this one's */
-          double Xq = pli_map_x(a, a->v[q].x);
-          if (Xq >= b[0] - 2 && Xq <= b[2] + 2 && fabs(Xq - X) < 0.5) hits -= 5;
-        }
+        long hits = pli_vlabel_hits(a, b, colw, X);
         if (best_hits < 0 || hits < best_hits) best_hits = hits, memcpy(best, b, sizeof best);
       }
     }
-    if (best_hits >= 0) {
+    if (best_hits >= 0 && best_hits < 1000) {
+      v->labelled = 1;
       memcpy(a->lab[a->nlab++], best, sizeof best);
       cairo_new_path(cr);
       cairo_rectangle(cr, best[0], best[1], t.h, t.w);

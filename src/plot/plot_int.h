@@ -27,6 +27,10 @@
 #define MAX_PIXELS 1.2e8   /* refuse PNGs above this many pixels */
 #define CB_GAP 8.0         /* pt between the panels and the colour bar */
 #define SAMPLE_LEN 16.0    /* pt, the line sample of a legend entry */
+/* Figure PNGs (pngio.h): measured on the paper's 300 dpi figures, against
+ * cairo's zlib writer: see plot_save.c */
+#define PL_PNG_LEVEL 2
+#define PL_PNG_FILTER CP_PNG_FILTER_UP
 
 /* ---- model -------------------------------------------------------------- */
 
@@ -42,6 +46,7 @@ typedef struct {
   double x;
   char *label;
   pl_style st;
+  int labelled; /* the last save drew its label */
 } vline;
 
 typedef struct {
@@ -189,6 +194,10 @@ int pli_valid_x(double x);
 void pli_panel_name(const pl_axes *a, char *out, size_t n);
 /* Data segments and marker lines crossing box b (pt). */
 long pli_legend_hits(const pl_axes *a, const double b[4], double colw);
+/* What a marker-line label at box b beside its line at X would cover: 1000
+ * per curve segment, marker or arrow within a point of b, 1 per other marker
+ * line it crosses. */
+long pli_vlabel_hits(const pl_axes *a, const double b[4], double colw, double X);
 
 /* ---- layout (plot_layout.c) ---------------------------------------------- */
 
@@ -210,5 +219,11 @@ int pli_draw_header(textctx *tc, cairo_t *cr, const pl_figure *f, int draw, doub
 /* One laid-out panel (index: its letter). */
 int pli_draw_axes(textctx *tc, cairo_t *cr, pl_axes *a, int index, double colw);
 int pli_cbar_draw(textctx *tc, cairo_t *cr, pl_figure *f);
+
+/* ---- output (plot_save.c) ------------------------------------------------ */
+
+/* Stop and join the helper threads that draw formats side by side (each
+ * frees its font map as it ends); pl_shutdown calls it. */
+void pli_save_shutdown(void);
 
 #endif
