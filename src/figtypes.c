@@ -523,8 +523,9 @@ static const char *paper_frc(const cp_case *c) { return c->pfig_frc; }
 /* the markers every frequency response shares */
 #define FRC_CAPTION_MARKS                                                                                           \
   "×: folds, ◇: Neimark–Sacker points (of a slow flow: its Hopf points), in the colour of the curve they lie on. "  \
-  "Filled triangles and squares: the up- and down-sweeps in time, arrows at their jumps (where the sweep does not "  \
-  "settle, the largest amplitude of the modulated motion). Dotted vertical lines: the coupled linear natural "       \
+  "Triangles and squares: the up- and down-sweeps in time, filled where settled on a periodic orbit, open where "  \
+  "not (the largest amplitude of the modulated motion), arrows at their jumps. Dotted vertical lines: the coupled "  \
+  "linear natural "                                                                                                \
   "frequencies of (6)–(7), one label per frequency in each panel where it covers no curve, marker or other label."
 
 #define MAP_CAPTION                                                                                           \

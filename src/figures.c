@@ -420,7 +420,7 @@ int fig_frc(const fig_frc_case *c, int ncase, const char *flow, const fig_opts *
     for (int k = 0; k < c[i].nevent; k++) any_ev[c[i].event[k].kind == FIG_EV_NS] = 1;
     for (int k = 0; k < c[i].nsweep; k++) any_sweep[k] |= c[i].sweep[k].n > 0;
   }
-  int rc = -1, slow = any_slow_flow(c, ncase);
+  int rc = -1, slow = any_slow_flow(c, ncase), any_unsettled = 0;
   double *vseen = NULL;
   unsigned char *vlabelled = NULL;
   int nvseen = 0;
@@ -444,15 +444,25 @@ int fig_frc(const fig_frc_case *c, int ncase, const char *flow, const fig_opts *
     ws.marker_every = 1;
     ws.marker_pt = 2.6;
     for (int k = 0; k < c[i].nsweep; k++) {
+      const fig_branch *w = &c[i].sweep[k];
       ws.color = pl_palette_color(o->palette, ncase == 1 ? sweep_col[k] : i);
       ws.marker = sweep_mark[k];
-      pl_style arrow = ws;
+      pl_style arrow = ws, open = ws;
       arrow.width_pt = 0.8;
-      for (int p = 0; p < 2; p++)
-        if (pl_axes_add_series(ax[p], c[i].sweep[k].sigma1, p ? c[i].sweep[k].b : c[i].sweep[k].a, NULL,
-                               c[i].sweep[k].n, &ws, NULL, err, errsz) ||
-            sweep_arrows(ax[p], &c[i].sweep[k], p ? c[i].sweep[k].b : c[i].sweep[k].a, &arrow, err, errsz))
-          goto done;
+      open.marker_open = 1; /* not settled: the largest amplitude of the modulated motion */
+      for (int p = 0; p < 2; p++) {
+        const double *y = p ? w->b : w->a;
+        for (int part = 0; part < 2; part++) { /* settled points filled, the others open */
+          double *yp = malloc(sizeof *yp * (w->n ? w->n : 1));
+          if (!yp) goto oom;
+          for (size_t q = 0; q < w->n; q++) yp[q] = ((w->stable ? w->stable[q] != 0 : 1) == !part) ? y[q] : NAN;
+          int e = pl_axes_add_series(ax[p], w->sigma1, yp, NULL, w->n, part ? &open : &ws, NULL, err, errsz);
+          free(yp);
+          if (e) goto done;
+        }
+        if (sweep_arrows(ax[p], w, y, &arrow, err, errsz)) goto done;
+      }
+      for (size_t q = 0; w->stable && q < w->n; q++) any_unsettled |= w->stable[q] == 0;
     }
   }
   for (int i = 0; i < ncase; i++) {
@@ -548,6 +558,15 @@ int fig_frc(const fig_frc_case *c, int ncase, const char *flow, const fig_opts *
     ws.marker = sweep_mark[k];
     ws.marker_pt = 2.6;
     if (pl_figure_add_legend(f, sweep_name[k], &ws)) goto oom;
+  }
+  if (any_unsettled) {
+    pl_style ws = pl_style_for(o->palette, 0);
+    ws.color = (pl_rgb){0.25, 0.25, 0.25};
+    ws.width_pt = 0.0;
+    ws.marker = PL_MARK_SQUARE;
+    ws.marker_open = 1;
+    ws.marker_pt = 2.6;
+    if (pl_figure_add_legend(f, "open: not settled (modulated, its largest amplitude)", &ws)) goto oom;
   }
   const char *const ev_name[2] = {"fold", slow ? "Neimark–Sacker (slow flow: Hopf)" : "Neimark–Sacker"};
   for (int k = 0; k < 2; k++) {

@@ -99,13 +99,14 @@ typedef struct {
   int nevent;
   const fig_event *event;       /* folds and NS points of either curve (may be 0) */
   int nsweep;
-  const fig_branch *sweep;      /* time sweeps in their order: [0] up, [1] down (may be 0) */
+  const fig_branch *sweep;      /* time sweeps in their order: [0] up, [1] down (may be 0); stable = settled */
 } fig_frc_case;
 
 /* Frequency response a(sigma1), b(sigma1) in two panels: stable solid,
  * unstable dashed (slow flow thick, exact response thin with open circles),
- * folds (x) and Neimark-Sacker points (diamonds) in their curve's colour, the time sweeps as filled
- * markers with an arrow at each jump, marker lines at the linear natural
+ * folds (x) and Neimark-Sacker points (diamonds) in their curve's colour,
+ * the time sweeps as markers (filled where settled, open where not) with an
+ * arrow at each jump, marker lines at the linear natural
  * frequencies (one label per distinct frequency, placed clear of the other
  * labels and the curves).  The legend row above the panels says what each
  * style means.  The CSV has a row per plotted point, its curve slow_flow,

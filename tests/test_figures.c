@@ -97,6 +97,18 @@ static int paths_in(const char *svg, pl_rgb c) {
   return solid + dashed;
 }
 
+/* Filled paths of the SVG in colour c. */
+static int fills_in(const char *svg, pl_rgb c) {
+  int n = 0;
+  for (const char *p = strstr(svg, "<path"); p; p = strstr(p + 1, "<path")) {
+    const char *end = strchr(p, '>'), *f = strstr(p, "fill:rgb(");
+    double r, g, b;
+    if (!end || !f || f > end || sscanf(f, "fill:rgb(%lf%%,%lf%%,%lf%%)", &r, &g, &b) != 3) continue;
+    n += fabs(r / 100 - c.r) < 0.01 && fabs(g / 100 - c.g) < 0.01 && fabs(b / 100 - c.b) < 0.01;
+  }
+  return n;
+}
+
 /* A 90 x 60 mm figure of one panel (NULL after a failed CHECK). */
 static pl_figure *small_figure(void) {
   char err[256];
@@ -254,6 +266,29 @@ int main(void) {
     CHECK_MSG(solid >= solid0 + 2, "sweep arrows: %d solid paths in its colour, %d without", solid, solid0);
   }
   free(svg);
+  /* a sweep's points that did not settle (stable 0) are drawn open: 10 of
+   * them -> 10 fewer filled markers in its colour per panel, 10 more white ones */
+  {
+    static unsigned char settled[NW];
+    for (int i = 0; i < NW; i++) settled[i] = !(i >= 25 && i < 35);
+    fig_branch wopen[1] = {{NW, ws, wa, wb, settled}};
+    fig_frc_case fo1 = fe, fo0 = fe;
+    fo1.sweep = wopen;
+    fo0.sweep = wbr;
+    fo1.nsweep = fo0.nsweep = 1;
+    CHECK_MSG(fig_frc(&fo1, 1, "x", &o, base("frc_open"), err, sizeof err) == 0, "%s", err);
+    CHECK_MSG(fig_frc(&fo0, 1, "x", &o, base("frc_closed"), err, sizeof err) == 0, "%s", err);
+    char *sv1 = slurp(base("frc_open"), "svg", &n), *sv0 = slurp(base("frc_closed"), "svg", &n);
+    if (sv1 && sv0) {
+      pl_rgb sc = pl_palette_color(PL_BRIGHT, 2), white = {1, 1, 1};
+      CHECK_MSG(fills_in(sv0, sc) - fills_in(sv1, sc) == 2 * 10, "filled sweep markers: %d settled-only, %d with 10 open",
+                fills_in(sv0, sc), fills_in(sv1, sc));
+      CHECK_MSG(fills_in(sv1, white) - fills_in(sv0, white) == 2 * 10 + 1, "white fills: %d, %d", fills_in(sv1, white),
+                fills_in(sv0, white)); /* the legend's open key: one more */
+    }
+    free(sv1);
+    free(sv0);
+  }
   fig_frc_case fbad = fe;
   fbad.nsweep = 3;
   CHECK(fig_frc(&fbad, 1, "x", &o, base("frc_bad3"), err, sizeof err) == -1);

@@ -451,7 +451,8 @@ int analysis_run_sweeps(analysis_ctx *x, char *err, size_t errsz) {
         ab->sigma1[j] = sw->sigma1[j];
         ab->a[j] = sw->amp_xi[j];
         ab->b[j] = sw->amp_th[j];
-        ab->stable[j] = sw->max_mult[j] < 1.0 ? ANALYSIS_STABLE : ANALYSIS_UNSTABLE;
+        /* not settled (modulated or slow): no orbit to classify (the figures draw it open) */
+        ab->stable[j] = !sw->converged[j] ? ANALYSIS_UNKNOWN : sw->max_mult[j] < 1.0 ? ANALYSIS_STABLE : ANALYSIS_UNSTABLE;
         nc += !sw->converged[j];
       }
       if (nc)
