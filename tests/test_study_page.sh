@@ -115,3 +115,10 @@ done
 grep -q 'href="../data/wide-f=0.001-p=0.6/meta.json"' "$tmp/fresh/wide/study.html" || fail "table does not link meta.json"
 grep -q '<th>peak_a_exact</th>' "$tmp/fresh/wide/study.html" && fail "table shows a column no case has"
 true
+
+# the index card: the swept keys as counts and ranges (not 70 repeated values), a map as thumbnail
+idx=$tmp/fresh/index.html
+grep -q '10 values, 0.001 … 0.01' "$idx" || fail "index card does not give f's range"
+grep -q '<dd>0.6, 0.65, 0.7, 0.75, 0.8, 0.85, 0.9</dd>\|7 values, 0.6 … 0.9' "$idx" || fail "index card does not give p's values"
+grep -q 'src="wide/fig_map_sim_max_xi.png"' "$idx" || fail "the index thumbnail is not the first map"
+grep -q 'Study map: Largest |ξ| of the integrated trajectory' "$tmp/fresh/wide.html" || fail "a map's title does not name its quantity"

@@ -125,6 +125,8 @@ static const char *fig_title(cp_report *rep, const fig_made *f, const cp_case *c
   const char *paper = t->paper ? t->paper(c) : "";
   if (paper[0]) return report_fmt(rep, "%s — reproduces the paper's %s", t->title, paper);
   if (t->scope == FIG_CASE) return report_fmt(rep, "%s — %s", t->title, c->label);
+  for (size_t q = 0; !strncmp(t->id, "map_", 4) && q < n_study_quantities; q++)
+    if (!strcmp(t->id + 4, study_quantities[q].id)) return report_fmt(rep, "%s: %s", t->title, study_quantities[q].title);
   return report_fmt(rep, "%s", t->title);
 }
 
@@ -165,6 +167,9 @@ static int page_figures(cp_report *rep, const group_run *gr, report_case *page) 
     if ((ft->flags & FIG_THUMB) && !page->thumbnail && nfig > before && ft->paper && ft->paper(&g->cases[0])[0])
       page->thumbnail = figs[before].png;
   }
+  /* a study's index card shows its first map rather than a line figure */
+  for (int k = 0; study_is(g) && k < nfig && !page->thumbnail; k++)
+    if (figs[k].section && !strcmp(figs[k].section, "Study maps")) page->thumbnail = figs[k].png;
   page->figures = figs;
   page->nfig = nfig;
   return 0;

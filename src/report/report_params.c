@@ -3,7 +3,10 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
+
+#include "buf.h"
 
 /* A table being filled: fixed leading columns, then one value per case. */
 typedef struct {
@@ -79,6 +82,11 @@ static void tb_done(tb *b, const char *title, const char *note) {
   b->t->nrow = b->nrow;
   b->t->head = b->head;
   b->t->cells = b->cells;
+}
+
+static int cmp_double(const void *a, const void *b) {
+  double x = *(const double *)a, y = *(const double *)b;
+  return x < y ? -1 : x > y;
 }
 
 int report_params_fill(cp_report *r, const cp_case *cases, int n, report_case *page, char *err,
@@ -198,22 +206,32 @@ int report_params_fill(cp_report *r, const cp_case *cases, int n, report_case *p
     tb_done(&b, "Derived", "");
   }
 
-  /* index key values: the swept key first, then K, c1, c2 */
+  /* index key values: the swept keys first (their distinct values, or
+   * their range and count when many), then K, c1, c2 */
   {
-    report_kv *kv = report_alloc(r, sizeof *kv * 4);
-    if (!kv) {
+    const cp_case *c0 = &cases[0];
+    int nsw = n > 1 ? (c0->nsweep < CP_STUDY_KEYS ? c0->nsweep : CP_STUDY_KEYS) : 0;
+    if (n > 1 && nsw == 0 && c0->sweep_key[0]) nsw = 1;
+    report_kv *kv = report_alloc(r, sizeof *kv * (size_t)(3 + nsw));
+    double *vals = report_alloc(r, sizeof *vals * (size_t)n);
+    if (!kv || !vals) {
       nomem = 1;
     } else {
       int k = 0;
-      const cp_case *c0 = &cases[0];
-      if (c0->sweep_key[0] && n > 1) {
-        char buf[512];
-        size_t used = 0;
-        buf[0] = '\0';
-        for (int i = 0; i < n && used < sizeof buf - 32; i++)
-          used += (size_t)snprintf(buf + used, sizeof buf - used, "%s%g", i ? ", " : "", cases[i].sweep_value);
-        kv[k].key = c0->sweep_key;
-        kv[k++].value = report_fmt(r, "%s", buf);
+      for (int j = 0; j < nsw; j++) {
+        int nd = 0;
+        for (int i = 0; i < n; i++) vals[i] = c0->nsweep ? cases[i].sweep_values[j] : cases[i].sweep_value;
+        qsort(vals, (size_t)n, sizeof *vals, cmp_double);
+        for (int i = 0; i < n; i++)
+          if (nd == 0 || vals[i] != vals[nd - 1]) vals[nd++] = vals[i];
+        cp_str t = {0};
+        if (nd <= 6)
+          for (int i = 0; i < nd; i++) str_addf(&t, "%s%g", i ? ", " : "", vals[i]);
+        else
+          str_addf(&t, "%d values, %g … %g", nd, vals[0], vals[nd - 1]);
+        kv[k].key = c0->nsweep ? c0->sweep_keys[j] : c0->sweep_key;
+        kv[k++].value = t.s ? report_fmt(r, "%s", t.s) : NULL;
+        str_free(&t);
       }
       kv[k].key = "K";
       kv[k++].value = NUM(c0->par.K);
