@@ -14,18 +14,36 @@
 
 /* ------------------------------------------------------------ warnings */
 
-/* One message of one case; seq: its place in case order (page_warnings
- * sorts them by text, then seq). */
+/* One message of one case; key: its text with every number written '#'
+ * (messages that differ only in their numbers are one line of the page);
+ * seq: its place in case order.  page_warnings sorts by key, then seq. */
 typedef struct {
   const char *msg;
+  char *key;
   int i;
   size_t seq;
 } case_msg;
 
 static int cmp_msg(const void *a, const void *b) {
   const case_msg *x = a, *y = b;
-  int c = strcmp(x->msg, y->msg);
+  int c = strcmp(x->key, y->key);
   return c ? c : (x->seq > y->seq) - (x->seq < y->seq);
+}
+
+/* m with each run of digits (with its decimal point) as '#'; NULL when out of memory. */
+static char *msg_key(const char *m) {
+  char *k = malloc(strlen(m) + 1), *o = k;
+  if (!k) return NULL;
+  for (const char *p = m; *p;) {
+    if (*p >= '0' && *p <= '9') {
+      while ((*p >= '0' && *p <= '9') || (*p == '.' && p[1] >= '0' && p[1] <= '9')) p++;
+      *o++ = '#';
+    } else {
+      *o++ = *p++;
+    }
+  }
+  *o = '\0';
+  return k;
 }
 
 /* A run of equal messages in the sorted list, from `start`; first: its first seq. */
@@ -60,34 +78,41 @@ static int page_warnings(cp_report *rep, const group_run *gr, report_case *page)
                       : w < r->c->nwarn    ? r->c->warn[w]
                                            : r->an.warn[w - r->c->nwarn];
       if (!m || buf_grow((void **)&all, &cap, n + 1, sizeof *all) != 0) goto done;
-      all[n] = (case_msg){m, i, n};
-      n++;
+      all[n] = (case_msg){m, msg_key(m), i, n};
+      if (!all[n++].key) goto done;
     }
     nfail += r->failed;
   }
   if (n) qsort(all, n, sizeof *all, cmp_msg);
-  for (size_t j = 0; j < n; j++) nrun += j == 0 || strcmp(all[j].msg, all[j - 1].msg) != 0;
+  for (size_t j = 0; j < n; j++) nrun += j == 0 || strcmp(all[j].key, all[j - 1].key) != 0;
   runs = calloc(nrun + 1, sizeof *runs);
   const char **warns = report_alloc(rep, sizeof(char *) * (nrun + 1));
   if (!runs || !warns) goto done;
   for (size_t j = 0, q = 0; j < n; j++)
-    if (j == 0 || strcmp(all[j].msg, all[j - 1].msg) != 0) runs[q++] = (msg_run){j, all[j].seq};
+    if (j == 0 || strcmp(all[j].key, all[j - 1].key) != 0) runs[q++] = (msg_run){j, all[j].seq};
   qsort(runs, nrun, sizeof *runs, cmp_run);
   for (size_t k = 0; k < nrun; k++) {
     const case_msg *s0 = all + runs[k].start, *e = s0;
-    int nwho = 0;
-    for (; e < all + n && strcmp(e->msg, s0->msg) == 0; e++) nwho += e == s0 || e->i != e[-1].i;
+    int nwho = 0, same = 1;
+    for (; e < all + n && strcmp(e->key, s0->key) == 0; e++) {
+      nwho += e == s0 || e->i != e[-1].i;
+      same &= strcmp(e->msg, s0->msg) == 0;
+    }
     cp_str names = {0};
     if (g->ncase > 1 && nwho == g->ncase) {
       str_add(&names, "all cases: ");
     } else if (g->ncase > 1) {
       int shown = 0;
       for (const case_msg *m = s0; m < e && shown < WARN_NAMES; m++)
-        if (m == s0 || m->i != m[-1].i) str_addf(&names, "%s%s", shown++ ? ", " : "", gr->runs[m->i].c->label);
+        /* a study's labels hold commas ("f = 0.004, p = 0.6"): then semicolons between them */
+        if (m == s0 || m->i != m[-1].i)
+          str_addf(&names, "%s%s", shown++ ? (strchr(gr->runs[m->i].c->label, ',') ? "; " : ", ") : "",
+                   gr->runs[m->i].c->label);
       if (nwho > WARN_NAMES) str_addf(&names, " and %d more of the %d cases", nwho - WARN_NAMES, g->ncase);
       str_add(&names, ": ");
     }
-    warns[k] = report_fmt(rep, "%s%s", str_cstr(&names), s0->msg);
+    warns[k] = report_fmt(rep, "%s%s%s", str_cstr(&names), s0->msg,
+                          same ? "" : " (the numbers are the first named case's; the others' differ)");
     str_free(&names);
     if (!warns[k]) goto done;
   }
@@ -97,6 +122,7 @@ static int page_warnings(cp_report *rep, const group_run *gr, report_case *page)
   if (page->status == REPORT_FAILED) page->failure = gr->runs[0].err;
   rc = 0;
 done:
+  for (size_t j = 0; j < n; j++) free(all[j].key);
   free(all);
   free(runs);
   return rc;
