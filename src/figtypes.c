@@ -577,9 +577,9 @@ const fig_type fig_types[] = {
     {.id = "frc_wide", .scope = FIG_GROUP, .draw = draw_frc_wide, .title = "Frequency response over both coupled modes",
      .caption = "The exact periodic responses of the full equations (harmonic balance, H by a convergence test and "
                 "checked against shooting; first-harmonic amplitudes a of ξ and b of θ) over σ₁ ∈ [{lo}, {hi}], a "
-                "window holding both coupled linear natural frequencies with half their gap on either side "
-                "(analysis.wide_range sets it, analysis.wide: false leaves it out); the case's window [{smin}, {smax}] "
-                "is the figures above. Solid = stable, dashed = unstable (Floquet multipliers). Events: {events}. "
+                "window holding both coupled linear natural frequencies with half their gap on either side, and more "
+                "below while the lower mode's hysteresis loop is open there (analysis.wide_range sets it, "
+                "analysis.wide: false leaves it out); the case's window [{smin}, {smax}] is the figures above. Solid = stable, dashed = unstable (Floquet multipliers). Events: {events}. "
                 "×: folds, ◇: Neimark–Sacker points, in their curve's colour. Dotted vertical lines: the coupled "
                 "linear natural frequencies; the pendulum-like mode's peak leans to lower σ₁ as it grows (a softening "
                 "spring).",
