@@ -122,3 +122,6 @@ grep -q '10 values, 0.001 … 0.01' "$idx" || fail "index card does not give f's
 grep -q '<dd>0.6, 0.65, 0.7, 0.75, 0.8, 0.85, 0.9</dd>\|7 values, 0.6 … 0.9' "$idx" || fail "index card does not give p's values"
 grep -q 'src="wide/fig_map_sim_max_xi.png"' "$idx" || fail "the index thumbnail is not the first map"
 grep -q 'Study map: Largest |ξ| of the integrated trajectory' "$tmp/fresh/wide.html" || fail "a map's title does not name its quantity"
+grep -q '<dt>f, p</dt>' "$idx" && fail "index card shows the first case's f, p although both are swept"
+grep -q '<dt>c1, c2</dt>' "$idx" || fail "index card lacks the unswept c1, c2"
+true

@@ -84,6 +84,16 @@ static void tb_done(tb *b, const char *title, const char *note) {
   b->t->cells = b->cells;
 }
 
+/* 1 when one of the first nsw sweep keys of c is parameters.a or parameters.b (b may be NULL). */
+static int swept(const cp_case *c, int nsw, const char *a, const char *b) {
+  for (int j = 0; j < nsw; j++) {
+    const char *k = c->nsweep ? c->sweep_keys[j] : c->sweep_key, *dot = strrchr(k, '.');
+    const char *name = dot ? dot + 1 : k;
+    if (!strncmp(k, "parameters.", 11) && (!strcmp(name, a) || (b && !strcmp(name, b)))) return 1;
+  }
+  return 0;
+}
+
 static int cmp_double(const void *a, const void *b) {
   double x = *(const double *)a, y = *(const double *)b;
   return x < y ? -1 : x > y;
@@ -233,12 +243,19 @@ int report_params_fill(cp_report *r, const cp_case *cases, int n, report_case *p
         kv[k++].value = t.s ? report_fmt(r, "%s", t.s) : NULL;
         str_free(&t);
       }
-      kv[k].key = "K";
-      kv[k++].value = NUM(c0->par.K);
-      kv[k].key = "c1, c2";
-      kv[k++].value = report_fmt(r, "%.4g, %.4g", c0->par.c1, c0->par.c2);
-      kv[k].key = "f, p";
-      kv[k++].value = report_fmt(r, "%.4g, %.4g", c0->par.f, c0->par.p);
+      /* the first case's values, of the keys no sweep varies */
+      if (!swept(c0, nsw, "K", NULL)) {
+        kv[k].key = "K";
+        kv[k++].value = NUM(c0->par.K);
+      }
+      if (!swept(c0, nsw, "c1", "c2")) {
+        kv[k].key = "c1, c2";
+        kv[k++].value = report_fmt(r, "%.4g, %.4g", c0->par.c1, c0->par.c2);
+      }
+      if (!swept(c0, nsw, "f", "p")) {
+        kv[k].key = "f, p";
+        kv[k++].value = report_fmt(r, "%.4g, %.4g", c0->par.f, c0->par.p);
+      }
       for (int i = 0; i < k; i++) nomem |= kv[i].value == NULL;
       page->key_params = kv;
       page->nkey = k;
