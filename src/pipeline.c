@@ -140,8 +140,8 @@ static void run_case(const pipe_opts *o, case_run *r) {
   return;
 failed:
   r->failed = 1;
-  if (shard) fs_remove_tree(r->dir.s);
-  else rmdir(r->dir.s); /* a case that failed before writing anything leaves no empty folder */
+  if (shard) fs_remove_tree(str_cstr(&r->dir));
+  else rmdir(str_cstr(&r->dir)); /* a case that failed before writing anything leaves no empty folder */
   log_error(shard ? "shard" : "run", "%s: %s", r->c->name, r->err);
 }
 
