@@ -13,12 +13,13 @@ typedef struct {
   double D;           /* determinant 1 - mu^2 alpha c^2 */
 } parts;
 
-static int split(const cp_params *P, cp_model model, double tau, const double y[4], parts *q) {
-  double force = P->f * cos(P->p * tau);
+/* force = f cos(p tau); c, s = cos th, sin th (full model; ignored for small-angle) */
+static int split_cs(const cp_params *P, cp_model model, double force, double c, double s, const double y[4],
+                    parts *q) {
   double th = y[2], thd = y[3];
   if (model == CP_MODEL_FULL) {
-    q->c = cos(th);
-    q->s = sin(th);
+    q->c = c;
+    q->s = s;
     q->r1 = force - P->c1 * y[1] - y[0] + P->mu * thd * thd * q->s;
     q->r2 = P->alpha * force * q->c - P->c2 * thd - P->K * P->K * q->s;
   } else {
@@ -30,6 +31,11 @@ static int split(const cp_params *P, cp_model model, double tau, const double y[
   q->D = 1.0 - P->mu * P->mu * P->alpha * q->c * q->c;
   /* mu^2 alpha c^2 -> 1 makes the mass matrix singular (rejected by case_load). */
   return (q->D > 1e-12) ? 0 : -1;
+}
+
+static int split(const cp_params *P, cp_model model, double tau, const double y[4], parts *q) {
+  int full = model == CP_MODEL_FULL;
+  return split_cs(P, model, P->f * cos(P->p * tau), full ? cos(y[2]) : 1.0, full ? sin(y[2]) : y[2], y, q);
 }
 
 double model_mass_det(const cp_params *P, cp_model model, double th) {
@@ -48,10 +54,15 @@ int model_rhs(const cp_params *P, cp_model model, double tau, const double y[4],
 }
 
 int model_jac(const cp_params *P, cp_model model, double tau, const double y[4], double J[16]) {
+  int full = model == CP_MODEL_FULL;
+  return model_jac_cs(P, model, P->f * cos(P->p * tau), full ? cos(y[2]) : 1.0, full ? sin(y[2]) : y[2], y, J);
+}
+
+int model_jac_cs(const cp_params *P, cp_model model, double force, double c, double s, const double y[4],
+                 double J[16]) {
   parts q;
-  if (split(P, model, tau, y, &q) != 0) return -1;
+  if (split_cs(P, model, force, c, s, y, &q) != 0) return -1;
   double mu = P->mu, al = P->alpha, K2 = P->K * P->K;
-  double force = P->f * cos(P->p * tau);
   double thd = y[3];
   int full = (model == CP_MODEL_FULL);
 

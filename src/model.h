@@ -27,6 +27,10 @@ int model_rhs(const cp_params *P, cp_model model, double tau, const double y[4],
 
 /* Jacobian d(dy)/dy of model_rhs, row-major 4x4 (J[i*4+j] = d dy_i / d y_j). */
 int model_jac(const cp_params *P, cp_model model, double tau, const double y[4], double J[16]);
+/* The same with the forcing value f cos(p tau) and cos th, sin th given (full
+ * model; small-angle: ignored), for callers that have them tabulated. */
+int model_jac_cs(const cp_params *P, cp_model model, double force, double c, double s, const double y[4],
+                 double J[16]);
 
 /* Derivative of the right-hand side with respect to the forcing frequency p
  * (for continuation in p = 1 + sigma1 at a fixed phase tau*p). */

@@ -113,6 +113,7 @@ static void check_stage(const cp_case *c0, int H) {
   CHECK_MSG(analysis_run(&c, NULL, dir, &res, err, sizeof err) == 0, "%s", err);
   const analysis_out *m = &res.out[ANALYSIS_HB];
   CHECK(m->done && m->nbranch >= 1 && m->nevent == 4 && res.hb_H == H);
+  CHECK_STR_CONTAINS(m->how, "harmonic balance, odd harmonics up to H = "); /* what a study says computed it */
   CHECK(res.out[ANALYSIS_FOLD2P].done && res.fold2p.ncurve == 2 && res.fold2p.ncusp == 1);
   int pts = 0, f2 = 0, n2 = 0;
   for (int b = 0; b < m->nbranch; b++) pts += m->br[b].n;

@@ -48,6 +48,7 @@ void hb_destroy(hb *h) {
   fftw_free(h->cs);
   fftw_free(h->cfine);
   fftw_free(h->yfine);
+  fftw_free(h->cs_fine);
   fftw_free(h->col);
   fftw_free(h->xf);
   free(h->hk);
@@ -105,11 +106,13 @@ int hb_create(const cp_params *P, cp_model model, const hb_opts *o, hb **out, ch
   h->cs = fftw_malloc(sizeof(double) * N);
   h->cfine = fftw_malloc(sizeof(double complex) * (F / 2 + 1));
   h->yfine = fftw_malloc(sizeof(double) * F * 4);
+  h->cs_fine = fftw_malloc(sizeof(double) * F);
   h->col = fftw_malloc(sizeof(double) * (size_t)h->m);
   size_t nn = (size_t)h->n;
   h->xf = fftw_malloc(sizeof(double) * (nn + nn + nn * (nn + 1)));
   if (h->xf) h->Rf = h->xf + nn, h->Jf = h->Rf + nn;
-  if (!h->col || !h->xf || !h->cin || !h->spec || !h->cf_spec || !h->u || !h->rt || !h->cf || !h->cs || !h->cfine || !h->yfine) {
+  if (!h->col || !h->xf || !h->cin || !h->spec || !h->cf_spec || !h->u || !h->rt || !h->cf || !h->cs || !h->cfine ||
+      !h->yfine || !h->cs_fine) {
     cp_errf(err, errsz, "hb_create: out of memory (H = %d)", h->H);
     hb_destroy(h);
     return -1;
@@ -126,6 +129,7 @@ int hb_create(const cp_params *P, cp_model model, const hb_opts *o, hb **out, ch
     return -1;
   }
   for (int j = 0; j < h->N; j++) h->cs[j] = cos(TWO_PI * j / h->N);
+  for (size_t j = 0; j < F; j++) h->cs_fine[j] = cos(M_PI * (double)j / h->Ns);
   *out = h;
   return 0;
 }

@@ -150,11 +150,12 @@ typedef struct {
 /* The smallest H in [Hmin, Hmax - 4] (odd when base->symmetric) whose
  * first-harmonic amplitudes agree with those at H + 4 to tol at every probe.
  * Once per curve and cheap (a few percent of a traced curve): a pilot FRC
- * over o's window without multipliers at H = 7 (more where it fails), up to
- * 9 of its orbits spread along the branches as probes (the largest th
- * amplitude first), each re-solved by Newton at each H from its last
- * solution; H climbs on the largest swing alone until it passes, then every
- * probe must pass.  base: the other settings (NULL: defaults); Hmax <= 255.
+ * over o's window without multipliers at H = 7 (more where it fails) with
+ * twice o's steps, up to 9 of its orbits spread along the branches as probes
+ * (the largest th amplitude first), each re-solved by Newton at each H from
+ * its last solution; H climbs on the largest swing alone until it passes,
+ * then every probe must pass (one whose Newton fails, near a fold, is left
+ * out and not counted in nprobe; the largest swing never is).  base: the other settings (NULL: defaults); Hmax <= 255.
  * Returns 0 (res filled; err > tol when none qualifies, res->H then the
  * largest tried) or -1 + err. */
 int hb_choose_H(const cp_params *P, cp_model model, const hb_opts *base, const shoot_frc_opts *o, int Hmin,

@@ -372,13 +372,16 @@ int hb_choose_H(const cp_params *P, cp_model model, const hb_opts *base, const s
    * its orbits are the probes, spread along it, the largest theta amplitude first */
   shoot_frc fr = {0};
   hb *hp = NULL;
+  /* the pilot only has to reach every swing: twice the steps (and turning) of o */
+  shoot_frc_opts po = *o;
+  po.ds0 *= 2.0, po.ds_max *= 2.0, po.ds_max_turn *= 2.0, po.turn *= 2.0;
   for (int Hp = H0 > 7 ? H0 : (L.o.symmetric ? 7 : 6); Hp <= Hmax; Hp += 4 * step) {
     hp = ladder_at(&L, Hp);
     if (!hp) {
       cp_errf(err, errsz, "hb_choose_H: no workspace for H = %d", Hp);
       goto done;
     }
-    if (frc_trace(hp, o, 0, &fr, err, errsz) == 0) break;
+    if (frc_trace(hp, &po, 0, &fr, err, errsz) == 0) break;
     hp = NULL;
   }
   if (!hp) goto done;
@@ -439,11 +442,17 @@ int hb_choose_H(const cp_params *P, cp_model model, const hb_opts *base, const s
       }
       tail = c1 > 0.0 ? cH / c1 : 0.0;
     }
+    /* a probe whose Newton fails (one near a fold, where the pilot's orbit is
+     * too far from this H's) is left out; probe 0 always counts */
+    int used = np > 0;
     for (int k = 1; k < np && e <= tol; k++) {
-      double t = 0.0;
-      e = fmax(e, probe_diff(&L, &pr[k], H, &t));
+      double t = 0.0, ek = probe_diff(&L, &pr[k], H, &t);
+      if (isinf(ek)) continue;
+      e = fmax(e, ek);
       tail = fmax(tail, t);
+      used++;
     }
+    res->nprobe = used;
     if (e <= tol) {
       res->H = H;
       res->err = e;

@@ -41,6 +41,7 @@ struct hb {
   double *cs;           /* N: cos s_j */
   double complex *cfine; /* Ns+1 */
   double *yfine;        /* 4 x 2Ns */
+  double *cs_fine;      /* 2Ns: cos s at the fine nodes s = pi j / Ns */
   double *col;          /* m scratch */
   double *xf, *Rf, *Jf; /* condensed problem: full X (n), R (n), J (n x (n+1)) */
   char err[256];        /* last failure, for the continuation callbacks */

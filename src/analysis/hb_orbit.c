@@ -27,9 +27,12 @@ static int fine_jac(hb *h, double p, int j, double A[16]) {
   size_t F = 2 * (size_t)h->Ns, jj = (size_t)j % F;
   double y[4];
   for (int i = 0; i < 4; i++) y[i] = h->yfine[(size_t)i * F + jj];
-  double s = M_PI * j / h->Ns;
-  if (model_jac(&h->P, h->model, s / p, y, A) != 0) return -1;
-  for (int i = 0; i < 16; i++) A[i] /= p;
+  /* the forcing at s_j = pi j / Ns from the table; cos th, sin th once */
+  double c = 1.0, sn = y[2];
+  if (h->model == CP_MODEL_FULL) c = cos(y[2]), sn = sin(y[2]);
+  if (model_jac_cs(&h->P, h->model, h->P.f * h->cs_fine[jj], c, sn, y, A) != 0) return -1;
+  double ip = 1.0 / p;
+  for (int i = 0; i < 16; i++) A[i] *= ip;
   return 0;
 }
 

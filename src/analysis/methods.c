@@ -255,6 +255,7 @@ int analysis_run_paper34(analysis_ctx *x, char *err, size_t errsz) {
     goto done;
   }
   m->done = 1;
+  snprintf(m->how, sizeof m->how, "the paper's (34): all roots of its quintic");
   rc = x->outdir ? write_steady_csv(x, "steady_paper34.csv", &d, err, errsz) : 0;
 done:
   st_diagram_free(&d);
@@ -282,6 +283,7 @@ int analysis_run_corrected(analysis_ctx *x, char *err, size_t errsz) {
     goto done;
   }
   m->done = 1;
+  snprintf(m->how, sizeof m->how, "corrected slow flow (docs/theory.md §7): continuation, cubic's roots as certificate");
   rc = x->outdir ? write_steady_csv(x, "steady_corrected.csv", &d, err, errsz) : 0;
 done:
   st_diagram_free(&d);
@@ -382,6 +384,7 @@ int analysis_run_exact(analysis_ctx *x, char *err, size_t errsz) {
       analysis_warn(x->res, "exact: the %s orbit at sigma1 = %.8g could not be described (events.csv: nan)",
                     m->ev[e].kind, m->ev[e].sigma1);
   m->done = 1;
+  snprintf(m->how, sizeof m->how, "shooting + pseudo-arclength continuation (CVODE rtol %.2g)", c->analysis.shoot_rtol);
   rc = x->outdir ? write_exact_csv(x, &fr, err, errsz) : 0;
   if (rc == 0 && c->analysis.n_exact_at > 0) rc = analysis_exact_at_write(x, s, &fr, err, errsz);
   goto done;
