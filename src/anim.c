@@ -25,6 +25,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "buf.h"
 #include "fs.h"
 #include "log.h"
 #include "pngio.h"
@@ -82,7 +83,8 @@ static int check_picture(const cp_anim_opts *o, char *err, size_t errsz) {
 int anim_check(const cp_anim_opts *o, long n, const char *outdir, char *err, size_t errsz) {
   double raw = (double)o->width * (double)o->height * 3, est;
   struct statvfs vfs;
-  char probe[1024];
+  cp_str probe = {0};
+  int rc = -1;
   if (check_picture(o, err, errsz) != 0) return -1;
   if (!(o->fps > 0) || !isfinite(o->fps)) {
     snprintf(err, errsz, "animation: fps must be > 0 (got %g)", o->fps);
@@ -101,25 +103,33 @@ int anim_check(const cp_anim_opts *o, long n, const char *outdir, char *err, siz
     return -1;
   }
   /* free space where the frames go (the nearest existing parent directory) */
-  snprintf(probe, sizeof probe, "%s", outdir);
-  while (statvfs(probe, &vfs) != 0) {
-    char *slash = strrchr(probe, '/');
-    if (!slash || slash == probe) {
-      snprintf(probe, sizeof probe, "%s", slash == probe ? "/" : ".");
-      if (statvfs(probe, &vfs) != 0) {
-        snprintf(err, errsz, "statvfs: %s: %s", probe, strerror(errno));
-        return -1;
+  if (str_add(&probe, outdir) != 0) {
+    snprintf(err, errsz, "animation: out of memory");
+    return -1;
+  }
+  while (statvfs(probe.s, &vfs) != 0) {
+    char *slash = strrchr(probe.s, '/');
+    if (!slash || slash == probe.s) {
+      const char *top = slash == probe.s ? "/" : ".";
+      str_clear(&probe);
+      if (str_add(&probe, top) != 0 || statvfs(probe.s, &vfs) != 0) {
+        snprintf(err, errsz, "statvfs: %s: %s", top, strerror(errno));
+        goto done;
       }
       break;
     }
     *slash = '\0';
+    probe.len = (size_t)(slash - probe.s);
   }
   if (!o->force && est > 0.9 * (double)vfs.f_bavail * (double)vfs.f_frsize) {
     snprintf(err, errsz, "animation: %ld frames need about %.2f GB but %s has %.2f GB free; set force to try anyway",
-             n, est / 1e9, probe, (double)vfs.f_bavail * (double)vfs.f_frsize / 1e9);
-    return -1;
+             n, est / 1e9, probe.s, (double)vfs.f_bavail * (double)vfs.f_frsize / 1e9);
+    goto done;
   }
-  return 0;
+  rc = 0;
+done:
+  str_free(&probe);
+  return rc;
 }
 
 /* ---- the pipeline ---------------------------------------------------------- */
@@ -169,10 +179,11 @@ int anim_frame_name(char *out, size_t n, long i) {
   return k < 0 || (size_t)k >= n ? -1 : 0;
 }
 
-static int frame_path(char *out, size_t n, const char *dir, long i) {
+/* dir/frame_NNNNNN.png into out (replacing its text); 0 or -1 */
+static int frame_path(cp_str *out, const char *dir, long i) {
   char name[32];
   if (anim_frame_name(name, sizeof name, i) != 0) return -1;
-  return fs_join(out, n, dir, name);
+  return str_path(out, dir, name);
 }
 
 static void *worker_main(void *arg) {
@@ -182,6 +193,7 @@ static void *worker_main(void *arg) {
   cp_post *post = render_post_create(p->o, err, sizeof err);
   cp_png_enc *enc = post ? cp_png_enc_create(&po, err, sizeof err) : NULL;
   size_t stride = 0;
+  cp_str path = {0};
   /* the frame is post-processed straight into the PNG scanlines: no copy */
   uint8_t *out = enc ? cp_png_enc_rows(enc, p->o->width, p->o->height, &stride) : NULL;
   if (!post || !enc || !out) {
@@ -195,7 +207,6 @@ static void *worker_main(void *arg) {
   for (;;) {
     int s;
     long i;
-    char path[1100];
     double t0, t1, t2;
     /* take the oldest filled slot */
     pthread_mutex_lock(&p->mu);
@@ -222,14 +233,14 @@ static void *worker_main(void *arg) {
     p->freelist[p->nfree++] = s;
     pthread_cond_broadcast(&p->cv);
     pthread_mutex_unlock(&p->mu);
-    if (frame_path(path, sizeof path, p->outdir, i) != 0) {
-      snprintf(err, sizeof err, "animation: output path too long: %s", p->outdir);
+    if (frame_path(&path, p->outdir, i) != 0) {
+      snprintf(err, sizeof err, "animation: out of memory for a frame path in %s", p->outdir);
       pthread_mutex_lock(&p->mu);
       fail_locked(p, err);
       pthread_mutex_unlock(&p->mu);
       break;
     }
-    if (cp_png_enc_write_rows(enc, path, p->o->width, p->o->height, err, sizeof err) != 0) {
+    if (cp_png_enc_write_rows(enc, path.s, p->o->width, p->o->height, err, sizeof err) != 0) {
       pthread_mutex_lock(&p->mu);
       fail_locked(p, err);
       pthread_mutex_unlock(&p->mu);
@@ -245,6 +256,7 @@ static void *worker_main(void *arg) {
     pthread_cond_broadcast(&p->cv);
     pthread_mutex_unlock(&p->mu);
   }
+  str_free(&path);
   render_post_destroy(post);
   cp_png_enc_destroy(enc);
   return NULL;
@@ -373,12 +385,13 @@ int anim_write_frames(const cp_anim_opts *o, const cp_scene *s, const cp_frame *
   if (tty) progress(p.completed, n, t0, 1);
   /* frames of an earlier, longer run would be mistaken for this one's */
   {
-    char path[1100];
+    cp_str path = {0};
     long stale = 0;
-    for (long i = n; frame_path(path, sizeof path, outdir, i) == 0 && fs_exists(path); i++) {
-      if (unlink(path) != 0) break;
+    for (long i = n; frame_path(&path, outdir, i) == 0 && fs_exists(path.s); i++) {
+      if (unlink(path.s) != 0) break;
       stale++;
     }
+    str_free(&path);
     if (stale) log_info("render", "removed %ld stale frames numbered past %ld in %s", stale, n, outdir);
   }
   rc = 0;
@@ -402,10 +415,11 @@ int anim_write_frames(const cp_anim_opts *o, const cp_scene *s, const cp_frame *
 cleanup:
   /* on failure: no frame of this run stays behind */
   if (rc != 0 && p.written) {
-    char path[1100];
+    cp_str path = {0};
     long removed = 0;
     for (long i = 0; i < n; i++)
-      if (p.written[i] && frame_path(path, sizeof path, outdir, i) == 0 && unlink(path) == 0) removed++;
+      if (p.written[i] && frame_path(&path, outdir, i) == 0 && unlink(path.s) == 0) removed++;
+    str_free(&path);
     if (removed) log_warn("render", "removed the %ld frames written before the failure", removed);
   }
   render_destroy(r);
@@ -571,57 +585,61 @@ done:
  * from "failed") */
 static int have_program(const char *name) {
   const char *path = getenv("PATH");
-  char buf[1200];
-  while (path && *path) {
+  cp_str buf = {0};
+  int found = 0;
+  while (path && *path && !found) {
     const char *c = strchr(path, ':');
     size_t len = c ? (size_t)(c - path) : strlen(path);
-    if (len > 0 && len < 1000) {
-      snprintf(buf, sizeof buf, "%.*s/%s", (int)len, path, name);
-      if (access(buf, X_OK) == 0) return 1;
-    }
+    str_clear(&buf);
+    if (len > 0 && len < 100000 && str_addf(&buf, "%.*s/%s", (int)len, path, name) == 0)
+      found = access(buf.s, X_OK) == 0;
     path = c ? c + 1 : NULL;
   }
-  return 0;
+  str_free(&buf);
+  return found;
 }
 
 int anim_make_video(const char *outdir, double fps, const char *path, char *err, size_t errsz) {
-  char pattern[1100], rate[32], tmp[1100];
+  char rate[32];
+  cp_str pattern = {0}, tmp = {0};
   const char *slash = strrchr(path, '/');
   pid_t pid;
-  int status = 0, e;
+  int status = 0, e, rc = -1;
   if (!have_program("ffmpeg")) {
     snprintf(err, errsz, "ffmpeg is not installed: no video made (the PNG frames are in %s)", outdir);
     return 1;
   }
-  if (!(fps > 0) || fs_join(pattern, sizeof pattern, outdir, ANIM_FRAME_PATTERN) != 0) {
-    snprintf(err, errsz, "video: bad fps %g or frame path", fps);
-    return -1;
+  /* the frames, and a temporary sibling of path renamed when ffmpeg succeeds */
+  if (!(fps > 0) || str_path(&pattern, outdir, ANIM_FRAME_PATTERN) != 0 ||
+      (slash ? str_addf(&tmp, "%.*s/.%s.tmp.%ld.mp4", (int)(slash - path), path, slash + 1, (long)getpid())
+             : str_addf(&tmp, ".%s.tmp.%ld.mp4", path, (long)getpid())) != 0) {
+    snprintf(err, errsz, "video: bad fps %g, or out of memory", fps);
+    goto done;
   }
-  /* temporary sibling, renamed when ffmpeg succeeds */
-  if (slash)
-    snprintf(tmp, sizeof tmp, "%.*s/.%s.tmp.%ld.mp4", (int)(slash - path), path, slash + 1, (long)getpid());
-  else
-    snprintf(tmp, sizeof tmp, ".%s.tmp.%ld.mp4", path, (long)getpid());
   snprintf(rate, sizeof rate, "%.6g", fps);
   {
-    char *argv[] = {"ffmpeg", "-nostdin", "-y", "-loglevel", "error", "-framerate", rate, "-i", pattern,
-                    "-c:v", "libx264", "-pix_fmt", "yuv420p", "-crf", "18", "-f", "mp4", tmp, NULL};
+    char *argv[] = {"ffmpeg", "-nostdin", "-y", "-loglevel", "error", "-framerate", rate, "-i", pattern.s,
+                    "-c:v", "libx264", "-pix_fmt", "yuv420p", "-crf", "18", "-f", "mp4", tmp.s, NULL};
     e = posix_spawnp(&pid, "ffmpeg", NULL, NULL, argv, environ);
   }
   if (e != 0) {
     snprintf(err, errsz, "posix_spawnp(ffmpeg): %s", strerror(e));
-    return -1;
+    goto done;
   }
   if (waitpid(pid, &status, 0) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    unlink(tmp);
-    snprintf(err, errsz, "ffmpeg failed (status %d) encoding %s", status, pattern);
-    return -1;
+    unlink(tmp.s);
+    snprintf(err, errsz, "ffmpeg failed (status %d) encoding %s", status, pattern.s);
+    goto done;
   }
-  if (rename(tmp, path) != 0) {
-    snprintf(err, errsz, "rename %s -> %s: %s", tmp, path, strerror(errno));
-    unlink(tmp);
-    return -1;
+  if (rename(tmp.s, path) != 0) {
+    snprintf(err, errsz, "rename %s -> %s: %s", tmp.s, path, strerror(errno));
+    unlink(tmp.s);
+    goto done;
   }
   log_info("render", "video %s (%g frames/s)", path, fps);
-  return 0;
+  rc = 0;
+done:
+  str_free(&pattern);
+  str_free(&tmp);
+  return rc;
 }
