@@ -71,16 +71,30 @@ def run_rss(which, argv, cwd=None, cpu=False):
     return t1 - t0, ru.ru_maxrss / 1024.0, text
 
 
+CPU = {}  # label -> {"old": median CPU s, "new": ...} of the last paired() call
+
+
 def paired(argv_fn, n, rss=False):
-    """Median wall time of n alternating runs of old and new."""
+    """Median wall time of n alternating runs of old and new; their median
+    CPU seconds (user + sys) are left in CPU["last"] (wall is noisy on a
+    shared machine, CPU much less)."""
     res = {"old": [], "new": []}
+    cpu = {"old": [], "new": []}
     last = {}
     for i in range(n):
         for w in (("old", "new") if i % 2 == 0 else ("new", "old")):
-            t, m, text = run_rss(w, argv_fn(w, i))
+            t, m, text, c = run_rss(w, argv_fn(w, i), cpu=True)
             res[w].append(t)
+            cpu[w].append(c)
             last[w] = (m, text)
+    CPU["last"] = {w: statistics.median(cpu[w]) for w in cpu}
     return {w: statistics.median(res[w]) for w in res}, last
+
+
+def add_cpu(label, scale=1e3, unit="ms"):
+    """A row with the CPU seconds of the last paired() call."""
+    c = CPU["last"]
+    add(label, c["new"] * scale, c["old"] * scale, unit, "", None)
 
 
 def add(label, new, old, unit, goal, met, peer=None):
@@ -141,12 +155,15 @@ write(f"{tmp}/fig02_th.yaml", open(fig02).read().rstrip("\n") + "\nanalysis: {en
 med, _ = paired(lambda w, i: ["cartpend", "--version"], 11)
 add("cartpend --version", med["new"] * 1e3, med["old"] * 1e3, "ms", "< 10 ms and >= 8x faster",
     med["new"] < 0.010 and med["new"] <= med["old"] / 8)
+add_cpu("  the same, CPU (user + sys)")
 med, _ = paired(lambda w, i: ["cartpend", "check", fig02], 11)
 add("cartpend check fig02.yaml", med["new"] * 1e3, med["old"] * 1e3, "ms", "< 10 ms and >= 8x faster",
     med["new"] < 0.010 and med["new"] <= med["old"] / 8)
+add_cpu("  the same, CPU (user + sys)")
 med, _ = paired(lambda w, i: ["cartpend", "-q", "simulate", f"{tmp}/one.yaml", "-o", f"{tmp}/sim-{w}"], 7)
 # the scipy process of issue 12 (solve_ivp, same case, whole process): 363 ms
 add("simulate one case (tau 0..200, rtol 1e-10)", med["new"] * 1e3, med["old"] * 1e3, "ms", "", None)
+add_cpu("  the same, CPU (user + sys)")
 add("simulate one case: against the scipy process (363 ms)", med["new"] * 1e3, 0.0, "ms",
     "<= 0.1 x scipy (36.3 ms)", med["new"] <= 0.0363, peer=("scipy", 363.0))
 
@@ -295,14 +312,16 @@ add("  sweep jump locations (sigma1 intervals) identical", 1.0 if same else 0.0,
 cold = {"old": [], "new": []}
 warm = {"old": [], "new": []}
 warm_cpu = {}
+cold_cpu = {}
 stg = {}
 rss_paper = {}
 for i in range(SLOW if not args.quick else 1):
     for w in (("old", "new") if i % 2 == 0 else ("new", "old")):
         out = f"{tmp}/paper-{w}"
         shutil.rmtree(out, ignore_errors=True)
-        t, m, text = run_rss(w, ["cartpend", "run", "-o", out])
+        t, m, text, c = run_rss(w, ["cartpend", "run", "-o", out], cpu=True)
         cold[w].append(t)
+        cold_cpu.setdefault(w, []).append(c)
         rss_paper[w] = max(rss_paper.get(w, 0.0), m)
         stg.setdefault(w, []).append(stage_totals(text))
         t, m, text, c = run_rss(w, ["cartpend", "run", "-o", out], cpu=True)
@@ -310,6 +329,8 @@ for i in range(SLOW if not args.quick else 1):
         warm_cpu.setdefault(w, []).append(c)
 c_old, c_new = statistics.median(cold["old"]), statistics.median(cold["new"])
 add("paper job cold (cartpend run, empty OUT)", c_new, c_old, "s", "< 10 s", c_new < 10.0)
+add("  cold, CPU seconds (user + sys, all threads)", statistics.median(cold_cpu["new"]),
+    statistics.median(cold_cpu["old"]), "s", "2 cores: >= half of it in wall", None)
 for k in ("simulate", "analyse", "figures", "frames"):
     vo = statistics.median(s.get(k, 0.0) for s in stg["old"])
     vn = statistics.median(s.get(k, 0.0) for s in stg["new"])
@@ -367,6 +388,7 @@ add("peak RSS, 1000-frame render 1280x720", rssf["new"], rssf["old"], "MiB", "st
 med, _ = paired(lambda w, i: ["cartpend", "-q", "plot", f"{tmp}/fig02_plot.yaml", "--formats", "png,pdf", "--dpi", "300", "-o",
                               f"{tmp}/plot-{w}-{i}"], 5)
 add("plot fig02, asymptotics on (3 cases, PNG 300 dpi + PDF)", med["new"], med["old"], "s", "", None)
+add_cpu("  the same, CPU (user + sys, all threads)", 1.0, "s")
 # issue 12's job: 3 cases + the 2x2 time-history figure, PNG 300 dpi + PDF,
 # against matplotlib drawing it (0.78 s); the release cannot switch the
 # analysis off, so this row has no old figure
@@ -396,7 +418,8 @@ for label, n, o, unit, goal, met, peer in rows:
     else:
         ref, ratio = (fmt(o), f"{n / o:.3f}") if o else ("", "")
     ms = "" if met is None else ("yes" if met else "NO")
-    print(f"| {label:<{W}} | {fmt(n):>10} | {ref:>17} | {ratio:>6} | {ms:<4} | {goal:<34} |")
+    cell = label.replace("|", "\\|")  # a Markdown table: |x| inside a cell escaped
+    print(f"| {cell:<{W}} | {fmt(n):>10} | {ref:>17} | {ratio:>6} | {ms:<4} | {goal:<34} |")
 print()
 for n in notes:
     print("note:", n)
