@@ -13,6 +13,7 @@
 
 #include <cairo.h>
 #include <errno.h>
+#include <limits.h>
 #include <pango/pangocairo.h>
 #include <math.h>
 #include <pthread.h>
@@ -83,8 +84,6 @@ static int check_picture(const cp_anim_opts *o, char *err, size_t errsz) {
 int anim_check(const cp_anim_opts *o, long n, const char *outdir, char *err, size_t errsz) {
   double raw = (double)o->width * (double)o->height * 3, est;
   struct statvfs vfs;
-  cp_str probe = {0};
-  int rc = -1;
   if (check_picture(o, err, errsz) != 0) return -1;
   if (!(o->fps > 0) || !isfinite(o->fps)) {
     snprintf(err, errsz, "animation: fps must be > 0 (got %g)", o->fps);
@@ -103,32 +102,31 @@ int anim_check(const cp_anim_opts *o, long n, const char *outdir, char *err, siz
     return -1;
   }
   /* free space where the frames go (the nearest existing parent directory) */
-  if (str_add(&probe, outdir) != 0) {
+  char *probe = strdup(outdir);
+  if (!probe) {
     snprintf(err, errsz, "animation: out of memory");
     return -1;
   }
-  while (statvfs(probe.s, &vfs) != 0) {
-    char *slash = strrchr(probe.s, '/');
-    if (!slash || slash == probe.s) {
-      const char *top = slash == probe.s ? "/" : ".";
-      str_clear(&probe);
-      if (str_add(&probe, top) != 0 || statvfs(probe.s, &vfs) != 0) {
-        snprintf(err, errsz, "statvfs: %s: %s", top, strerror(errno));
-        goto done;
+  int rc = 0;
+  while (statvfs(probe, &vfs) != 0) {
+    char *slash = strrchr(probe, '/');
+    if (!slash || slash == probe) {
+      /* probe has room for "/" or ".": it held at least one character */
+      strcpy(probe, slash == probe ? "/" : ".");
+      if (statvfs(probe, &vfs) != 0) {
+        snprintf(err, errsz, "statvfs: %s: %s", probe, strerror(errno));
+        rc = -1;
       }
       break;
     }
     *slash = '\0';
-    probe.len = (size_t)(slash - probe.s);
   }
-  if (!o->force && est > 0.9 * (double)vfs.f_bavail * (double)vfs.f_frsize) {
+  if (rc == 0 && !o->force && est > 0.9 * (double)vfs.f_bavail * (double)vfs.f_frsize) {
     snprintf(err, errsz, "animation: %ld frames need about %.2f GB but %s has %.2f GB free; set force to try anyway",
-             n, est / 1e9, probe.s, (double)vfs.f_bavail * (double)vfs.f_frsize / 1e9);
-    goto done;
+             n, est / 1e9, probe, (double)vfs.f_bavail * (double)vfs.f_frsize / 1e9);
+    rc = -1;
   }
-  rc = 0;
-done:
-  str_free(&probe);
+  free(probe);
   return rc;
 }
 
@@ -179,9 +177,9 @@ int anim_frame_name(char *out, size_t n, long i) {
   return k < 0 || (size_t)k >= n ? -1 : 0;
 }
 
-/* dir/frame_NNNNNN.png into out (replacing its text); 0 or -1 */
+/* dir/<frame i's name> into out; -1 for a bad index or out of memory */
 static int frame_path(cp_str *out, const char *dir, long i) {
-  char name[32];
+  char name[32]; /* "frame_" + at most 8 digits + ".png" */
   if (anim_frame_name(name, sizeof name, i) != 0) return -1;
   return str_path(out, dir, name);
 }
@@ -193,7 +191,6 @@ static void *worker_main(void *arg) {
   cp_post *post = render_post_create(p->o, err, sizeof err);
   cp_png_enc *enc = post ? cp_png_enc_create(&po, err, sizeof err) : NULL;
   size_t stride = 0;
-  cp_str path = {0};
   /* the frame is post-processed straight into the PNG scanlines: no copy */
   uint8_t *out = enc ? cp_png_enc_rows(enc, p->o->width, p->o->height, &stride) : NULL;
   if (!post || !enc || !out) {
@@ -204,6 +201,7 @@ static void *worker_main(void *arg) {
     cp_png_enc_destroy(enc);
     return NULL;
   }
+  cp_str path = {0};
   for (;;) {
     int s;
     long i;
@@ -587,11 +585,11 @@ static int have_program(const char *name) {
   const char *path = getenv("PATH");
   cp_str buf = {0};
   int found = 0;
-  while (path && *path && !found) {
+  while (!found && path && *path) {
     const char *c = strchr(path, ':');
     size_t len = c ? (size_t)(c - path) : strlen(path);
     str_clear(&buf);
-    if (len > 0 && len < 100000 && str_addf(&buf, "%.*s/%s", (int)len, path, name) == 0)
+    if (len > 0 && len <= INT_MAX && str_addf(&buf, "%.*s/%s", (int)len, path, name) == 0)
       found = access(buf.s, X_OK) == 0;
     path = c ? c + 1 : NULL;
   }
@@ -601,7 +599,6 @@ static int have_program(const char *name) {
 
 int anim_make_video(const char *outdir, double fps, const char *path, char *err, size_t errsz) {
   char rate[32];
-  cp_str pattern = {0}, tmp = {0};
   const char *slash = strrchr(path, '/');
   pid_t pid;
   int status = 0, e, rc = -1;
@@ -609,17 +606,22 @@ int anim_make_video(const char *outdir, double fps, const char *path, char *err,
     snprintf(err, errsz, "ffmpeg is not installed: no video made (the PNG frames are in %s)", outdir);
     return 1;
   }
-  /* the frames, and a temporary sibling of path renamed when ffmpeg succeeds */
-  if (!(fps > 0) || str_path(&pattern, outdir, ANIM_FRAME_PATTERN) != 0 ||
-      (slash ? str_addf(&tmp, "%.*s/.%s.tmp.%ld.mp4", (int)(slash - path), path, slash + 1, (long)getpid())
-             : str_addf(&tmp, ".%s.tmp.%ld.mp4", path, (long)getpid())) != 0) {
-    snprintf(err, errsz, "video: bad fps %g, or out of memory", fps);
+  cp_str pat = {0}, tmps = {0};
+  if (!(fps > 0)) {
+    snprintf(err, errsz, "video: bad fps %g", fps);
+    return -1;
+  }
+  /* the frames, and a temporary sibling renamed when ffmpeg succeeds */
+  if (str_path(&pat, outdir, ANIM_FRAME_PATTERN) != 0 ||
+      (slash ? str_addf(&tmps, "%.*s/.%s.tmp.%ld.mp4", (int)(slash - path), path, slash + 1, (long)getpid())
+             : str_addf(&tmps, ".%s.tmp.%ld.mp4", path, (long)getpid())) != 0) {
+    snprintf(err, errsz, "video: out of memory");
     goto done;
   }
   snprintf(rate, sizeof rate, "%.6g", fps);
   {
-    char *argv[] = {"ffmpeg", "-nostdin", "-y", "-loglevel", "error", "-framerate", rate, "-i", pattern.s,
-                    "-c:v", "libx264", "-pix_fmt", "yuv420p", "-crf", "18", "-f", "mp4", tmp.s, NULL};
+    char *argv[] = {"ffmpeg", "-nostdin", "-y", "-loglevel", "error", "-framerate", rate, "-i", pat.s,
+                    "-c:v", "libx264", "-pix_fmt", "yuv420p", "-crf", "18", "-f", "mp4", tmps.s, NULL};
     e = posix_spawnp(&pid, "ffmpeg", NULL, NULL, argv, environ);
   }
   if (e != 0) {
@@ -627,19 +629,19 @@ int anim_make_video(const char *outdir, double fps, const char *path, char *err,
     goto done;
   }
   if (waitpid(pid, &status, 0) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    unlink(tmp.s);
-    snprintf(err, errsz, "ffmpeg failed (status %d) encoding %s", status, pattern.s);
+    unlink(tmps.s);
+    snprintf(err, errsz, "ffmpeg failed (status %d) encoding %s", status, pat.s);
     goto done;
   }
-  if (rename(tmp.s, path) != 0) {
-    snprintf(err, errsz, "rename %s -> %s: %s", tmp.s, path, strerror(errno));
-    unlink(tmp.s);
+  if (rename(tmps.s, path) != 0) {
+    snprintf(err, errsz, "rename %s -> %s: %s", tmps.s, path, strerror(errno));
+    unlink(tmps.s);
     goto done;
   }
   log_info("render", "video %s (%g frames/s)", path, fps);
   rc = 0;
 done:
-  str_free(&pattern);
-  str_free(&tmp);
+  str_free(&pat);
+  str_free(&tmps);
   return rc;
 }

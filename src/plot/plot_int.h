@@ -46,6 +46,7 @@ typedef struct {
   double x;
   char *label;
   pl_style st;
+  int labelled; /* the last save drew its label */
 } vline;
 
 typedef struct {
@@ -193,6 +194,10 @@ int pli_valid_x(double x);
 void pli_panel_name(const pl_axes *a, char *out, size_t n);
 /* Data segments and marker lines crossing box b (pt). */
 long pli_legend_hits(const pl_axes *a, const double b[4], double colw);
+/* What a marker-line label at box b beside its line at X would cover: 1000
+ * per curve segment, marker or arrow within a point of b, 1 per other marker
+ * line it crosses. */
+long pli_vlabel_hits(const pl_axes *a, const double b[4], double colw, double X);
 
 /* ---- layout (plot_layout.c) ---------------------------------------------- */
 
