@@ -70,6 +70,8 @@ typedef struct {
   int hb;                 /* harmonic balance of the full equations (hb.h) beside shooting */
   char fold2p[8];         /* second parameter of the fold and NS curves (fold2p.h; "" none) */
   double fold2p_range[2]; /* its range ([0, 0]: q/4 .. 3q of the case's value) */
+  int wide;               /* also the exact response over both coupled linear frequencies (analysis/wide.c) */
+  double wide_range[2];   /* its sigma1 window ([0, 0]: from the linear frequencies) */
   double shoot_rtol, shoot_atol; /* CVODE tolerances of one shooting period (exact, sweeps, exact_at) */
   double shoot_tol;       /* |y(T) - y(0)|_inf accepted as periodic (Newton, continuation corrector) */
   int shoot_samples;      /* samples per period for harmonics, peak-to-peak and sampled orbits */
@@ -77,6 +79,7 @@ typedef struct {
   double exact_at[CP_EXACT_AT_MAX]; /* sigma1 values of exact_at.csv (n_exact_at of them) */
   int n_exact_at;
   int exact_at_orbits;    /* also exact_at_orbits.csv: each orbit sampled over its period */
+  int accuracy_slopes;    /* the accuracy row also fits the error slopes in f (modal_cmp.h mc_slopes) */
 } cp_analysis_opts;
 
 /* Animation and still-frame options. */

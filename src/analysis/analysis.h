@@ -20,6 +20,8 @@
  *   hb         periodic orbits by harmonic balance, H by a convergence test,
  *              Floquet stability, events checked against exact's (hb.h,
  *              docs/theory.md §9);                                  hb_frc.csv
+ *   wide       the exact response (harmonic balance) over a window holding both
+ *              coupled linear frequencies (wide.c);                exact_wide.csv
  *   fold2p     fold and Neimark-Sacker curves in (sigma1, analysis.fold2p),
  *              cusps (fold2p.h, docs/theory.md §10);  folds_2p.csv, ns_2p.csv
  *   exact_at   exact periodic orbits at the sigma1 of analysis.exact_at (with
@@ -53,6 +55,7 @@ typedef enum {
   ANALYSIS_EXACT,
   ANALYSIS_SWEEPS,
   ANALYSIS_HB,
+  ANALYSIS_WIDE,
   ANALYSIS_FOLD2P,
   ANALYSIS_EXACT_AT,
   ANALYSIS_EVENTS,
@@ -125,6 +128,11 @@ typedef struct {
   double err_peak_a;          /*   |peak a - exact peak a| / exact peak a */
   double err_window_a;        /*   largest relative error of a over the window (md_lines_max_relerr) */
   double err_fold;            /*   largest distance of an exact fold to the nearest fold (NaN: exact has none) */
+  double slope_peak_a, slope_fold; /*   log-log slopes of the peak-a and fold errors against f over four
+                               *   rescaled parameter sets (analysis.accuracy_slopes; NaN: no fit) */
+  double slope_f[2];          /*   the largest and smallest f of that fit (0, 0: not attempted) */
+  char how[96];               /* what exactly computed the branches, for studies and pages ("harmonic
+                               * balance, H = 19 odd harmonics", "shooting + continuation", ...; "" unset) */
 } analysis_out;
 
 /* Everything the figures and the report need.  Free with analysis_result_free. */

@@ -146,7 +146,7 @@ done:
 }
 
 /* first-harmonic amplitudes of an event's orbit X */
-static int hb_event_amps(void *user, const double *X, double *a, double *b) {
+int hb_event_amps(void *user, const double *X, double *a, double *b) {
   const hb *h = user;
   double c, s;
   hb_coef(h, X, 0, 1, &c, &s);
@@ -170,6 +170,8 @@ int analysis_run_hb(analysis_ctx *x, char *err, size_t errsz) {
     rc = oom(err, errsz, "harmonic balance");
   } else {
     m->done = 1;
+    snprintf(m->how, sizeof m->how, "harmonic balance, odd harmonics up to H = %d (|amp(H) - amp(H+4)| = %.2g)", H,
+             hc.err);
     check_against_exact(x, m, H);
     if (x->outdir) rc = write_hb_csv(x, &fr, &hc, H, err, errsz);
   }
