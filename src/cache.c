@@ -7,6 +7,7 @@
 #include <nettle/sha2.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <search.h>
 #include <string.h>
 #include <sys/stat.h>
 
@@ -46,7 +47,49 @@ void cache_entry_init(cache_entry *e, const char *key) {
   snprintf(e->key, sizeof e->key, "%s", key);
 }
 
+/* Inodes already seen, in a tsearch tree (the report hard-links data files
+ * into its page folders, and a study has thousands: a linear scan per file
+ * would be quadratic in the number of files). */
+typedef struct {
+  uint64_t dev, ino;
+  size_t idx; /* the first file with this inode */
+} inode_key;
+
+static int inode_cmp(const void *a, const void *b) {
+  const inode_key *x = a, *y = b;
+  if (x->dev != y->dev) return x->dev < y->dev ? -1 : 1;
+  return x->ino < y->ino ? -1 : x->ino > y->ino;
+}
+
+/* The index of the first file seen with (dev, ino), or idx after adding it
+ * as that file; SIZE_MAX when out of memory. */
+static size_t inode_seen(void **root, uint64_t dev, uint64_t ino, size_t idx) {
+  inode_key *k = malloc(sizeof *k);
+  if (!k) return SIZE_MAX;
+  *k = (inode_key){dev, ino, idx};
+  inode_key **got = tsearch(k, root, inode_cmp);
+  if (!got) {
+    free(k);
+    return SIZE_MAX;
+  }
+  if (*got != k) free(k);
+  return (*got)->idx;
+}
+
+static void inodes_free(void **root) {
+  while (*root) {
+    inode_key *k = *(inode_key **)*root;
+    tdelete(k, root, inode_cmp);
+    free(k);
+  }
+}
+
+static int64_t mtime_ns(const struct stat *st) {
+  return (int64_t)st->st_mtim.tv_sec * 1000000000 + (int64_t)st->st_mtim.tv_nsec;
+}
+
 void cache_entry_free(cache_entry *e) {
+  inodes_free(&e->inodes);
   for (size_t i = 0; i < e->nfile; i++) free(e->files[i].path);
   free(e->files);
   memset(e, 0, sizeof *e);
@@ -94,9 +137,12 @@ int cache_add_file(cache_entry *e, const char *root, const char *rel, char *err,
   }
   f->dev = (uint64_t)st.st_dev;
   f->ino = (uint64_t)st.st_ino;
-  /* the report hard-links data files into its page folders: hash each inode once */
-  size_t k = 0;
-  while (k < e->nfile && !(e->files[k].dev == f->dev && e->files[k].ino == f->ino)) k++;
+  f->mtime_ns = mtime_ns(&st);
+  size_t k = inode_seen(&e->inodes, f->dev, f->ino, e->nfile);
+  if (k == SIZE_MAX) {
+    cp_errf(err, errsz, "cache: out of memory");
+    goto done;
+  }
   if (k < e->nfile) {
     f->size = e->files[k].size;
     memcpy(f->sha256, e->files[k].sha256, sizeof f->sha256);
@@ -154,8 +200,8 @@ int cache_add_dir(cache_entry *e, const char *root, char *err, size_t errsz) {
   return rc;
 }
 
-/* Manifest: "key <hex>" then one "file <size> <sha256> <path>" per line (the
- * path last: it may hold spaces, never a newline). */
+/* Manifest: "key <hex>" then one "file <size> <mtime_ns> <sha256> <path>" per
+ * line (the path last: it may hold spaces, never a newline). */
 static int by_path(const void *a, const void *b) {
   return strcmp((*(const cache_file *const *)a)->path, (*(const cache_file *const *)b)->path);
 }
@@ -169,7 +215,8 @@ int cache_store(const cache_entry *e, const char *root, const char *manifest, ch
   if (ord) qsort(ord, e->nfile, sizeof *ord, by_path);
   for (size_t i = 0; i < e->nfile && rc == 0; i++) {
     if (!strcmp(ord[i]->path, manifest)) continue;
-    rc = str_addf(&t, "file %" PRIu64 " %s %s\n", ord[i]->size, ord[i]->sha256, ord[i]->path);
+    rc = str_addf(&t, "file %" PRIu64 " %" PRId64 " %s %s\n", ord[i]->size, ord[i]->mtime_ns, ord[i]->sha256,
+                  ord[i]->path);
   }
   free(ord);
   if (rc == 0) rc = str_path(&p, root, manifest);
@@ -188,16 +235,22 @@ int cache_lookup(const char *root, const char *manifest, const char *key, cache_
   size_t len = 0;
   memset(e, 0, sizeof *e);
   int ok = str_path(&p, root, manifest) == 0 && fs_read_all(p.s, &text, &len, err, sizeof err) == 0;
+  struct stat mst;
+  int64_t stored = ok && stat(p.s, &mst) == 0 ? mtime_ns(&mst) : 0;
   str_free(&p);
   if (!ok) return 0;
   char *save = NULL;
   char *line = strtok_r(text, "\n", &save);
   ok = line && !strncmp(line, "key ", 4) && !strcmp(line + 4, key) && key[0];
-  if (ok) cache_entry_init(e, key);
+  if (ok) {
+    cache_entry_init(e, key);
+    e->stored_ns = stored;
+  }
   while (ok && (line = strtok_r(NULL, "\n", &save)) != NULL) {
     cache_file f = {0};
     int at = 0;
-    ok = sscanf(line, "file %" SCNu64 " %64s %n", &f.size, f.sha256, &at) == 2 && at > 0 && line[at] &&
+    ok = sscanf(line, "file %" SCNu64 " %" SCNd64 " %64s %n", &f.size, &f.mtime_ns, f.sha256, &at) == 3 && at > 0 &&
+         line[at] &&
          strstr(line + at, "..") == NULL && line[at] != '/';
     if (ok && buf_grow((void **)&e->files, &e->cap, e->nfile + 1, sizeof *e->files) == 0 &&
         (f.path = strdup(line + at)) != NULL)
@@ -211,12 +264,7 @@ int cache_lookup(const char *root, const char *manifest, const char *key, cache_
 }
 
 int cache_verify(const cache_entry *e, const char *root, char *err, size_t errsz) {
-  /* hard links of one file (data and page folder) are read once */
-  struct { uint64_t dev, ino; } *seen = calloc(e->nfile + 1, sizeof *seen);
-  if (!seen) {
-    cp_errf(err, errsz, "cache: out of memory");
-    return -1;
-  }
+  void *seen = NULL; /* hard links of one file (data and page folder) are read once */
   int rc = 0;
   for (size_t i = 0; i < e->nfile && rc == 0; i++) {
     const cache_file *f = &e->files[i];
@@ -235,22 +283,22 @@ int cache_verify(const cache_entry *e, const char *root, char *err, size_t errsz
       cp_errf(err, errsz, "cache: %s has %" PRIu64 " bytes, %" PRIu64 " when it was stored", f->path,
               (uint64_t)st.st_size, f->size);
       rc = -1;
-    } else {
-      seen[i].dev = (uint64_t)st.st_dev;
-      seen[i].ino = (uint64_t)st.st_ino;
-      while (k < i && !(seen[k].dev == seen[i].dev && seen[k].ino == seen[i].ino)) k++;
-      if (k < i && strcmp(e->files[k].sha256, f->sha256) == 0) {
-        /* a link of a file verified above */
-      } else if (sha256_file(p.s, &size, sha, err, errsz) != 0) {
-        rc = -1;
-      } else if (size != f->size || strcmp(sha, f->sha256) != 0) {
-        cp_errf(err, errsz, "cache: %s differs from the checksum recorded when it was stored", f->path);
-        rc = -1;
-      }
+    } else if (f->mtime_ns != 0 && mtime_ns(&st) == f->mtime_ns && f->mtime_ns < e->stored_ns) {
+      /* untouched since it was stored (quick check, see cache.h) */
+    } else if ((k = inode_seen(&seen, (uint64_t)st.st_dev, (uint64_t)st.st_ino, i)) == SIZE_MAX) {
+      cp_errf(err, errsz, "cache: out of memory");
+      rc = -1;
+    } else if (k < i && strcmp(e->files[k].sha256, f->sha256) == 0) {
+      /* a link of a file verified above */
+    } else if (sha256_file(p.s, &size, sha, err, errsz) != 0) {
+      rc = -1;
+    } else if (size != f->size || strcmp(sha, f->sha256) != 0) {
+      cp_errf(err, errsz, "cache: %s differs from the checksum recorded when it was stored", f->path);
+      rc = -1;
     }
     str_free(&p);
   }
-  free(seen);
+  inodes_free(&seen);
   return rc;
 }
 

@@ -4,7 +4,7 @@
  * figures and its cases' raw data; the API is the same for one case) stored
  * under a report folder: a manifest listing the key it was computed under
  * and every file it consists of (path relative to the folder, size,
- * SHA-256).  The key is the SHA-256 of everything that changes the outputs:
+ * modification time, SHA-256).  The key is the SHA-256 of everything that changes the outputs:
  * the case file's bytes, this program (the SHA-256 of its executable) and
  * the output options.
  *
@@ -17,8 +17,12 @@
  *   cache_add_tree(&e, root, "fig02", err, errsz);   (and cache_add_file)
  *   cache_store(&e, root, "fig02/.cache", err, errsz);
  *
- * Reuse checks every file's size and SHA-256 against the manifest (a file
- * that changed or vanished is a miss: the entry is recomputed). */
+ * Reuse checks every file's size against the manifest, and its SHA-256
+ * unless its modification time is the one recorded (rsync's quick check: a
+ * warm run then reads no file; a copy, an edit or a restore changes the time
+ * and is hashed; as in git, a time not older than the manifest's own is not
+ * trusted, since file times are coarser than a write).  A file that changed or vanished is a miss: the entry is
+ * recomputed; `--force` recomputes regardless. */
 #ifndef CP_CACHE_H
 #define CP_CACHE_H
 
@@ -31,6 +35,7 @@
 typedef struct {
   char *path;              /* relative to the entry's root folder */
   uint64_t size;           /* bytes */
+  int64_t mtime_ns;        /* modification time when stored, ns since the epoch; 0: unknown (hash it) */
   char sha256[CACHE_HEX];  /* of its contents */
   uint64_t dev, ino;       /* where it was read (a hard link to a file already hashed is not read again); 0 when loaded */
 } cache_file;
@@ -40,6 +45,8 @@ typedef struct {
   char key[CACHE_HEX];
   cache_file *files;
   size_t nfile, cap;
+  void *inodes;            /* tsearch tree of the files' (dev, ino): each inode hashed once */
+  int64_t stored_ns;       /* the manifest's modification time when looked up; 0: unknown */
 } cache_entry;
 
 /* This program's identity: the SHA-256 of the running executable (computed

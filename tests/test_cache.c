@@ -3,10 +3,12 @@
  * sizes and SHA-256 (checked against nettle's, via fs_sha256_hex), a changed
  * or missing file makes reuse fail, hard-linked copies carry one checksum and
  * a manifest naming a path outside its root is refused. */
+#include <fcntl.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "cache.h"
@@ -95,6 +97,23 @@ int main(void) {
   CHECK(cache_link(&got, a, c, err, sizeof err) != 0);
   CHECK_STR_CONTAINS(err, "fig.csv");
   put(a, "g/fig.csv", "x,y\n1,2\n");
+  CHECK_MSG(cache_link(&got, a, c, err, sizeof err) == 0, "%s", err); /* the same bytes again: reused */
+
+  /* the same size, other bytes: caught by the checksum, since the edit moved
+   * the file's time; with the recorded time put back (an edit that hides
+   * itself) it is trusted only while that time is older than the manifest */
+  put(a, "g/fig.csv", "x,y\n9,9\n");
+  CHECK(cache_link(&got, a, c, err, sizeof err) != 0);
+  CHECK_STR_CONTAINS(err, "differs");
+  const cache_file *fc = find(&got, "g/fig.csv");
+  snprintf(path, sizeof path, "%s/g/fig.csv", a);
+  struct timespec ts[2] = {{0, UTIME_OMIT}, {(time_t)(fc->mtime_ns / 1000000000), (long)(fc->mtime_ns % 1000000000)}};
+  CHECK(utimensat(AT_FDCWD, path, ts, 0) == 0);
+  got.stored_ns = fc->mtime_ns; /* racy: the manifest written in the file's own tick */
+  CHECK(cache_link(&got, a, c, err, sizeof err) != 0);
+  got.stored_ns = fc->mtime_ns + 1;
+  CHECK(cache_link(&got, a, c, err, sizeof err) == 0); /* quick check: not read */
+  put(a, "g/fig.csv", "x,y\n1,2\n");
   snprintf(path, sizeof path, "%s/g.html", a);
   CHECK(unlink(path) == 0);
   CHECK(cache_link(&got, a, c, err, sizeof err) != 0);
@@ -103,10 +122,10 @@ int main(void) {
 
   /* a manifest pointing outside its root is not an entry */
   char bad[300];
-  snprintf(bad, sizeof bad, "key %s\nfile 3 %064d ../../etc/passwd\n", k1, 0);
+  snprintf(bad, sizeof bad, "key %s\nfile 3 1 %064d ../../etc/passwd\n", k1, 0);
   put(a, "h/.cache", bad);
   CHECK(cache_lookup(a, "h/.cache", k1, &got) == 0 && got.nfile == 0);
-  snprintf(bad, sizeof bad, "key %s\nfile 3 %064d /etc/passwd\n", k1, 0);
+  snprintf(bad, sizeof bad, "key %s\nfile 3 1 %064d /etc/passwd\n", k1, 0);
   put(a, "h/.cache", bad);
   CHECK(cache_lookup(a, "h/.cache", k1, &got) == 0);
   put(a, "h/.cache", "garbage\n");
