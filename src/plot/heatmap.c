@@ -192,9 +192,15 @@ static int axis_ticks(pl_axes *a, const hm_axis *ax, int scale, int is_x) {
   const char **lp = malloc((size_t)ax->n * sizeof *lp);
   int rc = -1;
   if (pos && lab && lp) {
+    /* one style an axis: where its largest value prints plainly, a small
+     * positive one does too (0.0002 beside 0.0042, not 2×10⁻⁴) */
+    double big = 0;
+    for (int i = 0; i < ax->n; i++) big = fmax(big, fabs(ax->v[i]));
+    int plain = big >= 1e-3 && big < 1e5;
     for (int i = 0; i < ax->n; i++) {
       pos[i] = hm_axis_coord(ax, scale, ax->v[i]);
-      pl_format_number(ax->v[i], 6, lab[i], PL_LABEL_MAX);
+      if (plain && ax->v[i] >= 1e-4 && ax->v[i] < 1e-3) snprintf(lab[i], PL_LABEL_MAX, "%.6g", ax->v[i]);
+      else pl_format_number(ax->v[i], 6, lab[i], PL_LABEL_MAX);
       lp[i] = lab[i];
     }
     rc = is_x ? pl_axes_set_xticks(a, pos, lp, ax->n) : pl_axes_set_yticks(a, pos, lp, ax->n);
