@@ -154,6 +154,30 @@ static void test_csv_fmt(void) {
     }
   }
   CHECK_MSG(bad == 0, "%d doubles not round-tripped or not shortest", bad);
+  /* csv_fmt's one-conversion path = the reference loop, byte for byte: random bit patterns (every
+   * exponent, subnormals), decimals of every size, halfway-looking and carrying digit strings */
+  int differ = 0;
+  char r[40];
+  for (int i = 0; i < 300000; i++) {
+    x ^= x << 13, x ^= x >> 7, x ^= x << 17;
+    double v;
+    switch (i % 6) {
+      case 0: {
+        unsigned long long bits = x;
+        memcpy(&v, &bits, sizeof v);
+        break;
+      }
+      case 1: v = (double)(long long)(x % 2000001) * 0.05 - 5e4; break;
+      case 2: v = ldexp((double)(x >> 11), -53) * pow(10.0, (double)((int)(x % 60) - 30)); break;
+      case 3: v = (double)(x % 100000) / pow(10.0, (double)(x % 23)); break;
+      case 4: v = 1.0 - ldexp(1.0, -(int)(x % 60)) * (double)((x >> 8) % 7 + 1); break;
+      default: v = nextafter((double)(x % 1000) * 0.1, (x & 2) ? INFINITY : -INFINITY); break;
+    }
+    if (!isfinite(v)) continue;
+    if (strcmp(csv_fmt(b, sizeof b, v), csv_fmt_ref(r, sizeof r, v)) != 0 && differ++ < 5)
+      fprintf(stderr, "csv_fmt(%a) = %s, reference %s\n", v, b, r);
+  }
+  CHECK_MSG(differ == 0, "%d values formatted unlike the reference loop", differ);
 }
 
 /* ---- the hysteresis example ----------------------------------------------- */

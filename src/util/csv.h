@@ -12,6 +12,10 @@
 /* v at full precision into out (n >= 32); returns out. */
 char *csv_fmt(char *out, size_t n, double v);
 
+/* The same by the plain loop over %.15g..%.17g (the reference csv_fmt is
+ * checked against). */
+char *csv_fmt_ref(char *out, size_t n, double v);
+
 /* v at full precision. */
 void csv_num(FILE *fp, double v);
 
