@@ -30,8 +30,10 @@ for f in case tmpl; do
   log=$build/fuzz_$f.log
   par=""
   [ "$workers" -gt 1 ] && par="-jobs=$workers -workers=$workers"
-  # ASAN_OPTIONS: leaks are bugs here too; the fuzzer's own malloc limit bounds memory per input
-  (cd "$build" && ASAN_OPTIONS=detect_leaks=1 "$bin" -max_total_time="$secs" -timeout=5 -rss_limit_mb=2048 \
+  # ASAN_OPTIONS: leaks are bugs here too; the fuzzer's own malloc limit bounds memory per input.
+  # -timeout is wall time per input: the slowest known input (a file of ~20,000 sweep
+  # cases) takes 0.6 s alone but over 5 s at a load of 15, so 20 s flags hangs, not load
+  (cd "$build" && ASAN_OPTIONS=detect_leaks=1 "$bin" -max_total_time="$secs" -timeout=20 -rss_limit_mb=2048 \
     -dict="$src/tests/fuzz/$f.dict" "$maxlen" -print_final_stats=1 $par "$corpus" "$seeds") > "$log" 2>&1
   r=$?
   [ "$workers" -gt 1 ] && cat "$build"/fuzz-*.log >> "$log" 2> /dev/null
