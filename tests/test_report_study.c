@@ -8,7 +8,11 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <unistd.h>
+
 #include "check.h"
+#include "fs.h"
+#include "pages.h"
 #include "study.h"
 
 static int load(const char *yaml, cp_group *g) {
@@ -107,6 +111,57 @@ int main(void) {
   }
   if (load("parameters: {mu: 0.1, alpha: 15, K: 0.9, c2: 0.04, p: 0.7, c1: 0.05, f: [1, 2, 3, 4, 5, 6, 7, 8]}\n", &g) == 0) {
     for (int i = 0; i < g.ncase; i++) CHECK(study_curve_shown(&g, i));
+    group_free(&g);
+  }
+  /* a study page's warnings: messages that differ only in their numbers
+   * are one line naming at most 8 cases; 40 cases, one message in all, one
+   * in every other case with a count of its own: two lines */
+  if (load("parameters: {mu: 0.1, alpha: 15, K: 0.9, c2: 0.04, c1: 0.05, p: [0.6, 0.7, 0.8, 0.9],\n"
+           "  f: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]}\nanalysis: {enabled: false}\n",
+           &g) == 0) {
+    static case_run wr[40];
+    group_run gw;
+    memset(&gw, 0, sizeof gw);
+    gw.g = &g;
+    gw.runs = wr;
+    for (int i = 0; i < g.ncase; i++) {
+      memset(&wr[i], 0, sizeof wr[i]);
+      wr[i].c = &g.cases[i];
+      wr[i].have_an = 1;
+      wr[i].an.nwarn = i % 2 == 0 ? 2 : 1; /* the second message: every other case, its count its own */
+      snprintf(wr[i].an.warn[0], sizeof wr[i].an.warn[0], "the same for every case");
+      snprintf(wr[i].an.warn[1], sizeof wr[i].an.warn[1], "modal averaging: %d steady state(s) left out", 100 + i);
+    }
+    char out[512], err[512], path[600], yaml[600];
+    snprintf(out, sizeof out, "%s/test_report_study.%ld", CP_BINARY_DIR, (long)getpid());
+    /* the page copies its case file: one on disk */
+    snprintf(yaml, sizeof yaml, "%s.yaml", out);
+    CHECK_MSG(fs_write_atomic(yaml, "name: t\n", 8, err, sizeof err) == 0, "%s", err);
+    snprintf(g.path, sizeof g.path, "%s", yaml);
+    cp_report *rep = report_begin(out, CP_SOURCE_DIR "/templates", err, sizeof err);
+    CHECK_MSG(rep != NULL, "%s", err);
+    pipe_opts o;
+    pipeline_defaults(&o);
+    if (rep) {
+      CHECK_MSG(pages_write_group(&o, rep, &gw, err, sizeof err) == 0, "%s", err);
+      snprintf(path, sizeof path, "%s/%s.html", report_staging_dir(rep), g.name);
+      char *html = NULL;
+      size_t len = 0;
+      CHECK_MSG(fs_read_all(path, &html, &len, err, sizeof err) == 0, "%s", err);
+      if (html) {
+        int nli = 0;
+        for (const char *q = strstr(html, "<li>"); q; q = strstr(q + 1, "<li>")) nli++;
+        CHECK_MSG(nli == 2, "%d warning lines, not 2", nli); /* no player, no other list on this page */
+        CHECK_STR_CONTAINS(html, "all cases: the same for every case");
+        CHECK_STR_CONTAINS(html, "<li>p = 0.6, f = 1; p = 0.6, f = 3; p = 0.6, f = 5; p = 0.6, f = 7; p = 0.6, f = 9; "
+                                 "p = 0.7, f = 1; p = 0.7, f = 3; p = 0.7, f = 5 and 12 more of the 40 cases: modal "
+                                 "averaging: 100 steady state(s) left out (the numbers are the first named case&#39;s; "
+                                 "the others&#39; differ)</li>");
+      }
+      free(html);
+      report_destroy(rep);
+    }
+    unlink(yaml);
     group_free(&g);
   }
   CHECK_DONE();
