@@ -7,7 +7,8 @@
  * slow flow (modal_cmp.h): relative errors of the peak amplitudes of xi (a)
  * and theta (b), the largest relative error of a over the window, the largest
  * distance of an exact fold to the method's nearest fold.  Then the slopes in
- * f: the case rescaled along q = 2^-k (f ~ q, dampings ~ q^(2/3), the window's
+ * f (their exact responses by harmonic balance, mc_exact_hb, which agrees with
+ * shooting far below the errors measured; test_modal): the case rescaled along q = 2^-k (f ~ q, dampings ~ q^(2/3), the window's
  * offset from the resonant linear frequency ~ q^(2/3): the distinguished
  * limit of first-order averaging, which keeps the folds), four values of k
  * starting where the exact theta amplitude is below 0.3 rad, log-log
@@ -123,7 +124,7 @@ int main(int argc, char **argv) {
       mc_metrics base[MC_NMETH];
       int nfe = 0;
       double A0;
-      if (mc_run_all(&c->par, c->model, s2, smin, smax, npts, base, &nfe, &A0, err, sizeof err) != 0) {
+      if (mc_run_all(&c->par, c->model, s2, smin, smax, npts, 0, base, &nfe, &A0, err, sizeof err) != 0) {
         fprintf(stderr, "modal_accuracy: %s: %s\n", c->name, err);
         group_free(&g);
         return 1;

@@ -375,6 +375,37 @@ static void test_accuracy_window(void) {
   mc_resp_free(&md);
 }
 
+/* The slopes' exact response by harmonic balance (mc_exact_hb) against
+ * shooting (mc_exact) at the smallest forcing of the distinguished limit
+ * below, where the asymptotic errors it measures are smallest (peak ~6e-6,
+ * fold ~2e-6): its peaks and folds must agree well below those.  Measured:
+ * peaks 4.1e-7 and 4.8e-7 apart (relative; the same at H tolerances 1e-8 ..
+ * 1e-12, so not harmonic balance's truncation), folds 3.9e-9. */
+static void test_exact_hb(void) {
+  char err[256];
+  md_modes m;
+  cp_params P = {0.1, 15.0, 0.9, 0.05, 0.04, 0.01, 1.0};
+  CHECK(md_modes_compute(&P, &m, err, sizeof err) == 0);
+  double q = pow(0.5, 13), q23 = pow(q, 2.0 / 3.0), sr = m.w[0] - 1.0;
+  P.f *= q;
+  P.c1 *= q23;
+  P.c2 *= q23;
+  mc_resp sh, hb;
+  mc_resp_init(&sh);
+  mc_resp_init(&hb);
+  CHECK_MSG(mc_exact(&P, CP_MODEL_FULL, sr - 0.25 * q23, sr + 0.0002 * q23, 0.4, &sh, err, sizeof err) == 0, "%s", err);
+  CHECK_MSG(mc_exact_hb(&P, CP_MODEL_FULL, sr - 0.25 * q23, sr + 0.0002 * q23, 0.4, &hb, err, sizeof err) == 0, "%s",
+            err);
+  CHECK(sh.nf == 2 && hb.nf == 2);
+  double dpa = fabs(hb.peak[0] - sh.peak[0]) / sh.peak[0], dpb = fabs(hb.peak[1] - sh.peak[1]) / sh.peak[1];
+  double dfold = sh.nf == 2 && hb.nf == 2 ? fmax(fabs(hb.fold[0] - sh.fold[0]), fabs(hb.fold[1] - sh.fold[1])) : NAN;
+  printf("harmonic balance vs shooting, f = %.4g: peaks a %.3g, b %.3g (relative), folds %.3g\n", P.f, dpa, dpb, dfold);
+  CHECK_MSG(dpa < 1e-6 && dpb < 1e-6, "peaks differ by %.3g, %.3g", dpa, dpb);
+  CHECK_MSG(dfold < 1e-8, "folds differ by %.3g", dfold);
+  mc_resp_free(&sh);
+  mc_resp_free(&hb);
+}
+
 static double slope(const double *x, const double *y, int n) {
   double sx = 0, sy = 0, sxx = 0, sxy = 0;
   for (int i = 0; i < n; i++) {
@@ -446,5 +477,6 @@ int main(void) {
   test_warnings();
   test_accuracy_window();
   test_accuracy_slopes();
+  test_exact_hb();
   CHECK_DONE();
 }

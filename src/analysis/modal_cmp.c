@@ -8,6 +8,8 @@
 #include <string.h>
 
 #include "frc.h"
+#include "hb.h"
+#include "log.h"
 #include "shoot.h"
 #include "steady.h"
 
@@ -68,6 +70,28 @@ static double exact_amp(void *u, double s) {
   shoot_orbit orb;
   char err[256];
   if (shoot_orbit_solve(e->sh, 1.0 + s, y0, &orb, err, sizeof err) != 0) return -INFINITY;
+  return e->which == 0 ? orb.amp_xi : orb.amp_th;
+}
+
+/* harmonic-balance peak: Newton on the Fourier coefficients, the guess
+ * interpolated along the branch */
+typedef struct {
+  hb *h;
+  const cont_branch *b;
+  int i, which;
+  double *X;
+} hb_peak;
+
+static double hb_amp(void *u, double s) {
+  hb_peak *e = u;
+  const cont_branch *b = e->b;
+  size_t n = (size_t)b->n;
+  int j = (s - b->lam[e->i]) * (b->lam[e->i + 1] - b->lam[e->i]) >= 0.0 ? e->i : e->i - 1;
+  double t = (s - b->lam[j]) / (b->lam[j + 1] - b->lam[j]);
+  for (size_t k = 0; k < n; k++) e->X[k] = b->x[(size_t)j * n + k] + t * (b->x[(size_t)(j + 1) * n + k] - b->x[(size_t)j * n + k]);
+  shoot_orbit orb;
+  char err[256];
+  if (hb_orbit_solve(e->h, 1.0 + s, e->X, &orb, err, sizeof err) != 0) return -INFINITY;
   return e->which == 0 ? orb.amp_xi : orb.amp_th;
 }
 
@@ -164,6 +188,56 @@ int mc_exact(const cp_params *P, cp_model model, double smin, double smax, doubl
   }
   shoot_frc_free(&fr);
   shoot_destroy(sh);
+  r->ok = rc == 0;
+  return rc;
+}
+
+int mc_exact_hb(const cp_params *P, cp_model model, double smin, double smax, double ascale, mc_resp *r,
+                char *err, size_t errsz) {
+  shoot_frc_opts o;
+  shoot_frc_opts_default(&o);
+  o.sigma1_min = smin;
+  o.sigma1_max = smax;
+  o.ds_max = fmin(o.ds_max, 0.02 * (smax - smin) + 0.01 * ascale);
+  o.ds0 = 0.2 * o.ds_max;
+  o.max_points = 20000;
+  hb_hchoice hc;
+  if (hb_choose_H(P, model, NULL, &o, 3, 63, MC_HB_TOL, &hc, err, errsz) != 0) return -1;
+  hb_opts ho;
+  hb_opts_default(&ho);
+  ho.H = hc.H;
+  hb *h = NULL;
+  if (hb_create(P, model, &ho, &h, err, errsz) != 0) return -1;
+  shoot_frc fr = {0};
+  double *X = malloc(sizeof *X * (size_t)hb_size(h));
+  int rc = X ? hb_frc_trace(h, &o, &fr, err, errsz) : (cp_errf(err, errsz, "out of memory"), -1);
+  for (int k = 0; rc == 0 && k < fr.nbranch; k++) {
+    const cont_branch *b = fr.br[k];
+    if (b->n != hb_size(h) ||
+        add_line(r, (size_t)b->np, b->lam, 1, b->aux + SHOOT_AUX_AMP_XI, (size_t)b->naux, b->aux + SHOOT_AUX_AMP_TH,
+                 (size_t)b->naux) != 0) {
+      cp_errf(err, errsz, "harmonic balance: branch of %d unknowns, out of memory or not the workspace's", b->n);
+      rc = -1;
+    }
+    for (int e = 0; rc == 0 && e < b->nev; e++)
+      if (b->ev[e].kind == CONT_EV_FOLD) add_fold(r, b->ev[e].lam);
+  }
+  for (int w = 0; rc == 0 && w < 2; w++) {
+    double best = -INFINITY;
+    for (int k = 0; k < fr.nbranch; k++) {
+      const cont_branch *b = fr.br[k];
+      double lo, hi;
+      int aux = w == 0 ? SHOOT_AUX_AMP_XI : SHOOT_AUX_AMP_TH;
+      int i = peak_bracket(b->lam, b->aux + aux, (size_t)b->naux, (size_t)b->np, &lo, &hi);
+      hb_peak ep = {h, b, i, w, X};
+      double v = i > 0 ? golden_max(hb_amp, &ep, lo, hi) : -INFINITY;
+      best = fmax(best, v);
+    }
+    r->peak[w] = isfinite(best) ? best : NAN;
+  }
+  free(X);
+  shoot_frc_free(&fr);
+  hb_destroy(h);
   r->ok = rc == 0;
   return rc;
 }
@@ -273,7 +347,7 @@ mc_metrics mc_compare(const mc_resp *m, const mc_resp *ex) {
 }
 
 /* all methods and the exact response for one parameter set */
-int mc_run_all(const cp_params *P, cp_model model, double sigma2, double smin, double smax, int npts,
+int mc_run_all(const cp_params *P, cp_model model, double sigma2, double smin, double smax, int npts, int by_hb,
                    mc_metrics out[MC_NMETH], int *nfold_exact, double *peak_th, char *err, size_t errsz) {
   mc_resp ex, m[MC_NMETH];
   mc_resp_init(&ex);
@@ -284,7 +358,7 @@ int mc_run_all(const cp_params *P, cp_model model, double sigma2, double smin, d
   if (mc_modal(P, model, smin, smax, npts, &m[MC_MODAL], e2, sizeof e2) != 0)
     fprintf(stderr, "modal_accuracy: modal: %s\n", e2);
   double ascale = m[MC_MODAL].ok ? md_lines_peak(m[MC_MODAL].b, m[MC_MODAL].nl, NULL) : 0.1;
-  if (mc_exact(P, model, smin, smax, ascale, &ex, err, errsz) != 0) goto done;
+  if ((by_hb ? mc_exact_hb : mc_exact)(P, model, smin, smax, ascale, &ex, err, errsz) != 0) goto done;
   if (mc_paper34(P, sigma2, smin, smax, npts, &m[MC_PAPER34], e2, sizeof e2) != 0)
     fprintf(stderr, "modal_accuracy: paper (34): %s\n", e2);
   if (mc_corrected(P, sigma2, smin, smax, &m[MC_CORR], e2, sizeof e2) != 0)
@@ -331,7 +405,7 @@ int mc_slopes(const cp_params *P0, cp_model model, double sigma2, double smin, d
     P.c2 *= q23;
     mc_metrics mk[MC_NMETH];
     int nf;
-    if (mc_run_all(&P, model, sigma2, sr + (smin - sr) * q23, sr + (smax - sr) * q23, npts, mk, &nf, &A, err,
+    if (mc_run_all(&P, model, sigma2, sr + (smin - sr) * q23, sr + (smax - sr) * q23, npts, 1, mk, &nf, &A, err,
                    errsz) != 0)
       return -1;
     fx[k] = P.f;

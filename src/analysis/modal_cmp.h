@@ -44,6 +44,14 @@ void mc_resp_free(mc_resp *r);
 int mc_exact(const cp_params *P, cp_model model, double smin, double smax, double ascale, mc_resp *r, char *err,
              size_t errsz);
 
+/* The same by harmonic balance (docs/theory.md §9): H chosen by the
+ * convergence test to MC_HB_TOL, so its orbits are shooting's to far below
+ * the asymptotic errors it measures (test_modal compares the two), at a
+ * small fraction of the cost: the slopes in f use it. */
+#define MC_HB_TOL 1e-10
+int mc_exact_hb(const cp_params *P, cp_model model, double smin, double smax, double ascale, mc_resp *r, char *err,
+                size_t errsz);
+
 /* The modal averaging's valid states (resonant mode: the nearest to the window). */
 int mc_modal(const cp_params *P, cp_model model, double smin, double smax, int npts, mc_resp *r, char *err,
              size_t errsz);
@@ -58,11 +66,12 @@ int mc_corrected(const cp_params *P, double sigma2, double smin, double smax, mc
  * (md_fold_error); NAN where a response is missing. */
 mc_metrics mc_compare(const mc_resp *m, const mc_resp *ex);
 
-/* All three methods and the exact response for one parameter set: out[MC_NMETH]
+/* All three methods and the exact response (by_hb: mc_exact_hb, else
+ * shooting) for one parameter set: out[MC_NMETH]
  * metrics, the exact folds' count and its theta peak.  A failing asymptotic
  * method is reported on stderr and gives NAN metrics; a failing exact
  * response is an error.  Returns 0 or -1 + err. */
-int mc_run_all(const cp_params *P, cp_model model, double sigma2, double smin, double smax, int npts,
+int mc_run_all(const cp_params *P, cp_model model, double sigma2, double smin, double smax, int npts, int by_hb,
                mc_metrics out[MC_NMETH], int *nfold_exact, double *peak_th, char *err, size_t errsz);
 
 /* The slopes in f along the distinguished limit of first-order averaging about
