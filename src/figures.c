@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "buf.h"
+#include "csv.h"
 #include "fs.h"
 #include "log.h"
 
@@ -102,21 +103,6 @@ static void csv_str(FILE *fp, const char *s) {
     fputc(*s, fp);
   }
   fputc('"', fp);
-}
-
-/* A number at full precision: the shortest of %.15g..%.17g that reads back
- * as the same double. */
-static void csv_num(FILE *fp, double v) {
-  if (isnan(v)) fputs("nan", fp);
-  else if (isinf(v)) fputs(v > 0 ? "inf" : "-inf", fp);
-  else {
-    char b[40];
-    for (int prec = 15; prec <= 17; prec++) {
-      snprintf(b, sizeof b, "%.*g", prec, v);
-      if (strtod(b, NULL) == v) break;
-    }
-    fputs(b, fp);
-  }
 }
 
 static int csv_open(cp_ofile *of, const char *outbase, char *err, size_t errsz) {

@@ -122,7 +122,7 @@ static void run_case(const pipe_opts *o, case_run *r) {
   int stored = 0;
   for (int s = 0; s < RUN_NT; s++) r->t[s] = -1;
   if (shard ? cache_case_private_dir(r) != 0 : fs_mkdirs(r->dir.s, r->err, sizeof r->err) != 0) goto failed;
-  if (!shard) stored = cache_case_take(r);
+  if (!shard) stored = r->stored = cache_case_take(r);
   for (int s = 0; s < RUN_NT; s++) {
     const case_stage *st = &case_stages[s];
     if (o->upto < st->upto || !st->wanted(r->c) || (shard && s > RUN_T_ANALYSIS)) continue;
@@ -381,8 +381,10 @@ int pipeline_main(pipe_opts *o, const char *const *paths, int npaths) {
   log_info("run", "stage totals (summed over workers): simulate %.2f s, analysis %.2f s, figures %.2f s, frames %.2f s",
            fmax(tot[RUN_T_SIMULATE].seconds, 0), fmax(tot[RUN_T_ANALYSIS].seconds, 0),
            fmax(tot[RUN_T_FIGURES].seconds, 0), fmax(tot[RUN_T_FRAMES].seconds, 0));
-  log_info("run", "%d case(s): %d computed, %d reused, %d failed; %.2f s; output in %s", nrun, nrun - nreused,
-           nreused, nfail, cp_now() - t0, o->outdir);
+  int nstored = 0;
+  for (int i = 0; i < nrun; i++) nstored += runs[i].stored;
+  log_info("run", "%d case(s): %d computed, %d from the result store, %d reused, %d failed; %.2f s; output in %s",
+           nrun, nrun - nreused - nstored, nstored, nreused, nfail, cp_now() - t0, o->outdir);
   if (rep) log_info("run", "report: %s/index.html", o->outdir);
   /* a file that could not be written is exit 3, whichever command (README) */
   rc = fs_output_failed(NULL, 0) ? 3 : nfail ? 1 : 0;

@@ -36,6 +36,7 @@ typedef struct {
   int first_in_group;       /* renders the group's animation */
   cp_str dir;               /* where this case's files go */
   int failed;
+  int stored;               /* simulate and analysis taken from the result store */
   char err[1024];
   cp_traj traj;
   cp_sim_stats st;

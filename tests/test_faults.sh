@@ -147,7 +147,7 @@ check "#3 broken links: $(links_ok "$A")" 'links_ok "$A" > /dev/null'
 figs_before=$(cd "$A/data/sw/figures" 2> /dev/null && ls | sort | tr '\n' ' ')
 "$bin" run "$T" "$S" -o "$A" 2> "$t/a2.log"
 check "#8 an unchanged re-run recomputed: $(grep 'case(s):' "$t/a2.log")" \
-  'grep -q "3 case(s): 0 computed, 3 reused, 0 failed" "$t/a2.log"'
+  'grep -q "3 case(s): 0 computed, 0 from the result store, 3 reused, 0 failed" "$t/a2.log"'
 figs_after=$(cd "$A/data/sw/figures" 2> /dev/null && ls | sort | tr '\n' ' ')
 check "#8 data/sw/figures/ after a cached re-run: '$figs_after', before: '$figs_before'" \
   '[ -n "$figs_before" ] && [ "$figs_before" = "$figs_after" ]'
@@ -194,7 +194,7 @@ corruption "a group figure in data/ replaced by garbage" data/sw/figures/fig_tim
   'printf garbage > "$A/data/sw/figures/fig_time_history.png"'
 "$bin" run "$T" "$S" -o "$A" 2> "$t/c2.log"
 check "#7 after the recomputes the next run does not reuse everything: $(grep 'case(s):' "$t/c2.log")" \
-  'grep -q "3 case(s): 0 computed, 3 reused, 0 failed" "$t/c2.log"'
+  'grep -q "3 case(s): 0 computed, 0 from the result store, 3 reused, 0 failed" "$t/c2.log"'
 
 # ---------------------------------------------------------------- #7 a bad entry
 printf 'garbage\n' > "$A/tiny/.entry"
@@ -204,7 +204,7 @@ check "#7 a bad cache entry: exit status $rc: $(grep error "$t/e1.log" | head -2
 check "#7 a bad cache entry: broken links: $(links_ok "$A")" 'links_ok "$A" > /dev/null'
 "$bin" run "$T" "$S" -o "$A" 2> "$t/e2.log"
 check "#7 the run after a bad entry: $(grep 'case(s):' "$t/e2.log")" \
-  'grep -q "3 case(s): 0 computed, 3 reused, 0 failed" "$t/e2.log"'
+  'grep -q "3 case(s): 0 computed, 0 from the result store, 3 reused, 0 failed" "$t/e2.log"'
 
 # ---------------------------------------------------------------- #5 clean-up
 D=$t/D

@@ -96,15 +96,16 @@ fi
 
 # 4. the cache: unchanged -> nothing recomputed; an edited file -> only it
 "$bin" run "$t/cases/small.yaml" "$t/cases/sweep.yaml" -o "$out" 2> "$t/run2.log"
-grep -q '3 case(s): 0 computed, 3 reused, 0 failed' "$t/run2.log" && ok || bad "second run recomputed: $(grep 'case(s)' "$t/run2.log")"
+grep -q '3 case(s): 0 computed, 0 from the result store, 3 reused, 0 failed' "$t/run2.log" && ok || bad "second run recomputed: $(grep 'case(s)' "$t/run2.log")"
 # the reused page still plays its frames: linked from the page, and there
 if [ $gl = 1 ]; then
   grep -q 'small/frames/frame_000009.png' "$out/small.html" && [ -f "$out/small/frames/frame_000009.png" ] && ok ||
     bad "reused report lost its frames"
 fi
+# a comment changes the page (the file is shown) but no case: both cases come from the store
 echo "# edited" >> "$t/cases/sweep.yaml"
 "$bin" run "$t/cases/small.yaml" "$t/cases/sweep.yaml" -o "$out" 2> "$t/run3.log"
-grep -q '3 case(s): 2 computed, 1 reused, 0 failed' "$t/run3.log" && ok || bad "edited case: $(grep 'case(s)' "$t/run3.log")"
+grep -q '3 case(s): 0 computed, 2 from the result store, 1 reused, 0 failed' "$t/run3.log" && ok || bad "edited case: $(grep 'case(s)' "$t/run3.log")"
 
 # 5. atomicity: SIGKILL part-way leaves the previous report byte-identical
 # (hidden files too); a run that got past the swap before the kill must have
