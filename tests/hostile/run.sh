@@ -149,5 +149,5 @@ for f in "$dir"/valid/*.yaml; do
   [ ! -s "$t/err" ] || fail "valid: $(basename "$f"): $(head -c 300 "$t/err")"
 done
 
-echo "hostile: $n runs ($(grep -vc '^#' "$dir/expect.tsv") corpus entries, $nvalid valid files); worst $((worst_cs / 100)).$(printf %02d $((worst_cs % 100))) s CPU, $worst_kb kB (bounds $max_s s, $max_kb kB); $fails failed"
+echo "hostile: $n runs ($(grep -vc '^#' "$dir/expect.tsv") corpus entries, $nvalid valid files); worst $((worst_cs / 100)).$(printf %02d $((worst_cs % 100))) s CPU, $worst_kb kB (bounds $max_s s, $max_kb kB; 4 × that memory for the two 20000-case cap runs); $fails failed"
 [ $fails = 0 ]
