@@ -105,16 +105,16 @@ static double sim_max_xi(const case_run *r) { return traj_absmax(r, 0); }
 static double sim_max_theta(const case_run *r) { return traj_absmax(r, 2); }
 
 const study_quantity study_quantities[] = {
-    {"peak_a_exact", "peak <i>a</i> (exact)", "Peak exact amplitude of ξ", peak_a_exact},
-    {"peak_b_exact", "peak <i>b</i> (exact, rad)", "Peak exact amplitude of θ", peak_b_exact},
-    {"stable_orbits", "stable orbits", "Most coexisting stable periodic orbits at one σ₁", n_stable_exact},
-    {"hysteresis_width", "width in <i>σ</i><sub>1</sub>", "Width of the σ₁ interval where two or more stable orbits coexist (hysteresis)", hysteresis_width},
-    {"peak_a_corrected", "peak <i>a</i> (corrected flow)", "Peak amplitude of ξ, corrected slow flow", peak_a_corrected},
-    {"peak_a_paper34", "peak <i>a</i> (34)", "Peak amplitude of ξ, paper's (34)", peak_a_paper34},
-    {"err34_peak", "|(34) − exact| / exact", "Relative error of (34)'s peak against the exact peak", err34_peak},
-    {"mms_err_xi", "max |<i>ξ</i><sub>MMS</sub> − <i>ξ</i>|", "MMS against the integration, max error in ξ", mms_err},
-    {"sim_max_xi", "max |<i>ξ</i>| (integration)", "Largest |ξ| of the integrated trajectory", sim_max_xi},
-    {"sim_max_theta", "max |<i>θ</i>| (integration, rad)", "Largest |θ| of the integrated trajectory", sim_max_theta},
+    {"peak_a_exact", "peak <i>a</i> (exact)", "Peak exact amplitude of ξ", peak_a_exact, 0},
+    {"peak_b_exact", "peak <i>b</i> (exact, rad)", "Peak exact amplitude of θ", peak_b_exact, 0},
+    {"stable_orbits", "stable orbits", "Most coexisting stable periodic orbits at one σ₁", n_stable_exact, 1},
+    {"hysteresis_width", "width in <i>σ</i><sub>1</sub>", "Width of the σ₁ interval where two or more stable orbits coexist (hysteresis)", hysteresis_width, 0},
+    {"peak_a_corrected", "peak <i>a</i> (corrected flow)", "Peak amplitude of ξ, corrected slow flow", peak_a_corrected, 0},
+    {"peak_a_paper34", "peak <i>a</i> (34)", "Peak amplitude of ξ, paper's (34)", peak_a_paper34, 0},
+    {"err34_peak", "|(34) − exact| / exact", "Relative error of (34)'s peak against the exact peak", err34_peak, 0},
+    {"mms_err_xi", "max |<i>ξ</i><sub>MMS</sub> − <i>ξ</i>|", "MMS against the integration, max error in ξ", mms_err, 0},
+    {"sim_max_xi", "max |<i>ξ</i>| (integration)", "Largest |ξ| of the integrated trajectory", sim_max_xi, 0},
+    {"sim_max_theta", "max |<i>θ</i>| (integration, rad)", "Largest |θ| of the integrated trajectory", sim_max_theta, 0},
 };
 const size_t n_study_quantities = sizeof study_quantities / sizeof study_quantities[0];
 
@@ -385,6 +385,7 @@ int study_map(const group_run *gr, size_t q, const fig_opts *fo, const char *out
   m.missing_label = "not computed / failed";
   m.curve_label = curve_label[0] ? curve_label : NULL;
   m.zlo = m.zhi = NAN;
+  m.zinteger = study_quantities[q].count;
   m.npanel = np;
   m.panel = pn;
   m.formats = fo->formats;

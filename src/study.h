@@ -24,6 +24,7 @@ typedef struct {
   const char *label; /* colour-bar label (markup) */
   const char *title; /* map title (plain) */
   double (*value)(const case_run *r); /* NaN: not computed for this case */
+  int count;         /* a whole number (the map's colour bar ticks only those) */
 } study_quantity;
 
 extern const study_quantity study_quantities[];

@@ -146,5 +146,18 @@ int main(void) {
   CHECK(strcmp(buf, "\xe2\x88\x92" "10<sup>12</sup>") == 0);
   pl_format_number(9.9999e7, 3, buf, sizeof buf);
   CHECK(strcmp(buf, "10<sup>8</sup>") == 0);
+  /* counts (a colour bar of coexisting orbits): every tick a whole number,
+   * inside the range, no minor ticks; none when no whole number is inside */
+  static const double cnt[][2] = {{0.5, 2.5}, {-0.5, 1.5}, {0.5, 7.5}, {0.5, 40.5}, {0.7, 1.2}, {2.5, 3.5}};
+  for (size_t k = 0; k < sizeof cnt / sizeof cnt[0]; k++) {
+    pl_ticks tc;
+    CHECK(pl_ticks_integer_max(cnt[k][0], cnt[k][1], 6, &tc) == 0);
+    CHECK(tc.n >= 1 && tc.nminor == 0);
+    for (int i = 0; i < tc.n; i++)
+      CHECK_MSG(tc.v[i] == round(tc.v[i]) && tc.v[i] >= cnt[k][0] && tc.v[i] <= cnt[k][1], "[%g, %g]: tick %g",
+                cnt[k][0], cnt[k][1], tc.v[i]);
+  }
+  pl_ticks t0;
+  CHECK(pl_ticks_integer_max(0.1, 0.9, 6, &t0) == -1);
   CHECK_DONE();
 }

@@ -280,6 +280,7 @@ int hm_write(const hm_map *m, const char *outbase, char *err, size_t errsz) {
   if (!isnan(m->zlo)) lo = m->zlo;
   if (!isnan(m->zhi)) hi = m->zhi;
   if (!(lo <= hi)) lo = 0.0, hi = 1.0; /* no value anywhere */
+  if (m->zinteger) lo = floor(lo) - 0.5, hi = ceil(hi) + 0.5; /* each count the centre of its band */
   if (!(lo < hi)) pl_range_pad(&lo, &hi, 0.0);
 
   int cols = 1;
@@ -308,6 +309,7 @@ int hm_write(const hm_map *m, const char *outbase, char *err, size_t errsz) {
   hm_axis_edges(&m->x, sc[0], xe);
   hm_axis_edges(&m->y, sc[1], ye);
   int any_missing = 0;
+  pl_figure_colorbar_integer(f, m->zinteger);
   if ((m->title && pl_figure_set_title(f, m->title)) ||
       pl_figure_set_colorbar(f, hm_cmap_viridis, lo, hi, m->qlabel, NULL)) {
     cp_errf(err, errsz, "heat map: out of memory");

@@ -66,6 +66,7 @@ typedef struct {
   const char *missing_label; /* what a hatched cell means (NULL: "no value") */
   const char *curve_label;   /* legend entry of the overlay curves (NULL: none) */
   double zlo, zhi;           /* colour range; NaN: the data's range */
+  int zinteger;              /* the quantity is a count: whole-number ticks, each value a colour band's centre */
   int npanel;                /* 1..HM_MAX_PANELS */
   const hm_panel *panel;
   unsigned formats;          /* PL_PNG | PL_SVG | PL_PDF */

@@ -494,6 +494,9 @@ int pl_figure_set_colorbar(pl_figure *f, pl_cmap_fn cmap, double lo, double hi, 
   return 0;
 }
 
+void pl_figure_colorbar_integer(pl_figure *f, int on) {
+  if (f) f->cbar.integer = on != 0;
+}
 
 int pl_axes_frame(const pl_axes *a, double r[4]) {
   if (!a || !(a->pw > 0.0)) return -1;

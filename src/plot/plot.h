@@ -191,6 +191,10 @@ int pl_axes_add_cells(pl_axes *a, int nx, int ny, const double *xe, const double
 int pl_figure_set_colorbar(pl_figure *f, pl_cmap_fn cmap, double lo, double hi, const char *label,
                            const char *missing_label);
 
+/* The colour bar shows a count: ticks on whole numbers only, no minor ticks
+ * (a tick at 1.4 orbits would say there could be one). */
+void pl_figure_colorbar_integer(pl_figure *f, int on);
+
 /* Draw the figure into path as fmt (PNG at dpi, 50..2400; dpi is ignored
  * for vector formats).  Written to a temporary name, then renamed.
  * Returns 0 or -1 + err naming the failed call. */

@@ -122,6 +122,7 @@ struct pl_figure {
   struct {
     pl_cmap_fn cmap; /* NULL: no colour bar */
     double lo, hi;
+    int integer;     /* counts: ticks on whole numbers only */
     char *label, *missing;
     pl_ticks t;
     double w;        /* width of the strip at the right (pt), from the last layout */

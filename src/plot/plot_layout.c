@@ -57,7 +57,7 @@ int pli_cbar_measure(textctx *tc, pl_figure *f, char *err, size_t errsz) {
   f->cbar.w = 0.0;
   if (!f->cbar.cmap) return 0;
   double fs = f->o.font_pt, bar = 1.2 * fs;
-  if (pl_ticks_linear_max(f->cbar.lo, f->cbar.hi, 6, &f->cbar.t)) {
+  if ((f->cbar.integer ? pl_ticks_integer_max : pl_ticks_linear_max)(f->cbar.lo, f->cbar.hi, 6, &f->cbar.t)) {
     cp_errf(err, errsz, "colour bar: no ticks for [%g, %g]", f->cbar.lo, f->cbar.hi);
     return -1;
   }

@@ -263,3 +263,22 @@ int pl_ticks_log(double lo, double hi, pl_ticks *t) {
   /* inside one decade a linear tick set reads best */
   return pl_ticks_linear(lo, hi, t);
 }
+
+int pl_ticks_integer_max(double lo, double hi, int maxn, pl_ticks *t) {
+  int bad = pl_ticks_linear_max(lo, hi, maxn, t);
+  for (int n = maxn - 1; !bad && n >= 2 && !(t->step > 0.999 && fabs(t->step - round(t->step)) < 1e-9); n--)
+    bad = pl_ticks_linear_max(lo, hi, n, t);
+  if (bad || !(t->step > 0.999 && fabs(t->step - round(t->step)) < 1e-9)) {
+    /* a range under one step of 1: the whole numbers inside, if any */
+    if (!isfinite(lo) || !isfinite(hi) || !(lo < hi) || ceil(lo) > floor(hi)) return -1;
+    memset(t, 0, sizeof *t);
+    for (double v = ceil(lo); v <= floor(hi) && t->n < PL_MAX_TICKS; v += 1.0) {
+      t->v[t->n] = v;
+      pl_format_number(v, 6, t->label[t->n], sizeof t->label[t->n]);
+      t->n++;
+    }
+    t->step = 1.0;
+  }
+  t->nminor = 0;
+  return 0;
+}

@@ -31,6 +31,11 @@ int pl_ticks_linear(double lo, double hi, pl_ticks *t);
  * the layout asks for fewer when labels would collide. */
 int pl_ticks_linear_max(double lo, double hi, int maxn, pl_ticks *t);
 
+/* For a count on [lo, hi]: as pl_ticks_linear_max, with fewer majors until
+ * the step is a whole number (so every tick is one), and no minor ticks.
+ * Returns 0, or -1 on a bad range or when no whole number lies inside. */
+int pl_ticks_integer_max(double lo, double hi, int maxn, pl_ticks *t);
+
 /* Ticks for a log axis on [lo, hi], 0 < lo < hi: decades (10^k labels) when
  * the range spans several, 1-2-5 mantissas when it spans about one, linear
  * ticks inside a decade.  Returns 0, or -1 on a bad range. */
