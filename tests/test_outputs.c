@@ -456,6 +456,21 @@ static void check_off_grid(const cp_case *c, const analysis_result *r, const cha
   CHECK_MSG(bad == 0, "%d rows flagged wrongly", bad);
   CHECK(on > 0 && off > 0);
   table_free(&t);
+  /* the modal branches: the flag says exactly whether sigma1 is a grid value */
+  CHECK(table_read(dir, "steady_modal.csv", &t) == 0);
+  on = off = bad = 0;
+  for (int i = 0; i < t.nrow; i++) {
+    double s = num(&t, i, "sigma1");
+    int is_grid = 0;
+    for (int k = 0; k < a->sigma1_points; k++) is_grid |= grid_value(a, k) == s;
+    int flag = (int)num(&t, i, "off_grid");
+    bad += flag == is_grid;
+    on += !flag, off += flag;
+  }
+  printf("steady_modal.csv: %d grid rows, %d off-grid rows\n", on, off);
+  CHECK_MSG(bad == 0, "%d modal rows flagged wrongly", bad);
+  CHECK(t.nrow > 0);
+  table_free(&t);
 }
 
 static void test_hysteresis(void) {

@@ -30,6 +30,10 @@ typedef struct {
   FILE *fp;
 } analysis_file;
 int analysis_file_open(analysis_file *f, const char *dir, const char *name, char *err, size_t errsz);
+
+/* The steady_*.csv column off_grid: 1 when sigma1 is not exactly one of the
+ * case's sigma1_points grid values (a bisected fold, a continuation point). */
+int analysis_off_grid(const cp_analysis_opts *a, double sigma1);
 int analysis_file_commit(analysis_file *f, char *err, size_t errsz);
 /* analysis_file_open, then the '#' label line (fmt, ...) and the header
  * line; the file's stream, or NULL + err (outputs.c). */

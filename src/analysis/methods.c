@@ -151,7 +151,9 @@ static int history(analysis_ctx *x, sf_kind k, char *err, size_t errsz) {
 
 /* 1 when sigma1 is not one of the npts grid values of [smin, smax] (the
  * grid's own formula, st_diagram_paper34's, so a grid row matches exactly) */
-static int off_grid(double sigma1, double smin, double smax, int npts) {
+int analysis_off_grid(const cp_analysis_opts *a, double sigma1) {
+  double smin = a->sigma1_min, smax = a->sigma1_max;
+  int npts = a->sigma1_points;
   if (npts < 2) return 1;
   double k = nearbyint((sigma1 - smin) / (smax - smin) * (npts - 1));
   if (!(k >= 0 && k <= npts - 1)) return 1;
@@ -183,7 +185,7 @@ static int write_steady_csv(const analysis_ctx *x, const char *name, const st_di
       double v[16];
       for (int k = 0; k < 4; k++)
         v[k] = p->gamma[k], v[4 + k] = p->rh[k], v[8 + 2 * k] = p->eig_re[k], v[9 + 2 * k] = p->eig_im[k];
-      snprintf(tail, sizeof tail, ",%d", off_grid(p->sigma1, a->sigma1_min, a->sigma1_max, a->sigma1_points));
+      snprintf(tail, sizeof tail, ",%d", analysis_off_grid(a, p->sigma1));
       row(fp, "", v, 16, tail);
     }
   return analysis_file_commit(&f, err, errsz);

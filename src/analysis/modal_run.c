@@ -21,17 +21,20 @@ static int write_modal_csv(const analysis_ctx *x, const md_diagram *d, char *err
   const md_modes *m = &d->sys.modes;
   fprintf(fp, "# modal averaging (docs/theory.md §8) of the %s equations about mode %c (w = %.17g; the other mode "
               "w = %.17g slaved); amp_xi, amp_theta: first harmonics; valid = 0: theta amplitude above %g rad, beyond "
-              "the cubic truncation\n",
-          analysis_model_name(x->c), d->sys.r ? 'b' : 'a', m->w[d->sys.r], m->w[1 - d->sys.r], MD_THETA_MAX);
+              "the cubic truncation; off_grid = 1: sigma1 is not one of the %d grid values of [%.17g, %.17g] (a point of a "
+              "branch traced by continuation between them)\n",
+          analysis_model_name(x->c), d->sys.r ? 'b' : 'a', m->w[d->sys.r], m->w[1 - d->sys.r], MD_THETA_MAX,
+          x->c->analysis.sigma1_points, x->c->analysis.sigma1_min, x->c->analysis.sigma1_max);
   fprintf(fp, "branch,sigma1,amp_xi,amp_theta,amp_mode,w_re,w_im,phase_xi,phase_theta,trace,det,eig1_re,eig1_im,"
-              "eig2_re,eig2_im,class,fold,valid,resid\n");
+              "eig2_re,eig2_im,class,fold,valid,resid,off_grid\n");
   for (size_t b = 0; b < d->nbranch; b++)
     for (size_t i = 0; i < d->br[b].n; i++) {
       const md_state *s = &d->br[b].pt[i];
-      fprintf(fp, "%zu,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%s,%d,%d,%.3g\n",
+      fprintf(fp, "%zu,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%s,%d,%d,%.3g,%d\n",
               b + 1, s->sigma1, s->amp_xi, s->amp_th, s->amp_mode, creal(s->w), cimag(s->w), s->phase_xi,
               s->phase_th, s->trace, s->det, s->eig_re[0], s->eig_im[0], s->eig_re[1], s->eig_im[1],
-              analysis_class_name(class_of(s->cls)), s->fold, s->valid, s->resid);
+              analysis_class_name(class_of(s->cls)), s->fold, s->valid, s->resid,
+              analysis_off_grid(&x->c->analysis, s->sigma1));
     }
   return analysis_file_commit(&f, err, errsz);
 }
