@@ -430,6 +430,14 @@ static double grid_value(const cp_analysis_opts *a, int k) {
   return a->sigma1_min + (a->sigma1_max - a->sigma1_min) * k / (a->sigma1_points - 1);
 }
 
+/* 1 when row i's sigma1 is exactly one of the grid values, by the grid's formula */
+static int on_grid(const cp_analysis_opts *a, const table *t, int i) {
+  double s = num(t, i, "sigma1");
+  int is_grid = 0;
+  for (int k = 0; k < a->sigma1_points; k++) is_grid |= grid_value(a, k) == s;
+  return is_grid;
+}
+
 static void check_off_grid(const cp_case *c, const analysis_result *r, const char *dir) {
   table t;
   CHECK(table_read(dir, "steady_paper34.csv", &t) == 0);
@@ -438,8 +446,7 @@ static void check_off_grid(const cp_case *c, const analysis_result *r, const cha
   int on = 0, off = 0, bad = 0;
   for (int i = 0; i < t.nrow; i++) {
     double s = num(&t, i, "sigma1");
-    int is_grid = 0;
-    for (int k = 0; k < a->sigma1_points; k++) is_grid |= grid_value(a, k) == s;
+    int is_grid = on_grid(a, &t, i);
     int flag = (int)num(&t, i, "off_grid");
     bad += flag == is_grid;
     if (flag) {
@@ -460,10 +467,7 @@ static void check_off_grid(const cp_case *c, const analysis_result *r, const cha
   CHECK(table_read(dir, "steady_modal.csv", &t) == 0);
   on = off = bad = 0;
   for (int i = 0; i < t.nrow; i++) {
-    double s = num(&t, i, "sigma1");
-    int is_grid = 0;
-    for (int k = 0; k < a->sigma1_points; k++) is_grid |= grid_value(a, k) == s;
-    int flag = (int)num(&t, i, "off_grid");
+    int is_grid = on_grid(a, &t, i), flag = (int)num(&t, i, "off_grid");
     bad += flag == is_grid;
     on += !flag, off += flag;
   }

@@ -54,9 +54,13 @@ static int peak_bracket(const double *lam, const double *amp, size_t stride, siz
   return (int)im;
 }
 
-/* exact peak: orbits solved inside the bracket, the initial state interpolated */
+/* exact peak: orbits solved inside the bracket, the guess (initial state or
+ * Fourier coefficients, b->n of them in X) interpolated along the branch; by
+ * shooting (sh) or harmonic balance (h) */
 typedef struct {
   shooter *sh;
+  hb *h;
+  double *X;
   const cont_branch *b;
   int i, which;
 } exact_peak;
@@ -64,34 +68,15 @@ typedef struct {
 static double exact_amp(void *u, double s) {
   exact_peak *e = u;
   const cont_branch *b = e->b;
-  int j = (s - b->lam[e->i]) * (b->lam[e->i + 1] - b->lam[e->i]) >= 0.0 ? e->i : e->i - 1;
-  double t = (s - b->lam[j]) / (b->lam[j + 1] - b->lam[j]), y0[4];
-  for (int k = 0; k < 4; k++) y0[k] = b->x[(size_t)j * 4 + (size_t)k] + t * (b->x[(size_t)(j + 1) * 4 + (size_t)k] - b->x[(size_t)j * 4 + (size_t)k]);
-  shoot_orbit orb;
-  char err[256];
-  if (shoot_orbit_solve(e->sh, 1.0 + s, y0, &orb, err, sizeof err) != 0) return -INFINITY;
-  return e->which == 0 ? orb.amp_xi : orb.amp_th;
-}
-
-/* harmonic-balance peak: Newton on the Fourier coefficients, the guess
- * interpolated along the branch */
-typedef struct {
-  hb *h;
-  const cont_branch *b;
-  int i, which;
-  double *X;
-} hb_peak;
-
-static double hb_amp(void *u, double s) {
-  hb_peak *e = u;
-  const cont_branch *b = e->b;
   size_t n = (size_t)b->n;
   int j = (s - b->lam[e->i]) * (b->lam[e->i + 1] - b->lam[e->i]) >= 0.0 ? e->i : e->i - 1;
   double t = (s - b->lam[j]) / (b->lam[j + 1] - b->lam[j]);
   for (size_t k = 0; k < n; k++) e->X[k] = b->x[(size_t)j * n + k] + t * (b->x[(size_t)(j + 1) * n + k] - b->x[(size_t)j * n + k]);
   shoot_orbit orb;
   char err[256];
-  if (hb_orbit_solve(e->h, 1.0 + s, e->X, &orb, err, sizeof err) != 0) return -INFINITY;
+  int rc = e->h ? hb_orbit_solve(e->h, 1.0 + s, e->X, &orb, err, sizeof err)
+                : shoot_orbit_solve(e->sh, 1.0 + s, e->X, &orb, err, sizeof err);
+  if (rc != 0) return -INFINITY;
   return e->which == 0 ? orb.amp_xi : orb.amp_th;
 }
 
@@ -151,41 +136,54 @@ static void add_fold(mc_resp *r, double s) {
 }
 
 /* ascale: expected amplitude of the states (sets the arclength step with the window) */
-int mc_exact(const cp_params *P, cp_model model, double smin, double smax, double ascale, mc_resp *r,
-                      char *err, size_t errsz) {
-  shooter *sh = NULL;
-  if (shoot_create(P, model, NULL, &sh, err, errsz) != 0) return -1;
-  shoot_frc_opts o;
-  shoot_frc_opts_default(&o);
-  o.sigma1_min = smin;
-  o.sigma1_max = smax;
-  o.ds_max = fmin(o.ds_max, 0.02 * (smax - smin) + 0.01 * ascale);
-  o.ds0 = 0.2 * o.ds_max;
-  o.max_points = 20000;
-  shoot_frc fr = {0};
-  int rc = shoot_frc_trace(sh, &o, &fr, err, errsz);
-  for (int k = 0; rc == 0 && k < fr.nbranch; k++) {
-    const cont_branch *b = fr.br[k];
-    if (add_line(r, (size_t)b->np, b->lam, 1, b->aux + SHOOT_AUX_AMP_XI, (size_t)b->naux, b->aux + SHOOT_AUX_AMP_TH,
-                 (size_t)b->naux) != 0)
-      rc = -1;
+static void exact_opts(shoot_frc_opts *o, double smin, double smax, double ascale) {
+  shoot_frc_opts_default(o);
+  o->sigma1_min = smin;
+  o->sigma1_max = smax;
+  o->ds_max = fmin(o->ds_max, 0.02 * (smax - smin) + 0.01 * ascale);
+  o->ds0 = 0.2 * o->ds_max;
+  o->max_points = 20000;
+}
+
+/* traced branches (guesses of nX unknowns) -> lines, folds and the peaks
+ * refined between the samples (the sampling error would hide the method's) */
+static int resp_from_frc(mc_resp *r, const shoot_frc *fr, exact_peak ep, int nX, char *err, size_t errsz) {
+  for (int k = 0; k < fr->nbranch; k++) {
+    const cont_branch *b = fr->br[k];
+    if (b->n != nX || add_line(r, (size_t)b->np, b->lam, 1, b->aux + SHOOT_AUX_AMP_XI, (size_t)b->naux,
+                               b->aux + SHOOT_AUX_AMP_TH, (size_t)b->naux) != 0) {
+      cp_errf(err, errsz, "exact response: out of memory, or a branch of %d unknowns (%d expected)", b->n, nX);
+      return -1;
+    }
     for (int e = 0; e < b->nev; e++)
       if (b->ev[e].kind == CONT_EV_FOLD) add_fold(r, b->ev[e].lam);
   }
-  /* the peaks refined between the samples (the sampling error would hide the method's) */
-  for (int w = 0; rc == 0 && w < 2; w++) {
+  for (int w = 0; w < 2; w++) {
     double best = -INFINITY;
-    for (int k = 0; k < fr.nbranch; k++) {
-      const cont_branch *b = fr.br[k];
+    for (int k = 0; k < fr->nbranch; k++) {
+      const cont_branch *b = fr->br[k];
       double lo, hi;
       int aux = w == 0 ? SHOOT_AUX_AMP_XI : SHOOT_AUX_AMP_TH;
-      int i = peak_bracket(b->lam, b->aux + aux, (size_t)b->naux, (size_t)b->np, &lo, &hi);
-      exact_peak ep = {sh, b, i, w};
-      double v = i > 0 ? golden_max(exact_amp, &ep, lo, hi) : -INFINITY;
-      best = fmax(best, v);
+      ep.b = b;
+      ep.which = w;
+      ep.i = peak_bracket(b->lam, b->aux + aux, (size_t)b->naux, (size_t)b->np, &lo, &hi);
+      best = fmax(best, ep.i > 0 ? golden_max(exact_amp, &ep, lo, hi) : -INFINITY);
     }
     r->peak[w] = isfinite(best) ? best : NAN;
   }
+  return 0;
+}
+
+int mc_exact(const cp_params *P, cp_model model, double smin, double smax, double ascale, mc_resp *r, char *err,
+             size_t errsz) {
+  shooter *sh = NULL;
+  if (shoot_create(P, model, NULL, &sh, err, errsz) != 0) return -1;
+  shoot_frc_opts o;
+  exact_opts(&o, smin, smax, ascale);
+  shoot_frc fr = {0};
+  double y0[4];
+  int rc = shoot_frc_trace(sh, &o, &fr, err, errsz);
+  if (rc == 0) rc = resp_from_frc(r, &fr, (exact_peak){.sh = sh, .X = y0}, 4, err, errsz);
   shoot_frc_free(&fr);
   shoot_destroy(sh);
   r->ok = rc == 0;
@@ -195,12 +193,7 @@ int mc_exact(const cp_params *P, cp_model model, double smin, double smax, doubl
 int mc_exact_hb(const cp_params *P, cp_model model, double smin, double smax, double ascale, mc_resp *r,
                 char *err, size_t errsz) {
   shoot_frc_opts o;
-  shoot_frc_opts_default(&o);
-  o.sigma1_min = smin;
-  o.sigma1_max = smax;
-  o.ds_max = fmin(o.ds_max, 0.02 * (smax - smin) + 0.01 * ascale);
-  o.ds0 = 0.2 * o.ds_max;
-  o.max_points = 20000;
+  exact_opts(&o, smin, smax, ascale);
   hb_hchoice hc;
   if (hb_choose_H(P, model, NULL, &o, 3, 63, MC_HB_TOL, &hc, err, errsz) != 0) return -1;
   hb_opts ho;
@@ -211,30 +204,7 @@ int mc_exact_hb(const cp_params *P, cp_model model, double smin, double smax, do
   shoot_frc fr = {0};
   double *X = malloc(sizeof *X * (size_t)hb_size(h));
   int rc = X ? hb_frc_trace(h, &o, &fr, err, errsz) : (cp_errf(err, errsz, "out of memory"), -1);
-  for (int k = 0; rc == 0 && k < fr.nbranch; k++) {
-    const cont_branch *b = fr.br[k];
-    if (b->n != hb_size(h) ||
-        add_line(r, (size_t)b->np, b->lam, 1, b->aux + SHOOT_AUX_AMP_XI, (size_t)b->naux, b->aux + SHOOT_AUX_AMP_TH,
-                 (size_t)b->naux) != 0) {
-      cp_errf(err, errsz, "harmonic balance: branch of %d unknowns, out of memory or not the workspace's", b->n);
-      rc = -1;
-    }
-    for (int e = 0; rc == 0 && e < b->nev; e++)
-      if (b->ev[e].kind == CONT_EV_FOLD) add_fold(r, b->ev[e].lam);
-  }
-  for (int w = 0; rc == 0 && w < 2; w++) {
-    double best = -INFINITY;
-    for (int k = 0; k < fr.nbranch; k++) {
-      const cont_branch *b = fr.br[k];
-      double lo, hi;
-      int aux = w == 0 ? SHOOT_AUX_AMP_XI : SHOOT_AUX_AMP_TH;
-      int i = peak_bracket(b->lam, b->aux + aux, (size_t)b->naux, (size_t)b->np, &lo, &hi);
-      hb_peak ep = {h, b, i, w, X};
-      double v = i > 0 ? golden_max(hb_amp, &ep, lo, hi) : -INFINITY;
-      best = fmax(best, v);
-    }
-    r->peak[w] = isfinite(best) ? best : NAN;
-  }
+  if (rc == 0) rc = resp_from_frc(r, &fr, (exact_peak){.h = h, .X = X}, hb_size(h), err, errsz);
   free(X);
   shoot_frc_free(&fr);
   hb_destroy(h);

@@ -264,11 +264,12 @@ int pl_ticks_log(double lo, double hi, pl_ticks *t) {
   return pl_ticks_linear(lo, hi, t);
 }
 
+static int whole_step(const pl_ticks *t) { return t->step > 0.999 && fabs(t->step - round(t->step)) < 1e-9; }
+
 int pl_ticks_integer_max(double lo, double hi, int maxn, pl_ticks *t) {
   int bad = pl_ticks_linear_max(lo, hi, maxn, t);
-  for (int n = maxn - 1; !bad && n >= 2 && !(t->step > 0.999 && fabs(t->step - round(t->step)) < 1e-9); n--)
-    bad = pl_ticks_linear_max(lo, hi, n, t);
-  if (bad || !(t->step > 0.999 && fabs(t->step - round(t->step)) < 1e-9)) {
+  for (int n = maxn - 1; !bad && n >= 2 && !whole_step(t); n--) bad = pl_ticks_linear_max(lo, hi, n, t);
+  if (bad || !whole_step(t)) {
     /* a range under one step of 1: the whole numbers inside, if any */
     if (!isfinite(lo) || !isfinite(hi) || !(lo < hi) || ceil(lo) > floor(hi)) return -1;
     memset(t, 0, sizeof *t);
