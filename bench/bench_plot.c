@@ -1,12 +1,23 @@
 /* bench_plot: synthetic case set -> every figure type in PNG, SVG and PDF,
- * timed per figure and in total.  Also the demo: the figures it writes
- * (default build-plot/demo/) are the ones to look at.
+ * timed per figure (wall and CPU of the process: the helper threads' too)
+ * and in total.  Also the demo: the figures it writes (default
+ * build/demo/) are the ones to look at.
  *
- * usage: bench_plot [outdir] [dpi] */
+ * usage: bench_plot [outdir] [dpi]
+ *        bench_plot --job NEW OLD CASE.yaml [runs]
+ *
+ * --job: issue 12's one-figure job, `PROG -q plot CASE --formats png,pdf
+ * --dpi 300 -o DIR` into a fresh DIR, run alternately by the two programs
+ * (e.g. this build's cartpend and one built from main or v0.1.0); prints the
+ * medians of wall and CPU (user + sys) seconds of each, new/old, and the
+ * new wall against matplotlib's 0.78 s for the same figure (issue 12). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include "figures.h"
 #include "fs.h"
@@ -45,7 +56,84 @@ static size_t frc_branch(double kappa, double f, double c, size_t n, double *s, 
   return m;
 }
 
+/* CPU seconds (user + sys) of this process so far, or of its waited-for children. */
+static double cpu_seconds(int who) {
+  struct rusage u;
+  if (getrusage(who, &u) != 0) return NAN;
+  return (double)u.ru_utime.tv_sec + 1e-6 * (double)u.ru_utime.tv_usec + (double)u.ru_stime.tv_sec +
+         1e-6 * (double)u.ru_stime.tv_usec;
+}
+
+static int cmp_dbl(const void *a, const void *b) {
+  double x = *(const double *)a, y = *(const double *)b;
+  return x < y ? -1 : x > y;
+}
+
+static double median(double *v, int n) {
+  qsort(v, (size_t)n, sizeof *v, cmp_dbl);
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+/* One run of the job by prog into a fresh out: its wall and CPU seconds.  0, or -1. */
+static int job_once(const char *prog, const char *casefile, const char *out, double *wall, double *cpu) {
+  fs_remove_tree(out);
+  double c0 = cpu_seconds(RUSAGE_CHILDREN), t0 = cp_now();
+  pid_t pid = fork();
+  if (pid < 0) return -1;
+  if (pid == 0) {
+    execl(prog, prog, "-q", "plot", casefile, "--formats", "png,pdf", "--dpi", "300", "-o", out, (char *)NULL);
+    _exit(127);
+  }
+  int st;
+  if (waitpid(pid, &st, 0) != pid) return -1;
+  *wall = cp_now() - t0;
+  *cpu = cpu_seconds(RUSAGE_CHILDREN) - c0; /* the waited-for children's sum: this one's share */
+  if (!WIFEXITED(st) || WEXITSTATUS(st) != 0) {
+    fprintf(stderr, "bench_plot: %s -q plot %s failed (status %d)\n", prog, casefile, st);
+    return -1;
+  }
+  return 0;
+}
+
+#define JOB_MAX_RUNS 101
+#define MPL_SECONDS 0.78 /* matplotlib drawing the same figure (issue 12) */
+
+static int job_bench(const char *prog_new, const char *prog_old, const char *casefile, int runs) {
+  static double w[2][JOB_MAX_RUNS], c[2][JOB_MAX_RUNS];
+  const char *prog[2] = {prog_new, prog_old};
+  char out[2][64];
+  if (runs < 1 || runs > JOB_MAX_RUNS) runs = 11;
+  for (int k = 0; k < 2; k++) snprintf(out[k], sizeof out[k], "/tmp/bench_plot_job.%d.%d", (int)getpid(), k);
+  /* one untimed run each (page cache), then alternately */
+  for (int k = 0; k < 2; k++)
+    if (job_once(prog[k], casefile, out[k], &w[k][0], &c[k][0]) != 0) return 1;
+  for (int i = 0; i < runs; i++)
+    for (int k = 0; k < 2; k++)
+      if (job_once(prog[k], casefile, out[k], &w[k][i], &c[k][i]) != 0) return 1;
+  for (int k = 0; k < 2; k++) fs_remove_tree(out[k]);
+  double mw[2], mc[2];
+  for (int k = 0; k < 2; k++) {
+    mw[k] = median(w[k], runs);
+    mc[k] = median(c[k], runs);
+  }
+  printf("bench_plot --job: PROG -q plot %s --formats png,pdf --dpi 300, median of %d runs each, alternately\n",
+         casefile, runs);
+  printf("  %-6s %-40s wall %7.3f s  cpu %7.3f s\n", "new", prog_new, mw[0], mc[0]);
+  printf("  %-6s %-40s wall %7.3f s  cpu %7.3f s\n", "old", prog_old, mw[1], mc[1]);
+  printf("  new/old: wall %.2f, cpu %.2f\n", mw[0] / mw[1], mc[0] / mc[1]);
+  printf("  against matplotlib's %.2f s: new %.1fx faster (goal >= 10x: %s), old %.1fx\n", MPL_SECONDS,
+         MPL_SECONDS / mw[0], MPL_SECONDS / mw[0] >= 10.0 ? "met" : "missed", MPL_SECONDS / mw[1]);
+  return 0;
+}
+
 int main(int argc, char **argv) {
+  if (argc > 1 && !strcmp(argv[1], "--job")) {
+    if (argc < 5) {
+      fprintf(stderr, "usage: bench_plot --job NEW OLD CASE.yaml [runs]\n");
+      return 2;
+    }
+    return job_bench(argv[2], argv[3], argv[4], argc > 5 ? atoi(argv[5]) : 11);
+  }
   const char *outdir = argc > 1 ? argv[1] : CP_BENCH_DEMO_DIR;
   double dpi = argc > 2 ? atof(argv[2]) : 300.0;
   char err[1024], base[1100];
@@ -119,19 +207,21 @@ int main(int argc, char **argv) {
 
   struct {
     const char *name;
-    double t;
+    double t, cpu;
   } res[8];
   int nres = 0, rc = 0;
-  double t_all = cp_now(), t0;
+  double t_all = cp_now(), c_all = cpu_seconds(RUSAGE_SELF), t0, c0;
 #define RUN(NAME, CALL)                                                   \
   do {                                                                    \
     if (fs_join(base, sizeof base, outdir, NAME)) return 1;               \
     t0 = cp_now();                                                        \
+    c0 = cpu_seconds(RUSAGE_SELF);                                        \
     if (CALL) {                                                           \
       fprintf(stderr, "bench_plot: %s: %s\n", NAME, err);                 \
       rc = 1;                                                             \
     }                                                                     \
     res[nres].name = NAME;                                                \
+    res[nres].cpu = cpu_seconds(RUSAGE_SELF) - c0;                        \
     res[nres++].t = cp_now() - t0;                                        \
   } while (0)
   RUN("time_history", fig_time_history(th, NCASE, 100, 200, &o, base, err, sizeof err));
@@ -140,7 +230,7 @@ int main(int argc, char **argv) {
   RUN("frc", fig_frc(fc, NCASE, "paper eq. (34)", &o, base, err, sizeof err));
   RUN("compare_log", fig_compare(&cd, 1, &o, base, err, sizeof err));
   RUN("compare_lin", fig_compare(&cd, 0, &o, base, err, sizeof err));
-  double total = cp_now() - t_all;
+  double total = cp_now() - t_all, ctotal = cpu_seconds(RUSAGE_SELF) - c_all;
 
   /* a 10^6-point series, decimated for drawing */
   size_t big = 1000000;
@@ -156,8 +246,8 @@ int main(int argc, char **argv) {
 
   printf("bench_plot: %d figure types x (png@%.0fdpi, svg, pdf) + csv into %s\n", nres - 1, dpi,
          outdir);
-  for (int i = 0; i < nres; i++) printf("  %-18s %8.3f s\n", res[i].name, res[i].t);
-  printf("  %-18s %8.3f s (all figure types, 3 cases each)\n", "total", total);
+  for (int i = 0; i < nres; i++) printf("  %-18s %8.3f s wall %8.3f s cpu\n", res[i].name, res[i].t, res[i].cpu);
+  printf("  %-18s %8.3f s wall %8.3f s cpu (all figure types, 3 cases each)\n", "total", total, ctotal);
   free(bt);
   free(cx);
   free(buf);

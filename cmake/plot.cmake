@@ -17,11 +17,12 @@ cp_add_test(test_plot_ticks cp_plot)
 cp_add_test(test_plot cp_plot PkgConfig::LIBXML2)
 cp_add_test(test_figures cp_figures PkgConfig::LIBXML2)
 cp_add_test(test_plot_threads cp_figures)
+cp_add_test(test_plot_simplify cp_plot)
 
 add_executable(bench_plot bench/bench_plot.c)
 target_link_libraries(bench_plot PRIVATE cp_figures cp_warnings)
 target_compile_definitions(bench_plot PRIVATE CP_BENCH_DEMO_DIR="${CMAKE_BINARY_DIR}/demo")
 # fontconfig's own caches show up as leaks under LeakSanitizer; only those
 # (frames inside libfontconfig) are suppressed.
-set_tests_properties(test_plot test_figures test_plot_threads PROPERTIES
+set_tests_properties(test_plot test_figures test_plot_threads test_plot_simplify PROPERTIES
   ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_SOURCE_DIR}/tests/lsan_plot.supp")

@@ -421,7 +421,9 @@ static int draw_one(const fig_type *t, const fig_opts *fo, const group_run *gr, 
     goto done;
   }
   fig_job j = {fo, gr, r, labels, base.s, &v};
+  double t0 = cp_now();
   rc = t->draw(&j, err, errsz);
+  log_debug("figures", "%s: %s %.3f s", r ? r->c->name : gr->g->name, t->id, cp_now() - t0);
   if (rc != 0) {
     rc = rc > 0 ? 0 : -1;
     goto done;

@@ -54,29 +54,10 @@ static pl_figure *make_figure(const fig_opts *o, int rows, int cols, double aspe
   return pl_figure_create(&fo, err, errsz);
 }
 
-/* Write every requested format of f to outbase.<ext>. */
-static int save_all(pl_figure *f, const fig_opts *o, const char *outbase, char *err,
-                    size_t errsz) {
-  static const struct {
-    pl_format f;
-    const char *ext;
-  } fmts[3] = {{PL_PNG, "png"}, {PL_SVG, "svg"}, {PL_PDF, "pdf"}};
-  if (!(o->formats & (PL_PNG | PL_SVG | PL_PDF))) {
-    cp_errf(err, errsz, "%s: no figure format requested", outbase);
-    return -1;
-  }
-  for (int i = 0; i < 3; i++) {
-    if (!(o->formats & (unsigned)fmts[i].f)) continue;
-    cp_str path = {0};
-    if (str_addf(&path, "%s.%s", outbase, fmts[i].ext) != 0) {
-      cp_errf(err, errsz, "%s: out of memory", outbase);
-      return -1;
-    }
-    int bad = pl_figure_save(f, path.s, fmts[i].f, o->dpi > 0 ? o->dpi : 300.0, err, errsz) != 0;
-    str_free(&path);
-    if (bad) return -1;
-  }
-  return 0;
+/* Start drawing every requested format of f to outbase.<ext> (helper
+ * threads, plot.h); the figure's CSV is written meanwhile.  NULL + err. */
+static pl_saving *save_start(pl_figure *f, const fig_opts *o, const char *outbase, char *err, size_t errsz) {
+  return pl_figure_save_start(f, o->formats, o->dpi > 0 ? o->dpi : 300.0, outbase, err, errsz);
 }
 
 /* Markup -> plain UTF-8 for the CSV (sub/superscripts flattened). */
@@ -116,9 +97,22 @@ static int csv_open(cp_ofile *of, const char *outbase, char *err, size_t errsz) 
   return rc;
 }
 
-static int csv_close(cp_ofile *of, char *err, size_t errsz) {
-  if (ferror(of->fp)) {
+/* Finish the figure's formats (save_start), then put its CSV (of, written
+ * meanwhile) in place, or remove it when either failed.  NULL of: the CSV
+ * could not be opened (err says why); the formats are still waited for. */
+static int save_finish(pl_saving *sv, cp_ofile *of, char *err, size_t errsz) {
+  int rc = of ? 0 : -1;
+  char ferr[512] = "";
+  if (pl_figure_save_finish(sv, ferr, sizeof ferr) != 0 && rc == 0) {
+    cp_errf(err, errsz, "%s", ferr);
+    rc = -1;
+  }
+  if (!of) return -1;
+  if (rc == 0 && ferror(of->fp)) {
     cp_errf(err, errsz, "%s: write error", of->path);
+    rc = -1;
+  }
+  if (rc != 0) {
     ofile_abort(of);
     return -1;
   }
@@ -168,11 +162,15 @@ int fig_time_history(const fig_th_case *c, int ncase, double w1, double w2, cons
     pl_axes_set_grid(a, o->grid);
     if (pl_axes_set_labels(a, TAU, p < 2 ? XI : THETA " (rad)")) goto oom;
   }
-  if (save_all(f, o, outbase, err, errsz)) goto done;
+  pl_saving *sv = save_start(f, o, outbase, err, errsz);
+  if (!sv) goto done;
 
   /* CSV: the samples inside the longer window */
   cp_ofile of;
-  if (csv_open(&of, outbase, err, errsz)) goto done;
+  if (csv_open(&of, outbase, err, errsz)) {
+    save_finish(sv, NULL, err, errsz);
+    goto done;
+  }
   fprintf(of.fp, "case,tau,xi,theta_rad\n");
   double wmax = fmax(w1, w2);
   for (int i = 0; i < ncase; i++) {
@@ -190,7 +188,7 @@ int fig_time_history(const fig_th_case *c, int ncase, double w1, double w2, cons
       fputc('\n', of.fp);
     }
   }
-  if (csv_close(&of, err, errsz)) goto done;
+  if (save_finish(sv, &of, err, errsz)) goto done;
   rc = 0;
   goto done;
 oom:
@@ -256,10 +254,14 @@ int fig_modulation(const fig_mod_case *c, int ncase, fig_mod_kind kind, const ch
     pl_axes_set_grid(a, o->grid);
     if (pl_axes_set_labels(a, TAU, ylab[q[k]])) goto oom;
   }
-  if (save_all(f, o, outbase, err, errsz)) goto done;
+  pl_saving *sv = save_start(f, o, outbase, err, errsz);
+  if (!sv) goto done;
 
   cp_ofile of;
-  if (csv_open(&of, outbase, err, errsz)) goto done;
+  if (csv_open(&of, outbase, err, errsz)) {
+    save_finish(sv, NULL, err, errsz);
+    goto done;
+  }
   static const char *const col[4] = {"a", "b", "delta_rad", "gamma_rad"};
   fprintf(of.fp, "case,tau");
   for (int k = 0; k < nq; k++) fprintf(of.fp, ",%s", col[q[k]]);
@@ -279,7 +281,7 @@ int fig_modulation(const fig_mod_case *c, int ncase, fig_mod_kind kind, const ch
       fputc('\n', of.fp);
     }
   }
-  if (csv_close(&of, err, errsz)) goto done;
+  if (save_finish(sv, &of, err, errsz)) goto done;
   rc = 0;
   goto done;
 oom:
@@ -565,15 +567,14 @@ int fig_frc(const fig_frc_case *c, int ncase, const char *flow, const fig_opts *
     pl_axes_set_legend(ax[p], PL_LEGEND_NONE); /* the key is the row above: never over the data */
     if (pl_axes_set_labels(ax[p], SIGMA1, p == 0 ? "<i>a</i>" : "<i>b</i>")) goto oom;
   }
-  if (save_all(f, o, outbase, err, errsz)) goto done;
-  /* each distinct frequency is labelled in a panel where its label covers nothing (plot.h) */
-  for (int k = 0; k < nvseen; k++)
-    if (vlabelled[k] && !pl_axes_vline_labelled(ax[0], k) && !pl_axes_vline_labelled(ax[1], k))
-      log_warn("figures", "%s: the marker line at sigma1 = %g has no place for its label clear of the curves", outbase,
-               vseen[k]);
+  pl_saving *sv = save_start(f, o, outbase, err, errsz);
+  if (!sv) goto done;
 
   cp_ofile of;
-  if (csv_open(&of, outbase, err, errsz)) goto done;
+  if (csv_open(&of, outbase, err, errsz)) {
+    save_finish(sv, NULL, err, errsz);
+    goto done;
+  }
   fprintf(of.fp, "case,curve,branch,sigma1,a,b,stable\n");
   for (int i = 0; i < ncase; i++) {
     char lb[32], plain[512];
@@ -594,7 +595,12 @@ int fig_frc(const fig_frc_case *c, int ncase, const char *flow, const fig_opts *
       csv_point(of.fp, plain, evc[e->exact != 0][e->kind == FIG_EV_NS], 0, e->sigma1, e->a, e->b, -1);
     }
   }
-  if (csv_close(&of, err, errsz)) goto done;
+  if (save_finish(sv, &of, err, errsz)) goto done;
+  /* each distinct frequency is labelled in a panel where its label covers nothing (plot.h) */
+  for (int k = 0; k < nvseen; k++)
+    if (vlabelled[k] && !pl_axes_vline_labelled(ax[0], k) && !pl_axes_vline_labelled(ax[1], k))
+      log_warn("figures", "%s: the marker line at sigma1 = %g has no place for its label clear of the curves", outbase,
+               vseen[k]);
   rc = 0;
   goto done;
 oom:
@@ -673,10 +679,14 @@ int fig_compare(const fig_compare_data *d, int log_diff, const fig_opts *o, cons
     pl_axes_set_grid(top, o->grid);
     pl_axes_set_grid(bot, o->grid || log_diff);
   }
-  if (save_all(f, o, outbase, err, errsz)) goto done;
+  pl_saving *sv = save_start(f, o, outbase, err, errsz);
+  if (!sv) goto done;
 
   cp_ofile of;
-  if (csv_open(&of, outbase, err, errsz)) goto done;
+  if (csv_open(&of, outbase, err, errsz)) {
+    save_finish(sv, NULL, err, errsz);
+    goto done;
+  }
   fprintf(of.fp, "tau,xi_exact,xi_mms,xi_diff%s\n",
           has_th ? ",theta_exact_rad,theta_mms_rad,theta_diff_rad" : "");
   for (size_t i = 0; i < d->n; i++) {
@@ -697,7 +707,7 @@ int fig_compare(const fig_compare_data *d, int log_diff, const fig_opts *o, cons
     }
     fputc('\n', of.fp);
   }
-  if (csv_close(&of, err, errsz)) goto done;
+  if (save_finish(sv, &of, err, errsz)) goto done;
   rc = 0;
   goto done;
 oom:

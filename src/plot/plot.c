@@ -494,6 +494,10 @@ int pl_figure_set_colorbar(pl_figure *f, pl_cmap_fn cmap, double lo, double hi, 
   return 0;
 }
 
+void pl_figure_set_simplify(pl_figure *f, int on) {
+  if (f) f->exact_paths = !on;
+}
+
 void pl_figure_colorbar_integer(pl_figure *f, int on) {
   if (f) f->cbar.integer = on != 0;
 }

@@ -195,16 +195,36 @@ int pl_figure_set_colorbar(pl_figure *f, pl_cmap_fn cmap, double lo, double hi, 
  * (a tick at 1.4 orbits would say there could be one). */
 void pl_figure_colorbar_integer(pl_figure *f, int on);
 
+/* Curves are drawn simplified (default on): a vertex whose removal moves
+ * the drawn line by less than 0.02 pixel (PNG) or 0.01 pt (SVG, PDF) is
+ * left out; the M4 decimation to the output's columns happens either way.
+ * Off draws every vertex that decimation keeps (tests compare the two). */
+void pl_figure_set_simplify(pl_figure *f, int on);
+
 /* Draw the figure into path as fmt (PNG at dpi, 50..2400; dpi is ignored
  * for vector formats).  Written to a temporary name, then renamed.
  * Returns 0 or -1 + err naming the failed call. */
 int pl_figure_save(pl_figure *f, const char *path, pl_format fmt, double dpi, char *err,
                    size_t errsz);
 
-/* pl_figure_save for each format in the mask, to outbase.png/.svg/.pdf.
- * Returns 0 or -1 + err (none requested, or the failed save). */
+/* pl_figure_save for each format in the mask, to outbase.png/.svg/.pdf,
+ * drawn side by side by helper threads where there are spare cores (a PNG
+ * in two halves).  Returns 0 or -1 + err (none requested, or the failed
+ * save: the first in format order). */
 int pl_figure_save_formats(pl_figure *f, unsigned formats, double dpi, const char *outbase,
                            char *err, size_t errsz);
+
+/* pl_figure_save_formats in two steps, so the caller can do other work (a
+ * figure's CSV) while helper threads draw: start hands the formats to the
+ * helpers and returns at once (NULL + err: none requested, no memory);
+ * finish draws what they have not started, waits for the rest and frees s;
+ * it returns what pl_figure_save_formats would.  f must not change, nor be
+ * saved otherwise, in between; after finish it holds the layout of the last
+ * format drawn. */
+typedef struct pl_saving pl_saving;
+pl_saving *pl_figure_save_start(pl_figure *f, unsigned formats, double dpi, const char *outbase, char *err,
+                                size_t errsz);
+int pl_figure_save_finish(pl_saving *s, char *err, size_t errsz);
 
 /* The plot rectangle (frame) of a panel as laid out by the last save:
  * r = {x, y, w, h} in pt from the top left.  Returns 0, or -1 before any save. */

@@ -276,7 +276,7 @@ static void stroke_line(cairo_t *cr, double x0, double y0, double x1, double y1)
   cairo_line_to(cr, x1, y1);
 }
 
-int pli_draw_axes(textctx *tc, cairo_t *cr, pl_axes *a, int index, double colw) {
+int pli_draw_axes(textctx *tc, cairo_t *cr, pl_axes *a, int index, double colw, double tol) {
   double fs = tc->font_pt;
   double L = a->px, T = a->py, Rr = a->px + a->pw, B = a->py + a->ph;
   cairo_set_dash(cr, NULL, 0, 0);
@@ -322,6 +322,7 @@ int pli_draw_axes(textctx *tc, cairo_t *cr, pl_axes *a, int index, double colw) 
         seg_sink sk;
         memset(&sk, 0, sizeof sk);
         sk.cr = cr;
+        sk.tol = tol;
         cairo_new_path(cr);
         pli_walk_series(a, s, colw, want, &sk);
         cairo_set_source_rgb(cr, s->st.color.r, s->st.color.g, s->st.color.b);

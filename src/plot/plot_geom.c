@@ -47,12 +47,64 @@ static int clip_segment(double r[4], double *x0, double *y0, double *x1, double 
   return 1;
 }
 
+/* Distance from (px, py) to the segment (ax, ay)-(bx, by). */
+static double seg_dist(double px, double py, double ax, double ay, double bx, double by) {
+  double dx = bx - ax, dy = by - ay, l2 = dx * dx + dy * dy;
+  double t = l2 > 0.0 ? ((px - ax) * dx + (py - ay) * dy) / l2 : 0.0;
+  t = t < 0.0 ? 0.0 : t > 1.0 ? 1.0 : t;
+  return hypot(px - ax - t * dx, py - ay - t * dy);
+}
+
+/* Put the held-back end vertex on the path and make it the new anchor. */
+static void simp_emit(seg_sink *k) {
+  int e = k->nq - 1;
+  cairo_line_to(k->cr, k->qx[e], k->qy[e]);
+  k->qx[0] = k->qx[e];
+  k->qy[0] = k->qy[e];
+  k->nq = 1;
+}
+
+/* The next vertex (x, y) of the polyline being drawn.  The vertices held
+ * back since the anchor are dropped while the segment from the anchor to
+ * the newest one passes within tol of each of them: every dropped vertex
+ * then lies within tol of the drawn line, and the drawn line within tol of
+ * the curve (the curve's part between two kept vertices runs within tol of
+ * their segment from one end to the other).  Kept vertices are original
+ * ones, so extrema that stick out by more than tol stay. */
+static void simp_add(seg_sink *k, double x, double y) {
+  if (k->nq == SIMP_MAX) simp_emit(k);
+  for (int i = 1; i < k->nq; i++) {
+    if (seg_dist(k->qx[i], k->qy[i], k->qx[0], k->qy[0], x, y) > k->tol) {
+      simp_emit(k);
+      break;
+    }
+  }
+  k->qx[k->nq] = x;
+  k->qy[k->nq] = y;
+  k->nq++;
+}
+
+/* End the polyline being drawn: its last vertex onto the path. */
+static void simp_flush(seg_sink *k) {
+  if (k->nq > 1) cairo_line_to(k->cr, k->qx[k->nq - 1], k->qy[k->nq - 1]);
+  k->nq = 0;
+}
+
 static void sink_segment(seg_sink *k, double rect[4], double ax, double ay, double bx, double by) {
   if (!clip_segment(rect, &ax, &ay, &bx, &by)) {
     k->have_last = 0;
     return;
   }
-  if (k->cr) {
+  if (k->cr && k->tol > 0.0) {
+    if (!k->have_last || ax != k->lx || ay != k->ly) {
+      simp_flush(k);
+      cairo_move_to(k->cr, ax, ay);
+      k->qx[0] = ax;
+      k->qy[0] = ay;
+      k->nq = 1;
+    }
+    simp_add(k, bx, by);
+  } else if (k->cr) {
     if (!k->have_last || ax != k->lx || ay != k->ly) cairo_move_to(k->cr, ax, ay);
     cairo_line_to(k->cr, bx, by);
   } else {
@@ -82,6 +134,7 @@ void pli_walk_series(const pl_axes *a, const series *s, double colw, int want, s
   dpt first = {0, 0, 0}, mn = {0, 0, 0}, mx = {0, 0, 0}, last = {0, 0, 0};
   size_t ifirst = 0, ilast = 0;
   k->have_last = 0;
+  k->nq = 0;
 
   for (size_t i = 0; i <= s->n; i++) {
     int brk = 1;
@@ -163,6 +216,7 @@ void pli_walk_series(const pl_axes *a, const series *s, double colw, int want, s
       nb++;
     }
   }
+  if (k->cr) simp_flush(k);
 }
 
 

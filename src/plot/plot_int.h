@@ -24,6 +24,12 @@
 #define TICK_LEN 3.0       /* pt, major ticks (minor: half) */
 #define PAD 2.0            /* pt, between text and what it labels */
 #define VEC_COL_PT (72.0 / 600.0) /* decimation column width of vector output */
+/* Drawn polylines drop a vertex when the line without it stays within this
+ * distance of every dropped vertex (plot_geom.c): a fiftieth of a pixel in a
+ * PNG, 0.01 pt (3.5 um, a third of a 2400-dpi printer's dot) in SVG/PDF */
+#define SIMP_TOL_PX 0.02
+#define SIMP_TOL_PT 0.01
+#define SIMP_MAX 64        /* vertices held back at most (bounds the work per vertex) */
 #define MAX_PIXELS 1.2e8   /* refuse PNGs above this many pixels */
 #define CB_GAP 8.0         /* pt between the panels and the colour bar */
 #define SAMPLE_LEN 16.0    /* pt, the line sample of a legend entry */
@@ -119,6 +125,7 @@ struct pl_figure {
   pl_axes ax[PL_MAX_ROWS * PL_MAX_COLS];
   legend_list leg;
   double W, H; /* pt */
+  int exact_paths; /* curves not simplified (pl_figure_set_simplify) */
   struct {
     pl_cmap_fn cmap; /* NULL: no colour bar */
     double lo, hi;
@@ -178,16 +185,23 @@ int pli_text_put(textctx *tc, cairo_t *cr, const char *markup, double pt, int bo
 /* Receives the clipped sub-segments of one style of one series. */
 typedef struct {
   cairo_t *cr;        /* drawing: build a path */
+  double tol;         /* drawing: simplification tolerance (user units; 0: none) */
   double lx, ly;      /* end of the last emitted sub-segment */
   int have_last;
   double box[4];      /* counting: segments crossing this box */
   long hits;
+  /* drawing with tol > 0: the vertices since the last one put on the path
+   * (its anchor, at 0), not yet known to be needed */
+  double qx[SIMP_MAX], qy[SIMP_MAX];
+  int nq;
 } seg_sink;
 
 double pli_map_x(const pl_axes *a, double x);
 double pli_map_y(const pl_axes *a, double y);
 /* Walk series s in device space (M4 decimation per column of width colw),
- * the segments of style want (0 stable, 1 unstable) to the sink. */
+ * the segments of style want (0 stable, 1 unstable) to the sink.  A drawing
+ * sink with tol > 0 gets the polylines simplified to tol (the path is
+ * complete when this returns). */
 void pli_walk_series(const pl_axes *a, const series *s, double colw, int want, seg_sink *k);
 int pli_valid_y(const pl_axes *a, double y);
 int pli_valid_x(double x);
@@ -217,8 +231,8 @@ int pli_place_legend(textctx *tc, pl_axes *a, double colw, int grow);
 
 /* Title and legend row(s); draw == 0 only measures their height. */
 int pli_draw_header(textctx *tc, cairo_t *cr, const pl_figure *f, int draw, double *height);
-/* One laid-out panel (index: its letter). */
-int pli_draw_axes(textctx *tc, cairo_t *cr, pl_axes *a, int index, double colw);
+/* One laid-out panel (index: its letter); curves simplified to tol (user units). */
+int pli_draw_axes(textctx *tc, cairo_t *cr, pl_axes *a, int index, double colw, double tol);
 int pli_cbar_draw(textctx *tc, cairo_t *cr, pl_figure *f);
 
 /* ---- output (plot_save.c) ------------------------------------------------ */
