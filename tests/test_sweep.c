@@ -72,6 +72,26 @@ int main(void) {
       }
     }
   }
+  /* the certified shortcut (sweep_opts.certify) against iterating until the
+   * section steps are 1e-3 small: the same orbits, in fewer periods */
+  so.certify = 0;
+  sweep_result *slow = NULL;
+  CHECK_MSG(sweep_run(s, &so, +1, NULL, &slow, err, sizeof err) == 0, "%s", err);
+  if (up && slow) {
+    long pf = 0, ps = 0;
+    for (int i = 0; i < up->n; i++) {
+      CHECK(slow->converged[i] == up->converged[i]);
+      CHECK_MSG(fabs(slow->amp_xi[i] - up->amp_xi[i]) <= 1e-8 * up->amp_xi[i], "sigma1 %.3f: %.12g vs %.12g",
+                up->sigma1[i], slow->amp_xi[i], up->amp_xi[i]);
+      CHECK(fabs(slow->amp_th[i] - up->amp_th[i]) <= 1e-8 * up->amp_th[i]);
+      CHECK(fabs(slow->max_mult[i] - up->max_mult[i]) <= 1e-8);
+      pf += up->periods[i];
+      ps += slow->periods[i];
+    }
+    printf("sweep periods: certified %ld, iterated %ld\n", pf, ps);
+    CHECK(2 * pf < ps);
+  }
+  sweep_destroy(slow);
   sweep_destroy(up);
   sweep_destroy(down);
   sweep_destroy(NULL);

@@ -72,6 +72,33 @@ int main(void) {
       }
     }
   }
+  /* the certified shortcut (sweep_opts.certify) against iterating until the
+   * section steps are 1e-3 small: the same points settle, on the same orbits;
+   * those that do not settle run as many periods to the same envelope */
+  wo.certify = 0;
+  sweep_result *slow = NULL;
+  CHECK_MSG(sweep_run(s, &wo, 1, NULL, &slow, err, sizeof err) == 0, "%s", err);
+  if (sw && slow) {
+    int nc = 0;
+    for (int i = 0; i < sw->n; i++) {
+      CHECK(slow->converged[i] == sw->converged[i]);
+      if (!sw->converged[i]) {
+        nc++;
+        /* from a start that differs by the Newton tolerance of the settled points before */
+        CHECK(slow->periods[i] == sw->periods[i]);
+        CHECK_MSG(fabs(slow->amp_xi[i] - sw->amp_xi[i]) <= 1e-7 * sw->amp_xi[i], "sigma1 %.4f: %.12g vs %.12g",
+                  sw->sigma1[i], slow->amp_xi[i], sw->amp_xi[i]);
+        CHECK(fabs(slow->amp_th[i] - sw->amp_th[i]) <= 1e-7 * sw->amp_th[i]);
+      } else {
+        CHECK_MSG(fabs(slow->amp_xi[i] - sw->amp_xi[i]) <= 1e-8 * sw->amp_xi[i], "sigma1 %.4f: %.12g vs %.12g",
+                  sw->sigma1[i], slow->amp_xi[i], sw->amp_xi[i]);
+        CHECK(fabs(slow->amp_th[i] - sw->amp_th[i]) <= 1e-8 * sw->amp_th[i]);
+        CHECK(sw->periods[i] <= slow->periods[i]);
+      }
+    }
+    CHECK(nc > 0); /* past the fold: motion that does not settle */
+  }
+  sweep_destroy(slow);
   sweep_destroy(sw);
   shoot_frc_free(&fr);
   shoot_destroy(s);

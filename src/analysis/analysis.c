@@ -431,7 +431,9 @@ int analysis_run(const cp_case *c, const cp_traj *traj, const char *outdir, anal
     const analysis_method *am = &analysis_methods[m];
     if (!am->wanted(c)) continue;
     log_info("analysis", "%s: %s", c->name, am->label);
+    double tm = cp_now();
     if (am->run(&x, err, errsz) != 0) goto done;
+    log_debug("analysis", "%s: %s took %.3f s", c->name, am->key, cp_now() - tm);
   }
   res->seconds = cp_now() - t0;
   if (outdir && write_summary(c, outdir, res, err, errsz) != 0) goto done;

@@ -9,6 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "linalg.h"
 #include "log.h"
 
 void sweep_opts_default(sweep_opts *o) {
@@ -22,6 +23,7 @@ void sweep_opts_default(sweep_opts *o) {
   o->window_decay = 0.9;
   o->envelope = 20;
   o->newton = 1;
+  o->certify = 1;
 }
 
 void sweep_destroy(sweep_result *r) {
@@ -60,6 +62,83 @@ static sweep_result *alloc_result(int n) {
   return r;
 }
 
+/* ---- the linear-regime certificate (docs/theory.md §4, sweeps) ----------
+ * A stable orbit y* found by Newton at the start of a sigma1 value is the
+ * candidate the section iterates y_k should approach.  Near y* the section
+ * map is y* + M e + R(e) (M: monodromy, e = y - y*, spectral radius rho < 1).
+ * With r = (1 + rho)/2 and P solving the discrete Lyapunov equation
+ * (M/r)^T P (M/r) - P = -I, |M e|_P <= lam |e|_P with
+ * lam = r (1 - 1/lambda_max(P))^(1/2) < 1 (the scaling keeps lam near rho
+ * for a non-normal M, where the plain equation's bound is near 1).  If the measured remainder
+ * R_k = e_k - M e_{k-1} satisfies |R_k|_P <= (1 - lam)/2 |e_{k-1}|_P, the
+ * map contracts by at least (1 + lam)/2 there; a quadratic remainder (C |e|^2)
+ * keeps that true on the whole P-ball the iterates then stay in, so they
+ * converge to y*.  Asked on two successive steps, it stands in for the
+ * iterations that would otherwise run until the steps are 1e-3 small. */
+typedef struct {
+  int ok;             /* a candidate is held */
+  double y[4], M[16]; /* the stable orbit and its monodromy */
+  double P[16], lam;  /* Lyapunov matrix and the P-norm contraction */
+  int passed;         /* consecutive steps that passed */
+} sweep_cand;
+
+static double pnorm(const double P[16], const double e[4]) {
+  double v = 0.0;
+  for (int i = 0; i < 4; i++)
+    for (int j = 0; j < 4; j++) v += e[i] * P[i * 4 + j] * e[j];
+  return sqrt(fmax(v, 0.0));
+}
+
+/* P of the scaled Lyapunov equation as a 16 x 16 solve (vec P), symmetrised;
+ * lam as above.  rho: M's spectral radius.  Returns 0, or -1 when the solve
+ * fails or lam is not below 1. */
+static int cand_lyapunov(sweep_cand *c, double rho) {
+  double A[256], b[16], rs = 0.5 * (1.0 + rho), q = 1.0 / (rs * rs);
+  for (int i = 0; i < 4; i++)
+    for (int j = 0; j < 4; j++) {
+      int r = i * 4 + j; /* equation (i, j): sum_kl M_ki P_kl M_lj / rs^2 - P_ij = -delta_ij */
+      for (int k = 0; k < 4; k++)
+        for (int l = 0; l < 4; l++) A[r * 16 + k * 4 + l] = q * c->M[k * 4 + i] * c->M[l * 4 + j];
+      A[r * 16 + r] -= 1.0;
+      b[r] = i == j ? -1.0 : 0.0;
+    }
+  if (la_solve(16, A, b) != 0) return -1;
+  for (int i = 0; i < 4; i++)
+    for (int j = 0; j < 4; j++) c->P[i * 4 + j] = 0.5 * (b[i * 4 + j] + b[j * 4 + i]);
+  double wr[4], wi[4], pmax = 0.0, pmin = INFINITY;
+  if (la_eig(4, c->P, wr, wi) != 0) return -1;
+  for (int i = 0; i < 4; i++) pmax = fmax(pmax, wr[i]), pmin = fmin(pmin, wr[i]);
+  if (!(pmin > 0.0) || !(pmax >= 1.0) || !isfinite(pmax)) return -1;
+  c->lam = rs * sqrt(1.0 - 1.0 / pmax);
+  return c->lam < 1.0 ? 0 : -1;
+}
+
+/* Newton from y at p: the candidate, when the orbit is stable. */
+static void cand_find(shooter *s, double p, const double y[4], sweep_cand *c) {
+  shoot_orbit orb;
+  char e2[256];
+  c->ok = c->passed = 0;
+  memcpy(c->y, y, sizeof c->y);
+  if (shoot_orbit_solve(s, p, c->y, &orb, e2, sizeof e2) != 0 || orb.stable != 1) return;
+  memcpy(c->M, orb.M, sizeof c->M);
+  double rho = 0.0;
+  for (int i = 0; i < 4; i++) rho = fmax(rho, hypot(orb.mult_re[i], orb.mult_im[i]));
+  c->ok = rho < 1.0 && cand_lyapunov(c, rho) == 0;
+}
+
+/* One section step y0 -> y1: 1 when it is the second passing step in a row. */
+static int cand_step(sweep_cand *c, const double y0[4], const double y1[4]) {
+  double e0[4], r[4];
+  for (int i = 0; i < 4; i++) e0[i] = y0[i] - c->y[i];
+  for (int i = 0; i < 4; i++) {
+    r[i] = y1[i] - c->y[i];
+    for (int j = 0; j < 4; j++) r[i] -= c->M[i * 4 + j] * e0[j];
+  }
+  double n0 = pnorm(c->P, e0);
+  c->passed = n0 > 0.0 && pnorm(c->P, r) <= 0.5 * (1.0 - c->lam) * n0 ? c->passed + 1 : 0;
+  return c->passed >= 2;
+}
+
 int sweep_run(shooter *s, const sweep_opts *o, int dir, const double *y_start, sweep_result **out, char *err,
               size_t errsz) {
   *out = NULL;
@@ -91,6 +170,10 @@ int sweep_run(shooter *s, const sweep_opts *o, int dir, const double *y_start, s
     int per = 0, conv = 0, unsettled = 0, flat = 0, tried = 0;
     double wmax = 0.0, wmax_prev = INFINITY, path = 0.0, ystart[4];
     memcpy(ystart, y, sizeof ystart);
+    /* the stable orbit Newton finds from the carried state: where the
+     * iterates should go, taken once they are certified to (above) */
+    sweep_cand cand = {0};
+    if (o->newton && o->certify) cand_find(s, p, y, &cand);
     while (per < o->max_periods) {
       if (shoot_flow(s, p, y, yn, NULL, NULL, NULL, err, errsz) != 0) {
         sweep_destroy(r);
@@ -102,7 +185,13 @@ int sweep_run(shooter *s, const sweep_opts *o, int dir, const double *y_start, s
         d = fmax(d, fabs(yn[j] - y[j]));
         sc = fmax(sc, fabs(yn[j]));
       }
+      int certified = cand.ok && cand_step(&cand, y, yn);
       memcpy(y, yn, sizeof y);
+      if (certified && per >= o->min_periods) {
+        memcpy(y, cand.y, sizeof y);
+        conv = 1;
+        break;
+      }
       if (per >= o->min_periods && d <= o->tol * (sc + 1e-6)) {
         conv = 1;
         break;

@@ -25,6 +25,10 @@ typedef struct {
   int envelope;                  /* not settled: amplitudes are the largest over this many more periods (default 20) */
   int newton;                    /* 1 (default): once the section steps are below 1e-3 (relative), the orbit
                                     they approach by Newton (shooting), when stable and near; 0: iterate to tol */
+  int certify;                   /* 1 (default, with newton): the stable orbit Newton finds from the carried state
+                                    is taken as soon as two section steps in a row are certified to be in its
+                                    linear regime (sweep.c: remainder test in the Lyapunov norm of its monodromy);
+                                    0: only the 1e-3 rule above */
 } sweep_opts;
 
 /* One sweep, in the order it was run. */
