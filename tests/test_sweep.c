@@ -73,7 +73,10 @@ int main(void) {
     }
   }
   /* the certified shortcut (sweep_opts.certify) against iterating until the
-   * section steps are 1e-3 small: the same orbits, in fewer periods */
+   * section steps are 1e-3 small: the same orbits, in fewer periods.  Both
+   * are periodic to the Newton tolerance 1e-9 (the iterated ones' Newton
+   * stops at ~5e-10, the shortcut's quasi-Newton at ~1e-13), so the
+   * amplitudes differ by up to |(M - I)^-1| 1e-9 ~ 1e-8 relative */
   so.certify = 0;
   sweep_result *slow = NULL;
   CHECK_MSG(sweep_run(s, &so, +1, NULL, &slow, err, sizeof err) == 0, "%s", err);
@@ -81,10 +84,16 @@ int main(void) {
     long pf = 0, ps = 0;
     for (int i = 0; i < up->n; i++) {
       CHECK(slow->converged[i] == up->converged[i]);
-      CHECK_MSG(fabs(slow->amp_xi[i] - up->amp_xi[i]) <= 1e-8 * up->amp_xi[i], "sigma1 %.3f: %.12g vs %.12g",
+      CHECK_MSG(fabs(slow->amp_xi[i] - up->amp_xi[i]) <= 3e-8 * up->amp_xi[i], "sigma1 %.3f: %.12g vs %.12g",
                 up->sigma1[i], slow->amp_xi[i], up->amp_xi[i]);
-      CHECK(fabs(slow->amp_th[i] - up->amp_th[i]) <= 1e-8 * up->amp_th[i]);
+      CHECK_MSG(fabs(slow->amp_th[i] - up->amp_th[i]) <= 3e-8 * up->amp_th[i], "sigma1 %.3f: th %.12g vs %.12g",
+                up->sigma1[i], slow->amp_th[i], up->amp_th[i]);
       CHECK(fabs(slow->max_mult[i] - up->max_mult[i]) <= 1e-8);
+      /* both are periodic to the Newton tolerance (1e-9); the certified one's residual */
+      double yT[4], fres = 0.0;
+      CHECK_MSG(shoot_flow(s, 1.0 + up->sigma1[i], up->y + 4 * i, yT, NULL, NULL, NULL, err, sizeof err) == 0, "%s", err);
+      for (int k = 0; k < 4; k++) fres = fmax(fres, fabs(yT[k] - up->y[4 * i + k]));
+      CHECK_MSG(fres <= 1e-9, "sigma1 %.3f: |y(2 pi) - y0| = %.3g", up->sigma1[i], fres);
       pf += up->periods[i];
       ps += slow->periods[i];
     }

@@ -26,6 +26,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "analysis_int.h"
 #include "log.h"
@@ -381,6 +382,12 @@ static int write_summary(const cp_case *c, const char *outdir, const analysis_re
 
 /* ------------------------------------------------------------ the driver */
 
+/* the process's CPU seconds (all threads: with one case at a time, -j 1, the method's own) */
+static double cpu_now(void) {
+  struct timespec ts;
+  return clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts) == 0 ? (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec : NAN;
+}
+
 static sf_params sf_of_case(const cp_case *c) {
   sf_params s;
   s.mu = c->par.mu;
@@ -431,9 +438,9 @@ int analysis_run(const cp_case *c, const cp_traj *traj, const char *outdir, anal
     const analysis_method *am = &analysis_methods[m];
     if (!am->wanted(c)) continue;
     log_info("analysis", "%s: %s", c->name, am->label);
-    double tm = cp_now();
+    double tm = cp_now(), cm = cpu_now();
     if (am->run(&x, err, errsz) != 0) goto done;
-    log_debug("analysis", "%s: %s took %.3f s", c->name, am->key, cp_now() - tm);
+    log_debug("analysis", "%s: %s took %.3f s (process CPU %.3f s)", c->name, am->key, cp_now() - tm, cpu_now() - cm);
   }
   res->seconds = cp_now() - t0;
   if (outdir && write_summary(c, outdir, res, err, errsz) != 0) goto done;

@@ -378,6 +378,9 @@ int analysis_run_exact(analysis_ctx *x, char *err, size_t errsz) {
   }
   m->smin = fo.sigma1_min;
   m->smax = fo.sigma1_max;
+  for (int i = 0; i < fr.nbranch; i++)
+    log_debug("analysis", "exact branch %d: %d points, %d events, %ld residuals, %ld Jacobians, %ld periods in all",
+              i + 1, fr.br[i]->np, fr.br[i]->nev, fr.br[i]->nres, fr.br[i]->njac, fr.nperiods);
   rc = -1;
   if (analysis_out_from_orbits(m, &fr, NULL, NULL) != 0) goto nomem;
   if (analysis_events_describe(m, &fr, shoot_event_orbit, s) != 0) goto nomem;

@@ -360,6 +360,48 @@ int shoot_orbit_solve(shooter *s, double p, double y0[4], shoot_orbit *orb, char
   return shoot_describe(s, p, y0, orb, err, errsz);
 }
 
+int shoot_orbit_refine(shooter *s, double p, double y0[4], const double Mg[16], shoot_orbit *orb, char *err,
+                       size_t errsz) {
+  double J[16], y[4], yT[4], F[4], Fo[4], dx[4] = {0}, ybest[4], tol = s->o.newton_tol, best = INFINITY;
+  for (int i = 0; i < 16; i++) J[i] = Mg[i] - (i % 5 == 0 ? 1.0 : 0.0);
+  memcpy(y, y0, sizeof y);
+  memcpy(ybest, y0, sizeof ybest);
+  for (int it = 0; it < 16; it++) {
+    if (shoot_flow(s, p, y, yT, NULL, NULL, NULL, err, errsz) != 0) return -1;
+    double fn = 0.0;
+    for (int i = 0; i < 4; i++) F[i] = yT[i] - y[i], fn = fmax(fn, fabs(F[i]));
+    if (!isfinite(fn) || fn > 0.5 * best) break; /* no longer contracting: the integration's noise, or a bad guess */
+    best = fn;
+    memcpy(ybest, y, sizeof ybest);
+    /* a plain period is cheap: iterate well below the tolerance (full Newton lands there too) */
+    if (fn <= 0.01 * tol) break;
+    if (it > 0) { /* Broyden: J dx = F - Fo from here on */
+      double dd = 0.0, r[4];
+      for (int i = 0; i < 4; i++) dd += dx[i] * dx[i];
+      for (int i = 0; i < 4; i++) {
+        r[i] = F[i] - Fo[i];
+        for (int j = 0; j < 4; j++) r[i] -= J[i * 4 + j] * dx[j];
+      }
+      for (int i = 0; dd > 0.0 && i < 4; i++)
+        for (int j = 0; j < 4; j++) J[i * 4 + j] += r[i] * dx[j] / dd;
+    }
+    for (int i = 0; i < 4; i++) dx[i] = -F[i], Fo[i] = F[i];
+    if (la_solve(4, J, dx) != 0) break;
+    for (int i = 0; i < 4; i++) y[i] += dx[i];
+  }
+  int ok = best <= tol;
+  if (ok) {
+    /* the described period (with the variational equations) is also the check */
+    if (flow_kept(s, p, ybest, yT, NULL, err, errsz) != 0) return -1;
+    double fn = 0.0;
+    for (int i = 0; i < 4; i++) fn = fmax(fn, fabs(yT[i] - ybest[i]));
+    ok = fn <= tol;
+  }
+  if (!ok) return shoot_orbit_solve(s, p, y0, orb, err, errsz);
+  memcpy(y0, ybest, sizeof ybest);
+  return shoot_describe(s, p, y0, orb, err, errsz);
+}
+
 void shoot_frc_free(shoot_frc *out) {
   if (!out) return;
   for (int i = 0; i < out->nbranch; i++) cont_branch_destroy(out->br[i]);

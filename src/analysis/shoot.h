@@ -72,6 +72,15 @@ int shoot_flow(shooter *s, double p, const double y0[4], double yT[4], double *M
  * (updated in place); fills *orb (multipliers, harmonics).  Returns 0 or -1 + err. */
 int shoot_orbit_solve(shooter *s, double p, double y0[4], shoot_orbit *orb, char *err, size_t errsz);
 
+/* Periodic orbit at p from a close guess y0 (updated in place) and a guess
+ * Mg of its monodromy matrix (a neighbouring orbit's): quasi-Newton on plain
+ * periods (Broyden updates of Mg - I) to 1/100 of the Newton tolerance, or
+ * as far as the integration's noise lets it below the tolerance, then one period with the variational equations that checks the residual
+ * and describes the orbit into *orb.  Where that iteration does not contract
+ * or its end fails the check, shoot_orbit_solve from y0.  Returns 0 or -1 + err. */
+int shoot_orbit_refine(shooter *s, double p, double y0[4], const double Mg[16], shoot_orbit *orb, char *err,
+                       size_t errsz);
+
 /* Describe the orbit through y0 at p (assumed periodic): monodromy,
  * multipliers, harmonics, peak-to-peak.  Returns 0 or -1 + err. */
 int shoot_describe(shooter *s, double p, const double y0[4], shoot_orbit *orb, char *err, size_t errsz);

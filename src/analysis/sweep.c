@@ -113,13 +113,16 @@ static int cand_lyapunov(sweep_cand *c, double rho) {
   return c->lam < 1.0 ? 0 : -1;
 }
 
-/* Newton from y at p: the candidate, when the orbit is stable. */
-static void cand_find(shooter *s, double p, const double y[4], sweep_cand *c) {
+/* Newton from y at p (quasi-Newton from Mg, a guess of the monodromy
+ * matrix, when not NULL): the candidate, when the orbit is stable. */
+static void cand_find(shooter *s, double p, const double y[4], const double *Mg, sweep_cand *c) {
   shoot_orbit orb;
   char e2[256];
   c->ok = c->passed = 0;
   memcpy(c->y, y, sizeof c->y);
-  if (shoot_orbit_solve(s, p, c->y, &orb, e2, sizeof e2) != 0 || orb.stable != 1) return;
+  if ((Mg ? shoot_orbit_refine(s, p, c->y, Mg, &orb, e2, sizeof e2) : shoot_orbit_solve(s, p, c->y, &orb, e2, sizeof e2)) != 0 ||
+      orb.stable != 1)
+    return;
   memcpy(c->M, orb.M, sizeof c->M);
   double rho = 0.0;
   for (int i = 0; i < 4; i++) rho = fmax(rho, hypot(orb.mult_re[i], orb.mult_im[i]));
@@ -149,7 +152,8 @@ int sweep_run(shooter *s, const sweep_opts *o, int dir, const double *y_start, s
     return -1;
   }
   r->dir = dir < 0 ? -1 : 1;
-  double t0 = cp_now(), y[4], yn[4];
+  double t0 = cp_now(), y[4], yn[4], Mk[2][16] = {{0}};
+  int mok[2] = {0, 0};
   for (int i = 0; i < n; i++) {
     int k = (r->dir > 0) ? i : n - 1 - i;
     double sig = o->sigma1_min + (o->sigma1_max - o->sigma1_min) * k / (n - 1), p = 1.0 + sig;
@@ -170,10 +174,25 @@ int sweep_run(shooter *s, const sweep_opts *o, int dir, const double *y_start, s
     int per = 0, conv = 0, unsettled = 0, flat = 0, tried = 0;
     double wmax = 0.0, wmax_prev = INFINITY, path = 0.0, ystart[4];
     memcpy(ystart, y, sizeof ystart);
-    /* the stable orbit Newton finds from the carried state: where the
-     * iterates should go, taken once they are certified to (above) */
+    /* the stable orbit Newton finds from the carried state, or from the
+     * line through the last two settled orbits (one Newton step fewer):
+     * where the iterates should go, taken once they are certified to (above) */
     sweep_cand cand = {0};
-    if (o->newton && o->certify) cand_find(s, p, y, &cand);
+    if (o->newton && o->certify) {
+      double yg[4], Mg[16];
+      memcpy(yg, y, sizeof yg);
+      int line = i >= 2 && r->converged[i - 1] && r->converged[i - 2] && mok[0] && mok[1];
+      if (line) {
+        for (int j = 0; j < 4; j++) yg[j] = 2.0 * r->y[4 * (i - 1) + j] - r->y[4 * (i - 2) + j];
+        for (int j = 0; j < 16; j++) Mg[j] = 2.0 * Mk[0][j] - Mk[1][j];
+      }
+      cand_find(s, p, yg, line ? Mg : NULL, &cand);
+    }
+    /* the last two candidates' monodromy matrices (the next guess's) */
+    memcpy(Mk[1], Mk[0], sizeof Mk[0]);
+    memcpy(Mk[0], cand.M, sizeof Mk[0]);
+    mok[1] = mok[0];
+    mok[0] = cand.ok;
     while (per < o->max_periods) {
       if (shoot_flow(s, p, y, yn, NULL, NULL, NULL, err, errsz) != 0) {
         sweep_destroy(r);
