@@ -3,9 +3,9 @@
  * Reproducibility: the same frames give byte-identical PNG files.  llvmpipe
  * rasterises in tiles, each tile drawn by one thread in submission order
  * and the shading per pixel does not depend on which thread ran it, so the
- * pixels do not depend on LP_NUM_THREADS: test_anim checks that default
- * threads and LP_NUM_THREADS=1 give the same bytes, so no setting is needed
- * (only the same Mesa/LLVM build and CPU features: llvmpipe's code is
+ * pixels do not depend on LP_NUM_THREADS: test_anim checks that the default
+ * (drawing on the render thread, glctx.c) and LP_NUM_THREADS=2 give the
+ * same bytes (only the same Mesa/LLVM build and CPU features: llvmpipe's code is
  * generated for the host's SIMD width, so another machine may differ in the
  * last bit).  The CPU anti-aliasing uses integer luma and a fixed float
  * sequence, the overlay unhinted text, and libpng writes no time stamps. */

@@ -2,7 +2,8 @@
  *
  * Frame timing; numbered, valid, correctly sized PNG frames with no
  * temporary files left; identical bytes on a second run and with
- * LP_NUM_THREADS=1 and one encoder thread (child process); failures (bad
+ * llvmpipe's own rasteriser threads (LP_NUM_THREADS=2; the default draws on
+ * the calling thread) and one encoder thread (child process); failures (bad
  * size, fps <= 0, too many frames, a frame that cannot be drawn) leave no
  * frames behind; stale frames of a longer run are removed; a still; the
  * optional video.  Exits 77 only when no OpenGL context can be made
@@ -172,12 +173,12 @@ int main(int argc, char **argv) {
     free(b);
   }
 
-  /* determinism: same run, same bytes; also one llvmpipe thread and one encoder */
+  /* determinism: same run, same bytes; also two llvmpipe threads and one encoder */
   CHECK(anim_write_frames(&o, &s, f, NF, d2, NULL, err, sizeof err) == 0);
   CHECK_MSG(same_files(d1, d2, NF), "second run differs");
-  snprintf(cmd, sizeof cmd, "LP_NUM_THREADS=1 CARTPEND_ENCODERS=1 '%s' --run '%s'", argv[0], d3);
+  snprintf(cmd, sizeof cmd, "LP_NUM_THREADS=2 CARTPEND_ENCODERS=1 '%s' --run '%s'", argv[0], d3);
   CHECK_MSG(system(cmd) == 0, "%s", cmd);
-  CHECK_MSG(same_files(d1, d3, NF), "LP_NUM_THREADS=1 run differs");
+  CHECK_MSG(same_files(d1, d3, NF), "LP_NUM_THREADS=2 run differs");
 
   /* stale frames of a longer earlier run go */
   CHECK(anim_write_frames(&o, &s, f, 5, d2, NULL, err, sizeof err) == 0);

@@ -5,8 +5,9 @@
  * centroid moves by x_scale * dX * pixels-per-metre to the right, the link's
  * angle read from its pixels matches theta within 1 degree, the force arrow
  * points along the sign of F with a length proportional to |F|.  Then the
- * overlay's place and switch, determinism (also with LP_NUM_THREADS=1 in a
- * child process), picture size, PNG validity, the broken-shader error, bad
+ * overlay's place and switch, determinism (also with llvmpipe's own two
+ * rasteriser threads, LP_NUM_THREADS=2, in a child process: the default
+ * rasterises on the calling thread), picture size, PNG validity, the broken-shader error, bad
  * inputs.  Exits 77 (skipped) only when no OpenGL context can be made
  * (render_gate.h); any later failure, a broken shader included, fails. */
 #include <math.h>
@@ -260,14 +261,15 @@ static void test_determinism(const char *self, const char *dir) {
   snprintf(p3, sizeof p3, "%s/d3.png", dir);
   CHECK(dump(p1) == 0);
   CHECK(dump(p2) == 0);
-  /* a child with a single llvmpipe thread (the variable is read at start-up) */
-  snprintf(cmd, sizeof cmd, "LP_NUM_THREADS=1 '%s' --dump '%s'", self, p3);
+  /* a child with two llvmpipe rasteriser threads, tiles split between them
+   * (the variable is read at start-up) */
+  snprintf(cmd, sizeof cmd, "LP_NUM_THREADS=2 '%s' --dump '%s'", self, p3);
   CHECK_MSG(system(cmd) == 0, "%s", cmd);
   CHECK(fs_read_all(p1, &a, &na, err, sizeof err) == 0);
   CHECK(fs_read_all(p2, &b, &nb, err, sizeof err) == 0);
   CHECK(fs_read_all(p3, &c, &nc, err, sizeof err) == 0);
   CHECK_MSG(na == nb && a && b && memcmp(a, b, na) == 0, "same input, different PNG bytes");
-  CHECK_MSG(na == nc && a && c && memcmp(a, c, na) == 0, "LP_NUM_THREADS=1 gives different PNG bytes");
+  CHECK_MSG(na == nc && a && c && memcmp(a, c, na) == 0, "LP_NUM_THREADS=2 gives different PNG bytes");
   /* size and validity */
   CHECK(cp_png_read_rgb(p1, &rgb, &w, &h, err, sizeof err) == 0);
   CHECK(w == W && h == H);

@@ -1,31 +1,52 @@
-/* aa.c: FXAA 3.11-style anti-aliasing of an RGB frame on the CPU. */
+/* aa.c: FXAA 3.11-style anti-aliasing of an RGB frame on the CPU.
+ *
+ * One pass down the frame: row y is copied to RGB and its luma computed,
+ * then the edges of row y - SEARCH are resolved, whose search reaches at
+ * most SEARCH rows down; so the rows worked on stay in cache.  The edge
+ * arithmetic is in integers scaled by 4 (every quantity up to the blend
+ * factor is a multiple of 1/4 of a luma step, exact in float too), then the
+ * same float sequence as before for the blend: identical pixels. */
 #include "aa.h"
 
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #define EDGE_MIN 8        /* luma range (of 255) below which nothing is done */
-#define EDGE_REL 0.125f   /* ... or below this fraction of the local maximum */
+#define EDGE_REL 8        /* ... or below 1/EDGE_REL of the local maximum */
 #define SEARCH 12         /* pixels searched each way for the edge's end */
 #define SUBPIX 0.75f      /* strength of the sub-pixel blend */
 
-#if EDGE_MIN != 8
-#error "the eight-pixel skip below tests the bits of 0xF8, i.e. EDGE_MIN = 8"
+#if EDGE_MIN != 8 || EDGE_REL != 8
+#error "the 16-pixel contrast test below is written for EDGE_MIN = EDGE_REL = 8"
 #endif
 
-/* rng[x] = local luma range (max - min of the pixel and its 4 neighbours)
- * for one row; a plain loop over bytes that the compiler vectorises. */
-static void row_range(const uint8_t *restrict c, int w, uint8_t *restrict rng) {
-  const uint8_t *n = c - w, *s = c + w;
-  for (int x = 1; x < w - 1; x++) {
-    uint8_t a = n[x] > s[x] ? n[x] : s[x], b = c[x - 1] > c[x + 1] ? c[x - 1] : c[x + 1];
-    uint8_t e = n[x] < s[x] ? n[x] : s[x], f = c[x - 1] < c[x + 1] ? c[x - 1] : c[x + 1];
-    uint8_t mx = a > b ? a : b, mn = e < f ? e : f;
-    mx = c[x] > mx ? c[x] : mx;
-    mn = c[x] < mn ? c[x] : mn;
-    rng[x] = (uint8_t)(mx - mn);
+/* Rec. 601 luma of n RGBA pixels, (77 R + 150 G + 29 B) >> 8 */
+static void row_luma(const uint8_t *restrict s, uint8_t *restrict l, int n) {
+  int x = 0;
+#if defined(__SSE2__)
+  /* 16 pixels a step: bytes widened to 16 bits, R,G and B,A pairs
+   * multiplied and summed by pmaddwd, the pairs added: the same integers */
+  const __m128i z = _mm_setzero_si128(), wt = _mm_setr_epi16(77, 150, 29, 0, 77, 150, 29, 0);
+  for (; x + 16 <= n; x += 16) {
+    __m128i q[4];
+    for (int k = 0; k < 4; k++) {
+      __m128i px = _mm_loadu_si128((const __m128i *)(const void *)(s + 4 * x + 16 * k));
+      __m128 lo = _mm_castsi128_ps(_mm_madd_epi16(_mm_unpacklo_epi8(px, z), wt));
+      __m128 hi = _mm_castsi128_ps(_mm_madd_epi16(_mm_unpackhi_epi8(px, z), wt));
+      __m128i ev = _mm_castps_si128(_mm_shuffle_ps(lo, hi, _MM_SHUFFLE(2, 0, 2, 0)));
+      __m128i od = _mm_castps_si128(_mm_shuffle_ps(lo, hi, _MM_SHUFFLE(3, 1, 3, 1)));
+      q[k] = _mm_srli_epi32(_mm_add_epi32(ev, od), 8);
+    }
+    _mm_storeu_si128((__m128i *)(void *)(l + x),
+                     _mm_packus_epi16(_mm_packs_epi32(q[0], q[1]), _mm_packs_epi32(q[2], q[3])));
   }
-  rng[0] = rng[w - 1] = 0;
+#endif
+  for (; x < n; x++) l[x] = (uint8_t)((77u * s[4 * x] + 150u * s[4 * x + 1] + 29u * s[4 * x + 2]) >> 8);
 }
 
 void aa_rgba_to_rgb(const uint8_t *restrict src, uint8_t *restrict dst, size_t n) {
@@ -53,101 +74,136 @@ void aa_rgba_to_rgb(const uint8_t *restrict src, uint8_t *restrict dst, size_t n
   }
 }
 
+/* The frame being anti-aliased. */
+typedef struct {
+  const uint8_t *src;   /* RGBA */
+  uint8_t *dst;         /* RGB rows, stride apart */
+  size_t stride;
+  const uint8_t *luma;  /* w*h */
+  int w, h;
+} frame;
+
+/* Walk from c along the edge (step `along`, k = 1..kmax) until the mean of
+ * the pair (c[k], c[k + across]) differs from the edge's mean by a quarter
+ * of its gradient: in units of 1/2 luma, |2 e| >= g with e = pair sum - sum.
+ * Returns the steps taken (0 when kmax is 0) and the last e in *e. */
+static int search(const uint8_t *c, long along, long across, int kmax, int sum, int g, int *e) {
+  int k = 0, v = 0;
+  while (k < kmax) {
+    k++;
+    v = (int)c[k * along] + (int)c[k * along + across] - sum;
+    if (2 * abs(v) >= g) break;
+  }
+  *e = v;
+  return k;
+}
+
+/* FXAA of pixel (x, y), whose luma range passed the contrast test. */
+static void edge_pixel(const frame *f, int x, int y, int range) {
+  const int w = f->w;
+  const uint8_t *c = f->luma + (size_t)y * (size_t)w + (size_t)x;
+  int m = c[0], no = c[-w], so = c[w], we = c[-1], ea = c[1];
+  int nw = c[-w - 1], ne = c[-w + 1], sw = c[w - 1], se = c[w + 1];
+  int eh = abs(-2 * we + nw + sw) + 2 * abs(-2 * m + no + so) + abs(-2 * ea + ne + se);
+  int ev = abs(-2 * no + nw + ne) + 2 * abs(-2 * m + we + ea) + abs(-2 * so + sw + se);
+  int horz = eh >= ev; /* the edge runs horizontally: blend with N or S */
+  int l1 = horz ? no : we, l2 = horz ? so : ea;
+  int g1 = abs(l1 - m), g2 = abs(l2 - m);
+  int steep1 = g1 >= g2;
+  int g = g1 > g2 ? g1 : g2;       /* 4 x the end test's threshold */
+  int lside = steep1 ? l1 : l2;
+  int sum = lside + m;             /* 2 x the edge's mean luma */
+  /* offsets: across the edge to the side pixel, along the edge */
+  long across = horz ? (steep1 ? -w : w) : (steep1 ? -1 : 1);
+  long along = horz ? 1 : w;
+  int pos = horz ? x : y, lim = horz ? w : f->h;
+  int e1, e2;
+  int d1 = search(c, -along, across, pos < SEARCH ? pos : SEARCH, sum, g, &e1);
+  int d2 = search(c, along, across, lim - 1 - pos < SEARCH ? lim - 1 - pos : SEARCH, sum, g, &e2);
+  float thick = (float)(d1 + d2);
+  int dir1 = d1 < d2;
+  float dmin = (float)(dir1 ? d1 : d2);
+  float off = thick > 0 ? 0.5f - dmin / thick : 0;
+  /* the nearer end on the centre's side of the mean: no blend along it */
+  if (((dir1 ? e1 : e2) < 0) == (m < lside)) off = 0;
+  /* sub-pixel aliasing: a lone bright or dark pixel */
+  float lall = (float)(2 * (no + so + we + ea) + nw + ne + sw + se) / 12.0f;
+  float s1 = fabsf(lall - (float)m) / (float)range;
+  s1 = s1 < 1.0f ? s1 : 1.0f;
+  float s2 = (-2 * s1 + 3) * s1 * s1;
+  float sub = s2 * s2 * SUBPIX;
+  if (sub > off) off = sub;
+  if (off <= 0) return;
+  {
+    size_t i = (size_t)y * (size_t)w + (size_t)x;
+    const uint8_t *p = f->src + 4 * i, *q = f->src + 4 * (size_t)((long)i + across);
+    uint8_t *d = f->dst + (size_t)y * f->stride + 3 * (size_t)x;
+    for (int ch = 0; ch < 3; ch++) d[ch] = (uint8_t)lrintf((float)p[ch] + off * ((float)q[ch] - (float)p[ch]));
+  }
+}
+
+/* Local contrast test of FXAA: the luma range r (max - min of the pixel and
+ * its 4 neighbours) at least EDGE_MIN and at least 1/EDGE_REL of the
+ * maximum mx: r >= 8 and 8 r >= mx, i.e. r > max(7, (mx - 1) / 8). */
+static int contrast(int mx, int mn) {
+  int r = mx - mn;
+  return r >= EDGE_MIN && EDGE_REL * r >= mx ? r : 0;
+}
+
+/* the edges of row y (1 <= y <= h - 2) */
+static void edge_row(const frame *f, int y) {
+  const int w = f->w;
+  const uint8_t *c = f->luma + (size_t)y * (size_t)w;
+  int x = 1;
+#if defined(__SSE2__)
+  /* the test on 16 pixels at once, a bit mask of those that pass: most
+   * of an illustration is flat, and a row with none costs a few loads */
+  const __m128i seven = _mm_set1_epi8(7), one = _mm_set1_epi8(1), low5 = _mm_set1_epi8(0x1f);
+  for (; x + 16 <= w - 1; x += 16) {
+    __m128i m = _mm_loadu_si128((const __m128i *)(const void *)(c + x));
+    __m128i l = _mm_loadu_si128((const __m128i *)(const void *)(c + x - 1));
+    __m128i r = _mm_loadu_si128((const __m128i *)(const void *)(c + x + 1));
+    __m128i n = _mm_loadu_si128((const __m128i *)(const void *)(c + x - w));
+    __m128i s = _mm_loadu_si128((const __m128i *)(const void *)(c + x + w));
+    __m128i mx = _mm_max_epu8(_mm_max_epu8(_mm_max_epu8(m, l), _mm_max_epu8(r, n)), s);
+    __m128i mn = _mm_min_epu8(_mm_min_epu8(_mm_min_epu8(m, l), _mm_min_epu8(r, n)), s);
+    __m128i rg = _mm_sub_epi8(mx, mn);
+    /* (mx - 1) >> 3 per byte (mx >= 1 wherever rg >= 1) */
+    __m128i t = _mm_and_si128(_mm_srli_epi16(_mm_sub_epi8(mx, one), 3), low5);
+    __m128i fail = _mm_cmpeq_epi8(_mm_subs_epu8(rg, _mm_max_epu8(t, seven)), _mm_setzero_si128());
+    unsigned bits = (unsigned)_mm_movemask_epi8(fail) ^ 0xffffu;
+    if (!bits) continue;
+    uint8_t rr[16];
+    _mm_storeu_si128((__m128i *)(void *)rr, rg);
+    while (bits) {
+      int k = __builtin_ctz(bits);
+      bits &= bits - 1;
+      edge_pixel(f, x + k, y, rr[k]);
+    }
+  }
+#endif
+  for (; x < w - 1; x++) {
+    int m = c[x], no = c[x - w], so = c[x + w], we = c[x - 1], ea = c[x + 1];
+    int mx = m, mn = m, r;
+    mx = no > mx ? no : mx, mn = no < mn ? no : mn;
+    mx = so > mx ? so : mx, mn = so < mn ? so : mn;
+    mx = we > mx ? we : mx, mn = we < mn ? we : mn;
+    mx = ea > mx ? ea : mx, mn = ea < mn ? ea : mn;
+    if ((r = contrast(mx, mn)) != 0) edge_pixel(f, x, y, r);
+  }
+}
+
 void aa_fxaa_rgba(const uint8_t *restrict src, uint8_t *restrict dst, size_t dst_stride, uint8_t *restrict luma, int w,
                   int h) {
   int aa = w >= 3 && h >= 3 && w <= CP_AA_MAX_W;
-  /* row by row, copy and luma (Rec. 601 weights) while the row is in cache */
-  for (int y = 0; y < h; y++) {
-    const uint8_t *s = src + (size_t)y * (size_t)w * 4;
-    uint8_t *l = luma + (size_t)y * (size_t)w;
-    aa_rgba_to_rgb(s, dst + (size_t)y * dst_stride, (size_t)w);
-    if (aa)
-      for (int x = 0; x < w; x++) l[x] = (uint8_t)((77u * s[4 * x] + 150u * s[4 * x + 1] + 29u * s[4 * x + 2]) >> 8);
-  }
-  if (!aa) return;
-  for (int y = 1; y < h - 1; y++) {
-    const uint8_t *L = luma + (size_t)y * (size_t)w;
-    uint8_t rng[CP_AA_MAX_W];
-    row_range(L, w, rng);
-    for (int x = 1; x < w - 1; x++) {
-      /* skip eight flat pixels at a time (all ranges < EDGE_MIN = 8) */
-      if (x + 8 <= w - 1) {
-        uint64_t word;
-        memcpy(&word, rng + x, 8);
-        if (!(word & 0xF8F8F8F8F8F8F8F8ull)) {
-          x += 7;
-          continue;
-        }
-      }
-      int range = rng[x];
-      if (range < EDGE_MIN) continue;
-      int m = L[x], no = L[x - w], so = L[x + w], we = L[x - 1], ea = L[x + 1];
-      int lmax = m;
-      lmax = no > lmax ? no : lmax;
-      lmax = so > lmax ? so : lmax;
-      lmax = we > lmax ? we : lmax;
-      lmax = ea > lmax ? ea : lmax;
-      if ((float)range < EDGE_REL * (float)lmax) continue;
-
-      float M = (float)m, N = (float)no, S = (float)so, W = (float)we, E = (float)ea;
-      float NW = (float)L[x - w - 1], NE = (float)L[x - w + 1], SW = (float)L[x + w - 1], SE = (float)L[x + w + 1];
-      float eh = fabsf(-2 * W + NW + SW) + 2 * fabsf(-2 * M + N + S) + fabsf(-2 * E + NE + SE);
-      float ev = fabsf(-2 * N + NW + NE) + 2 * fabsf(-2 * M + W + E) + fabsf(-2 * S + SW + SE);
-      int horz = eh >= ev; /* the edge runs horizontally: blend with N or S */
-      float l1 = horz ? N : W, l2 = horz ? S : E;
-      float g1 = l1 - M, g2 = l2 - M;
-      int steep1 = fabsf(g1) >= fabsf(g2);
-      /* plain comparisons for fmaxf/fminf: no NaN can occur here, and the
-       * library calls were a tenth of the pass */
-      float ag1 = fabsf(g1), ag2 = fabsf(g2);
-      float gscaled = 0.25f * (ag1 > ag2 ? ag1 : ag2);
-      float lside = steep1 ? l1 : l2;
-      float lavg = 0.5f * (lside + M);
-      /* offsets: across the edge to the side pixel, along the edge */
-      long across = horz ? (steep1 ? -w : w) : (steep1 ? -1 : 1);
-      long along = horz ? 1 : w;
-      int pos = horz ? x : y, lim = horz ? w : h;
-      const uint8_t *c = L + x;
-      float end1 = 0, end2 = 0;
-      int d1 = 0, d2 = 0, done1 = 0, done2 = 0;
-      for (int k = 1; k <= SEARCH && !(done1 && done2); k++) {
-        if (!done1) {
-          if (pos - k < 0) { done1 = 1; }
-          else {
-            end1 = 0.5f * ((float)c[-k * along] + (float)c[-k * along + across]) - lavg;
-            d1 = k;
-            if (fabsf(end1) >= gscaled) done1 = 1;
-          }
-        }
-        if (!done2) {
-          if (pos + k >= lim) { done2 = 1; }
-          else {
-            end2 = 0.5f * ((float)c[k * along] + (float)c[k * along + across]) - lavg;
-            d2 = k;
-            if (fabsf(end2) >= gscaled) done2 = 1;
-          }
-        }
-      }
-      float thick = (float)(d1 + d2);
-      int dir1 = d1 < d2;
-      float dmin = (float)(dir1 ? d1 : d2);
-      float off = thick > 0 ? 0.5f - dmin / thick : 0;
-      int center_smaller = M < lavg;
-      if (((dir1 ? end1 : end2) < 0) == center_smaller) off = 0;
-      /* sub-pixel aliasing: a lone bright or dark pixel */
-      float lall = (2 * (N + S + W + E) + NW + NE + SW + SE) / 12.0f;
-      float s1 = fabsf(lall - M) / (float)range;
-      s1 = s1 < 1.0f ? s1 : 1.0f;
-      float s2 = (-2 * s1 + 3) * s1 * s1;
-      float sub = s2 * s2 * SUBPIX;
-      if (sub > off) off = sub;
-      if (off <= 0) continue;
-      {
-        size_t i = (size_t)y * (size_t)w + (size_t)x;
-        const uint8_t *p = src + 4 * i, *q = src + 4 * (size_t)((long)i + across);
-        uint8_t *d = dst + (size_t)y * dst_stride + 3 * (size_t)x;
-        for (int ch = 0; ch < 3; ch++) d[ch] = (uint8_t)lrintf((float)p[ch] + off * ((float)q[ch] - (float)p[ch]));
-      }
+  frame f = {src, dst, dst_stride, luma, w, h};
+  for (int y = 0; y < h + SEARCH; y++) {
+    if (y < h) {
+      const uint8_t *s = src + (size_t)y * (size_t)w * 4;
+      aa_rgba_to_rgb(s, dst + (size_t)y * dst_stride, (size_t)w);
+      if (aa) row_luma(s, luma + (size_t)y * (size_t)w, w);
     }
+    /* row y - SEARCH: every luma row its search can reach is in place */
+    if (aa && y - SEARCH >= 1 && y - SEARCH <= h - 2) edge_row(&f, y - SEARCH);
   }
 }

@@ -4,9 +4,10 @@
  * takes 13.4 ms to draw and resolve instead of 4.6 ms, and 25 ms of CPU
  * instead of 7 (end to end 53 instead of 127 frames/s, bench_render); an
  * FXAA shader pass (nine filtered texture reads per pixel) cost about 30 ms.
- * This C version skips the flat areas that make up most of an illustration
- * (about 3 ms per frame with the overlay) and runs in the PNG encoder
- * threads, beside the next frame's rendering.  The algorithm follows
+ * This C version tests local contrast 16 pixels at a time (SSE2)
+ * and skips the flat areas that make up most of an illustration (1.4 ms
+ * per 1280x720 frame beyond the RGBA -> RGB copy, 1.8 ms before) and runs
+ * in the PNG encoder threads, beside the next frame's rendering.  The algorithm follows
  * Lottes' FXAA 3.11 (quality preset): local contrast test, edge direction,
  * search for the edge's ends, sub-pixel blend.  Integer luma, float blend:
  * deterministic. */

@@ -21,6 +21,18 @@ static int lib_load(glctx_lib *l) {
   void *h = NULL;
   const char *used = NULL;
   size_t len = 0;
+  /* llvmpipe reads LP_NUM_THREADS once, when its screen is made (the first
+   * context): unless the user set it, rasterise on the calling thread.  Its
+   * own threads drew a 1280x720 frame in 4.3 ms of wall time but 7.2 ms of
+   * CPU (binning, hand-over, waiting); alone it takes 5.0 ms of CPU, and a
+   * frame sequence keeps the other cores busy with its encoder threads
+   * (bench_render).  Same pixels either way (test_render, test_anim).  Set
+   * once, before the first back-end library is opened (under lib_lock);
+   * setenv does not overwrite a value the user gave. */
+  if (setenv("LP_NUM_THREADS", "0", 0) != 0) {
+    snprintf(l->why, sizeof l->why, "%s back end: setenv(LP_NUM_THREADS): out of memory", l->backend);
+    return -1;
+  }
   for (size_t i = 0; l->libs[i]; i++) {
     const char *e;
     if ((h = dlopen(l->libs[i], RTLD_NOW | RTLD_LOCAL))) {
