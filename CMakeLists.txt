@@ -14,6 +14,11 @@ option(CARTPEND_WERROR "Treat warnings as errors (CI and developers; off for use
 option(CARTPEND_WITH_OSMESA "Build the OSMesa render back end" ON)
 option(CARTPEND_WITH_EGL "Build the EGL (surfaceless) render back end" ON)
 
+# The static libraries also make the engine module (cmake/app.cmake): position
+# independent, and nothing exported but the module's entry table (engine.h).
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_C_VISIBILITY_PRESET hidden)
+
 add_library(cp_warnings INTERFACE)
 target_compile_options(cp_warnings INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wstrict-prototypes
@@ -69,7 +74,7 @@ endforeach()
 include(cmake/app.cmake)
 
 # every target whose sources include version.h waits for cp_version
-foreach(t cp_util cp_core cp_report cp_pipeline cp_render cp_study cartpend)
+foreach(t cp_util cp_core cp_cli cp_report cp_pipeline cp_render cp_study cartpend cartpend_engine)
   if(TARGET ${t})
     add_dependencies(${t} cp_version)
   endif()

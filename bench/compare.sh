@@ -36,6 +36,6 @@ bash scripts/build.sh build
 # measure copies: a rebuild of build/ during the run does not mix programs
 snap=$(mktemp -d /tmp/cartpend-compare-new.XXXXXX)
 trap 'rm -rf "$snap"' EXIT
-cp build/cartpend build/bench_render "$snap/"
+cp build/cartpend build/cartpend-engine.so build/bench_render "$snap/" # the program and its engine module (engine.h)
 python3 bench/compare.py --old "$bdir/build" --old-src "$bdir/src" --old-name "$base (${sha:0:7})" \
   --new "$snap" --new-src . "${args[@]}"

@@ -10,6 +10,9 @@ target_include_directories(cp_plot PUBLIC src/plot)
 # figure PNGs are written by cp_png (libdeflate; cmake/render.cmake), formats drawn in helper threads
 target_link_libraries(cp_plot PUBLIC cp_util cp_png PkgConfig::PLOTDEPS Threads::Threads m)
 
+# --width's parser is in cp_util: the front end has it without the plot library
+target_sources(cp_util PRIVATE src/plot/plot_width.c)
+
 add_library(cp_figures STATIC src/figures.c)
 target_link_libraries(cp_figures PUBLIC cp_plot)
 

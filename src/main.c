@@ -1,8 +1,9 @@
 /* main.c: command line -> pipeline.
  *
- *   case files -> case_load -> pipeline_main (the stage lists of pipeline.c:
- *   simulate -> analysis -> figures -> frames per case, in parallel; group
- *   figures -> page per group; then the index)
+ *   options -> case files -> pipeline_load (cli.c: load and check; `check` ends here)
+ *           -> engine module (engine.h) -> pipeline_main (the stage lists of pipeline.c:
+ *              simulate -> analysis -> figures -> frames per case, in parallel;
+ *              group figures -> page per group; then the index)
  */
 #include <getopt.h>
 #include <stdio.h>
@@ -11,11 +12,11 @@
 #include <unistd.h>
 
 #include "case.h"
+#include "engine.h"
 #include "log.h"
 #include "pipeline.h"
-#include "shard.h"
 #include "plot.h"
-#include "sig.h"
+#include "shard.h"
 #include "version.h"
 
 static void usage(FILE *fp) {
@@ -55,7 +56,8 @@ static void usage(FILE *fp) {
       "\n"
       "Exit status:\n"
       "  0  every case succeeded\n"
-      "  1  at least one case failed (the others were still completed)\n"
+      "  1  at least one case failed (the others were still completed), or the engine\n"
+      "     module (cartpend-engine.so) could not be opened (nothing was written)\n"
       "  2  usage error, or a case file is invalid (nothing was written)\n"
       "  3  output could not be written (disk full, read-only, a link inside OUT); a run\n"
       "     then keeps the previous report byte-identical\n"
@@ -63,9 +65,24 @@ static void usage(FILE *fp) {
       fp);
 }
 
+/* check: load and check the case files here; the rest: the engine module's run. */
+static int run_command(pipe_opts *o, const char *const *cases, int ncases) {
+  if (o->upto == STAGE_CHECK) {
+    pipe_cases pc;
+    int rc = pipeline_load(o, cases, ncases, &pc);
+    pipeline_cases_free(&pc);
+    return rc;
+  }
+  const cp_engine *e;
+  char err[1024];
+  if (engine_open(&e, err, sizeof err) != 0) {
+    fprintf(stderr, "cartpend: %s\n", err);
+    return 1; /* README: exit status 1, nothing computed */
+  }
+  return e->run(o, cp_log_level, cases, ncases);
+}
+
 int main(int argc, char **argv) {
-  char sigerr[256];
-  if (sig_install(sigerr, sizeof sigerr) != 0) fprintf(stderr, "cartpend: %s\n", sigerr); /* before any thread */
   pipe_opts o;
   pipeline_defaults(&o);
   static const struct option longopts[] = {
@@ -150,7 +167,7 @@ int main(int argc, char **argv) {
     fprintf(stderr, "cartpend: --shard goes with the run command only\n");
     goto out;
   }
-  rc = pipeline_main(&o, (const char *const *)cases, ncases);
+  rc = run_command(&o, (const char *const *)cases, ncases);
 out:
   free(cases);
   return rc;

@@ -14,7 +14,6 @@
  * (cache_run.h) instead of being recomputed. */
 #include "pipeline.h"
 
-#include <glob.h>
 #include <math.h>
 #include <pthread.h>
 #include <stdatomic.h>
@@ -87,29 +86,6 @@ static const group_stage group_stages[] = {
 const char *pipeline_stage_name(int slot) { return case_stages[slot].name; }
 
 int pipeline_stage_ran(const pipe_opts *o, int slot) { return o->upto >= case_stages[slot].upto; }
-
-void pipeline_defaults(pipe_opts *o) {
-  memset(o, 0, sizeof *o);
-  o->upto = STAGE_RUN;
-  o->outdir = "out";
-  o->formats = "";
-  o->backend = "";
-  long n = sysconf(_SC_NPROCESSORS_ONLN);
-  o->jobs = n > 0 ? (int)n : 1;
-}
-
-int pipeline_set_command(pipe_opts *o, const char *w) {
-  static const struct { const char *word; cp_stage s; } T[] = {
-      {"check", STAGE_CHECK}, {"simulate", STAGE_SIMULATE}, {"analyse", STAGE_ANALYSIS}, {"analyze", STAGE_ANALYSIS},
-      {"plot", STAGE_PLOT},   {"render", STAGE_RENDER},     {"run", STAGE_RUN},
-  };
-  for (size_t i = 0; i < sizeof T / sizeof T[0]; i++)
-    if (!strcmp(T[i].word, w)) {
-      o->upto = T[i].s;
-      return 0;
-    }
-  return -1;
-}
 
 /* ------------------------------------------------------------ cases: the pool */
 
@@ -207,34 +183,6 @@ static int group_study(const pipe_opts *o, cp_report *rep, group_run *gr, char *
 
 /* ------------------------------------------------------------ main */
 
-/* The shipped paper cases, found beside the working directory or the source tree. */
-static int default_cases(glob_t *g) {
-  if (glob("cases/paper/*.yaml", 0, NULL, g) == 0) return 0;
-  globfree(g);
-  if (glob(CP_SOURCE_DIR "/cases/paper/*.yaml", 0, NULL, g) == 0) return 0;
-  globfree(g);
-  return -1;
-}
-
-/* Load every case file; 0, or 2 (nothing may be written) after saying why. */
-static int load_all(const char *const *paths, int npaths, cp_group *groups, int *nrun) {
-  int bad = 0;
-  *nrun = 0;
-  for (int i = 0; i < npaths; i++) {
-    char err[1024];
-    if (case_load(paths[i], &groups[i], err, sizeof err) != 0) {
-      fprintf(stderr, "%s\n", err);
-      bad = 1;
-      continue;
-    }
-    *nrun += groups[i].ncase;
-  }
-  /* every case owns a folder, every group a page (outpath.c: sorted, O(N log N)) */
-  char oerr[1024];
-  if (!bad && outpath_check_groups(groups, npaths, oerr, sizeof oerr) != 0) fprintf(stderr, "%s\n", oerr), bad = 1;
-  return bad ? 2 : 0;
-}
-
 /* Stage totals over every case and group (the index, the last log line). */
 static void stage_totals(const pipe_opts *o, const case_run *runs, int nrun, const group_run *grs, int ngroup,
                          report_timing tot[RUN_NT]) {
@@ -246,37 +194,18 @@ static void stage_totals(const pipe_opts *o, const case_run *runs, int nrun, con
 }
 
 int pipeline_main(pipe_opts *o, const char *const *paths, int npaths) {
-  glob_t gl;
-  int used_glob = 0, rc = 0, nrun = 0;
-  if (npaths == 0) {
-    if (default_cases(&gl) != 0) {
-      fprintf(stderr, "cartpend: no case files given and cases/paper/*.yaml not found\n");
-      return 2;
-    }
-    used_glob = 1;
-    paths = (const char *const *)gl.gl_pathv;
-    npaths = (int)gl.gl_pathc;
-    if (!o->outdir_given) o->outdir = "out/paper";
-  }
-
-  /* load everything first: one bad file means nothing is written */
-  cp_group *groups = calloc((size_t)npaths, sizeof(cp_group));
-  group_run *grs = calloc((size_t)npaths, sizeof(group_run));
+  /* load everything first: one bad file means nothing is written (cli.c) */
+  pipe_cases pc;
+  int rc = pipeline_load(o, paths, npaths, &pc), nrun = pc.nrun, used_glob = pc.paper;
+  npaths = pc.npaths;
+  cp_group *groups = pc.groups;
+  group_run *grs = calloc((size_t)npaths + 1, sizeof(group_run));
   case_run *runs = NULL, **queue = NULL;
   cp_report *rep = NULL;
   cp_str base = {0};
   char err[1024];
-  if (!groups || !grs) {
-    rc = 2;
-    goto done;
-  }
-  rc = load_all(paths, npaths, groups, &nrun);
-  if (rc == 0 && case_check_options(groups, npaths, o->formats, o->dpi, o->width_mm, o->backend, err, sizeof err) != 0) fprintf(stderr, "cartpend: %s\n", err), rc = 2; /* what run would refuse */
-  if (rc == 0 && outpath_check_out(o->outdir, o->upto == STAGE_RUN || (o->upto == STAGE_CHECK && o->outdir_given), err, sizeof err) != 0) fprintf(stderr, "cartpend: %s\n", err), rc = 3; /* OUT can take the output */
-  if (rc != 0 || o->upto == STAGE_CHECK) {
-    if (rc == 0) log_info("check", "%d case file(s), %d case(s): ok", npaths, nrun);
-    goto done;
-  }
+  if (!grs) rc = 2;
+  if (rc != 0 || o->upto == STAGE_CHECK) goto done;
   for (int i = 0; i < npaths; i++)
     for (int k = 0; k < groups[i].ncase; k++)
       for (int w = 0; w < groups[i].cases[k].nwarn; w++)
@@ -405,9 +334,7 @@ done:
   free(queue);
   free(grs);
   str_free(&base);
-  for (int i = 0; groups && i < npaths; i++) group_free(&groups[i]);
-  free(groups);
-  if (used_glob) globfree(&gl);
+  pipeline_cases_free(&pc);
   pl_shutdown();
   return rc;
 }

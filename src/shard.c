@@ -12,21 +12,6 @@
 #include "results.h"
 #include "run.h"
 
-int shard_parse(const char *s, int *i, int *n, char *err, size_t errsz) {
-  char *end;
-  long a = strtol(s, &end, 10);
-  if (end == s || *end != '/') goto bad;
-  const char *q = end + 1;
-  long b = strtol(q, &end, 10);
-  if (end == q || *end != '\0' || b < 1 || b > SHARD_MAX || a < 1 || a > b) goto bad;
-  *i = (int)a;
-  *n = (int)b;
-  return 0;
-bad:
-  cp_errf(err, errsz, "--shard '%s': expected I/N with 1 <= I <= N <= %d", s, SHARD_MAX);
-  return -1;
-}
-
 double shard_cost(const cp_case *c) {
   double samples = c->dtau > 0 ? (c->tau1 - c->tau0) / c->dtau : 1.0;
   double cost = 1.0 + samples;
