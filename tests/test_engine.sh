@@ -23,14 +23,15 @@ case_file=$src/cases/paper/fig02.yaml
 needed=$(readelf -d "$bin" | sed -n 's/.*(NEEDED).*\[\(.*\)\]/\1/p' | grep -Ev '^lib(c|m|yaml-0|nettle|dl|asan|ubsan|stdc\+\+|gcc_s|pthread|rt)\.so' | tr '\n' ' ')
 [ -z "$needed" ] && ok || bad "the executable links engine libraries at load time: $needed"
 readelf -d "$mod" | grep -q 'NEEDED.*libcairo' && ok || bad "$mod: no libcairo among its libraries (is it the engine?)"
-exported=$(nm -D --defined-only "$mod" | awk '{print $3}' | grep -Ev '^(_init|_fini|__bss_start|_edata|_end)$' | tr '\n' ' ')
+exported=$(nm -D --defined-only "$mod" | awk '{print $3}' | grep -Ev '^(_init|_fini|__bss_start|_edata|_end|__odr_asan\..*)$' | tr '\n' ' ')
 [ "$exported" = "cp_engine_v1 " ] && ok || bad "the module exports '$exported', not only cp_engine_v1"
 
 # the executable alone: the front end works, the engine is missed clearly
 mkdir -p "$t/alone" "$t/wd"
 cp "$bin" "$t/alone/cartpend"
-"$t/alone/cartpend" --version | grep -q '^cartpend ' && ok || bad "--version without the module"
-"$t/alone/cartpend" keys | grep -q 'omega1' && ok || bad "keys without the module"
+# (into files: grep -q would end the pipe before the program)
+"$t/alone/cartpend" --version > "$t/version.out" && grep -q '^cartpend ' "$t/version.out" && ok || bad "--version without the module"
+"$t/alone/cartpend" keys > "$t/keys.out" && grep -q 'omega1' "$t/keys.out" && ok || bad "keys without the module"
 "$t/alone/cartpend" check "$case_file" 2> "$t/check.err" && ok || bad "check without the module: $(cat "$t/check.err")"
 printf 'name: bad\nparameters: {omgea1: 2}\n' > "$t/bad.yaml"
 "$t/alone/cartpend" check "$t/bad.yaml" 2> "$t/bad.err"
