@@ -7,6 +7,16 @@ target_include_directories(cp_util PUBLIC src src/util ${CMAKE_BINARY_DIR}/gener
 # LAPACK is opened on first use (linalg.c: dlopen), not linked: every command starts faster
 target_link_libraries(cp_util PUBLIC cp_warnings PkgConfig::NETTLE Threads::Threads m ${CMAKE_DL_LIBS})
 target_sources(cp_util PRIVATE src/util/csv.c) # full-precision CSV numbers (every CSV writer)
+# csv.c's shortest round-trip digits: std::to_chars of the C++ library behind
+# dtoa.cc, the one C++ file.  libstdc++ and libgcc are linked statically (only
+# to_chars is taken), so no C++ runtime is loaded at start-up.
+enable_language(CXX)
+add_library(cp_dtoa STATIC src/util/dtoa.cc)
+set_target_properties(cp_dtoa PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
+target_compile_options(cp_dtoa PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wsign-conversion -Wundef
+  -Wcast-qual -Wold-style-cast -fno-exceptions -fno-rtti $<$<BOOL:${CARTPEND_WERROR}>:-Werror>)
+target_link_options(cp_dtoa INTERFACE -static-libstdc++ -static-libgcc)
+target_link_libraries(cp_util PUBLIC cp_dtoa)
 
 add_library(cp_ode STATIC src/ode.c)
 target_link_libraries(cp_ode PUBLIC cp_util cp_sundials)
@@ -33,5 +43,8 @@ endfunction()
 
 cp_add_test(test_model cp_util)
 cp_add_test(test_buf cp_util)
+cp_add_test(test_csv cp_util) # csv_fmt = the %.15g..%.17g loop, byte for byte
+add_executable(bench_csv bench/bench_csv.c) # ns per CSV number: loop, previous, current
+target_link_libraries(bench_csv PRIVATE cp_util cp_warnings)
 cp_add_test(test_case cp_core)
 cp_add_test(test_sim cp_core)

@@ -5,6 +5,7 @@ set -euo pipefail
 
 PKGS=(
   build-essential cmake pkg-config git bc
+  g++                      # libstdc++'s std::to_chars: shortest round-trip digits of CSV numbers (src/util/dtoa.cc, linked statically)
   clang                    # CI builds with clang too: the code must stay warning-free under both compilers; libFuzzer harnesses (tests/fuzz)
   time                     # tests/hostile: GNU time measures each hostile input's run time and peak memory
   libsundials-dev          # CVODE: ODE integration (src/ode.c)
