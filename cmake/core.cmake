@@ -9,13 +9,16 @@ target_link_libraries(cp_util PUBLIC cp_warnings PkgConfig::NETTLE Threads::Thre
 target_sources(cp_util PRIVATE src/util/csv.c) # full-precision CSV numbers (every CSV writer)
 # csv.c's shortest round-trip digits: std::to_chars of the C++ library behind
 # dtoa.cc, the one C++ file.  libstdc++ and libgcc are linked statically (only
-# to_chars is taken), so no C++ runtime is loaded at start-up.
+# to_chars is taken), so no C++ runtime is loaded at start-up, and kept out of
+# the engine module's exports (engine.h: one symbol).
 enable_language(CXX)
 add_library(cp_dtoa STATIC src/util/dtoa.cc)
-set_target_properties(cp_dtoa PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
+set_target_properties(cp_dtoa PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF
+  CXX_VISIBILITY_PRESET hidden)
 target_compile_options(cp_dtoa PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wsign-conversion -Wundef
   -Wcast-qual -Wold-style-cast -fno-exceptions -fno-rtti $<$<BOOL:${CARTPEND_WERROR}>:-Werror>)
-target_link_options(cp_dtoa INTERFACE -static-libstdc++ -static-libgcc)
+target_link_options(cp_dtoa INTERFACE -static-libstdc++ -static-libgcc
+  LINKER:--exclude-libs,libstdc++.a:libgcc.a:libgcc_eh.a)
 target_link_libraries(cp_util PUBLIC cp_dtoa)
 
 add_library(cp_ode STATIC src/ode.c)
