@@ -7,6 +7,7 @@ target_include_directories(cp_util PUBLIC src src/util ${CMAKE_BINARY_DIR}/gener
 # LAPACK is opened on first use (linalg.c: dlopen), not linked: every command starts faster
 target_link_libraries(cp_util PUBLIC cp_warnings PkgConfig::NETTLE Threads::Threads m ${CMAKE_DL_LIBS})
 target_sources(cp_util PRIVATE src/util/csv.c) # full-precision CSV numbers (every CSV writer)
+target_sources(cp_util PRIVATE src/util/trace.c src/util/cores.c src/util/pool.c) # CARTPEND_TRACE timeline; the shared core budget; the task graph of a run
 
 add_library(cp_ode STATIC src/ode.c)
 target_link_libraries(cp_ode PUBLIC cp_util cp_sundials)

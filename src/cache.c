@@ -9,6 +9,7 @@
 #include <stdlib.h>
 #include <search.h>
 #include <string.h>
+#include <pthread.h>
 #include <sys/stat.h>
 
 #include "buf.h"
@@ -16,20 +17,23 @@
 #include "log.h"
 #include "version.h"
 
+static char program_id[CACHE_HEX];
+
+static void program_id_once(void) {
+  char *bin = NULL, err[256];
+  size_t n = 0;
+  if (fs_read_all("/proc/self/exe", &bin, &n, err, sizeof err) == 0)
+    fs_sha256_hex(bin, n, program_id);
+  else
+    snprintf(program_id, sizeof program_id, "%s-%s", CP_VERSION, CP_GIT_COMMIT);
+  free(bin);
+}
+
 const char *cache_program_id(void) {
-  static char id[CACHE_HEX];
-  static int done;
-  if (!done) {
-    char *bin = NULL, err[256];
-    size_t n = 0;
-    if (fs_read_all("/proc/self/exe", &bin, &n, err, sizeof err) == 0)
-      fs_sha256_hex(bin, n, id);
-    else
-      snprintf(id, sizeof id, "%s-%s", CP_VERSION, CP_GIT_COMMIT);
-    free(bin);
-    done = 1;
-  }
-  return id;
+  /* once, whichever thread asks first: the group stages run on the pool's workers */
+  static pthread_once_t once = PTHREAD_ONCE_INIT;
+  pthread_once(&once, program_id_once);
+  return program_id;
 }
 
 void cache_key(const char *inputs, char out[CACHE_HEX]) {

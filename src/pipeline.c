@@ -1,12 +1,14 @@
-/* pipeline.c: the stages in order, cases in parallel on a small thread pool.
+/* pipeline.c: the stages in order, as a task graph on a small thread pool.
  *
- *   per case (worker threads):  case_stages[]:  simulate -> analysis -> figures -> frames
- *   per group (main thread):    group_stages[]: group figures -> report page -> cache entry
- *   once:                       index, then the report folder swapped in
+ *   per case:   case_stages[]:  simulate -> analysis -> figures, then frames (a task of its own)
+ *   per group:  group_stages[]: group figures -> report page -> study -> cache entry,
+ *               as soon as the group's cases are done
+ *   once:       index, then the report folder swapped in
  *
  * Only the order lives here; each stage is a function of its own module
  * (stages.c, figtypes.c, report/pages.c, study.c, cache_run.c) over the run
- * state of run.h; a shard's run (shard.c) uses the same pool.
+ * state of run.h; the tasks run on pool.h's workers, longest expected chain
+ * first; a shard's run (shard.c) uses the same pool.
  * `cartpend run` builds everything in the report's staging folder beside OUT
  * (raw results under OUT/data/) and swaps it in at the end, so a failed or
  * interrupted run leaves the previous report untouched.  A group whose case
@@ -24,6 +26,7 @@
 #include <unistd.h>
 
 #include "cache_run.h"
+#include "cores.h"
 #include "figtypes.h"
 #include "fs.h"
 #include "log.h"
@@ -32,7 +35,9 @@
 #include "plot.h"
 #include "run.h"
 #include "shard.h"
+#include "pool.h"
 #include "study.h"
+#include "trace.h"
 #include "version.h"
 
 /* ------------------------------------------------------------ the stage lists */
@@ -111,32 +116,56 @@ int pipeline_set_command(pipe_opts *o, const char *w) {
   return -1;
 }
 
-/* ------------------------------------------------------------ cases: the pool */
+/* ------------------------------------------------------------ cases */
 
-/* The case stages in order.  A case found in the result store (cache_run.h)
- * skips simulate and analysis; a fresh one is stored before its figures.
- * A shard's case runs simulate and analysis in a private folder of the
- * store and is published there (shard.h). */
-static void run_case(const pipe_opts *o, case_run *r) {
+/* The case stages first..last-1 in order.  A case found in the result store
+ * (cache_run.h) skips simulate and analysis; a fresh one is stored before
+ * its figures.  A shard's case runs simulate and analysis in a private
+ * folder of the store and is published there (shard.h).  The frames run as
+ * a task of their own (first = RUN_T_FRAMES), after the others. */
+static void run_case(const pipe_opts *o, case_run *r, int first, int last) {
   const int shard = o->shard_n > 0;
-  int stored = 0;
-  for (int s = 0; s < RUN_NT; s++) r->t[s] = -1;
-  if (shard ? cache_case_private_dir(r) != 0 : fs_mkdirs(r->dir.s, r->err, sizeof r->err) != 0) goto failed;
-  if (!shard) stored = r->stored = cache_case_take(r);
-  for (int s = 0; s < RUN_NT; s++) {
+  int stored = r->stored;
+  if (first == 0) {
+    for (int s = 0; s < RUN_NT; s++) r->t[s] = -1;
+    if (shard ? cache_case_private_dir(r) != 0 : fs_mkdirs(r->dir.s, r->err, sizeof r->err) != 0) goto failed;
+    if (!shard) {
+      trace_span ts;
+      trace_begin(&ts, "store take", r->c->name);
+      stored = r->stored = cache_case_take(r);
+      trace_end(&ts);
+    }
+  } else if (r->failed) {
+    return; /* said when it failed */
+  }
+  for (int s = first; s < last; s++) {
     const case_stage *st = &case_stages[s];
     if (o->upto < st->upto || !st->wanted(r->c) || (shard && s > RUN_T_ANALYSIS)) continue;
     if (stored && s <= RUN_T_ANALYSIS) continue; /* taken from the store */
-    if (!stored && s == RUN_T_FIGURES && r->store_new && cache_case_put(r, 0) != 0) {
-      log_warn("store", "%s: %s (the next run recomputes it)", r->c->name, r->err);
-      r->err[0] = '\0';
+    trace_span ts;
+    if (!stored && s == RUN_T_FIGURES && r->store_new) {
+      trace_begin(&ts, "store put", r->c->name);
+      if (cache_case_put(r, 0) != 0) {
+        log_warn("store", "%s: %s (the next run recomputes it)", r->c->name, r->err);
+        r->err[0] = '\0';
+      }
+      trace_end(&ts);
     }
     double t0 = cp_now();
     r->t_wait = 0;
-    if (st->run(o, r) != 0) goto failed;
+    trace_begin(&ts, st->name, r->c->name);
+    int bad = st->run(o, r) != 0;
+    trace_end(&ts);
+    if (bad) goto failed;
     r->t[s] = cp_now() - t0 - r->t_wait;
   }
-  if (shard && cache_case_put(r, 1) != 0) goto failed;
+  if (shard && first == 0) {
+    trace_span ts;
+    trace_begin(&ts, "store put", r->c->name);
+    int bad = cache_case_put(r, 1) != 0;
+    trace_end(&ts);
+    if (bad) goto failed;
+  }
   return;
 failed:
   r->failed = 1;
@@ -145,35 +174,103 @@ failed:
   log_error(shard ? "shard" : "run", "%s: %s", r->c->name, r->err);
 }
 
+/* ------------------------------------------------------------ the task graph
+ *
+ *   case:    simulate -> analysis -> figures     (any two at once)
+ *   frames:  after its case                      (one at a time: GL)
+ *   group:   after every task of its cases: group figures -> page -> study -> cache
+ *
+ * on the workers of pool.h, longest expected chain first.  A group's page
+ * is written as soon as its cases are done, while other cases still compute;
+ * only the index and the swap of the report folder wait for everything. */
+
 typedef struct {
   const pipe_opts *o;
-  case_run **runs;        /* the cases to compute */
-  int nrun;
-  atomic_int next;
-} pool;
+  cp_report *rep;
+  case_run *r;          /* case and frames tasks */
+  group_run *gr;        /* group task */
+  int nfail;            /* group task: stages that failed */
+} task_arg;
 
-static void *worker(void *arg) {
-  pool *p = arg;
-  for (;;) {
-    int i = atomic_fetch_add(&p->next, 1);
-    if (i >= p->nrun) break;
-    run_case(p->o, p->runs[i]);
+static void task_case(void *arg) {
+  task_arg *a = arg;
+  run_case(a->o, a->r, 0, RUN_T_FRAMES);
+}
+
+static void task_case_all(void *arg) {
+  task_arg *a = arg;
+  run_case(a->o, a->r, 0, RUN_NT);
+}
+
+static void task_frames(void *arg) {
+  task_arg *a = arg;
+  run_case(a->o, a->r, RUN_T_FRAMES, RUN_NT);
+}
+
+static void task_group(void *arg);
+
+/* Expected seconds of a case's stages before the frames, and of its frames
+ * (a rough model of the shipped cases' costs on one core: only the ratios
+ * steer the order, so the fig10/fig12 cases with the exact response and the
+ * sweeps start first). */
+static double cost_case(const cp_case *c) {
+  double samples = c->dtau > 0 ? (c->tau1 - c->tau0) / c->dtau : 1.0;
+  double t = 0.01 + 2.5e-6 * samples;
+  const cp_analysis_opts *an = &c->analysis;
+  if (an->enabled) {
+    t += 0.2;
+    if (an->exact) t += 4e-3 * an->sigma1_points + (an->accuracy_slopes ? 0.1 : 0) + (an->wide ? 0.1 : 0);
+    if (an->sweeps) t += 2.5e-6 * 2.0 * an->sweep_points * samples;
   }
-  return NULL;
+  if (c->plot.enabled) t += 0.2;
+  return t;
+}
+
+static double cost_frames(const cp_case *c) {
+  const cp_anim_opts *a = &c->anim;
+  double n = a->fps > 0 && a->t_end > a->t_start ? (a->t_end - a->t_start) * a->fps + 1 : 0;
+  if (!case_sel_has(a->cases, c->index, c->ngroup)) n = 0;
+  return 0.05 + 5e-3 * n * (double)a->width * (double)a->height / (640.0 * 360.0);
+}
+
+/* Fill the tasks of cases runs[0..n-1] into t/args from index *nt on; their
+ * last task unblocks task `then` (-1: none).  Returns the number added. */
+static int add_case_tasks(const pipe_opts *o, cp_report *rep, case_run **runs, int n, int then, pool_task *t,
+                          task_arg *args, int *nt) {
+  int added = 0;
+  for (int i = 0; i < n; i++) {
+    case_run *r = runs[i];
+    /* frames that draw nothing (options checked only) stay in the case's task */
+    int frames = o->shard_n == 0 && o->upto >= case_stages[RUN_T_FRAMES].upto &&
+                 case_stages[RUN_T_FRAMES].wanted(r->c) && stage_frames_renders(o, r->c);
+    int k = (*nt)++;
+    args[k] = (task_arg){o, rep, r, NULL, 0};
+    t[k] = (pool_task){frames ? task_case : task_case_all, &args[k], cost_case(r->c), 0, then, 0, 0, 0};
+    added++;
+    if (frames) {
+      int f = (*nt)++;
+      t[k].then = f;
+      args[f] = args[k];
+      t[f] = (pool_task){task_frames, &args[f], cost_frames(r->c), 1, then, 0, 0, 0};
+      added++;
+    }
+  }
+  return added;
 }
 
 void pipeline_run_cases(const pipe_opts *o, case_run **runs, int nrun) {
-  pool p = {o, runs, nrun, 0};
-  int nthreads = o->jobs < nrun ? o->jobs : nrun;
-  pthread_t *th = calloc((size_t)(nthreads > 0 ? nthreads : 1), sizeof *th);
-  int started = 0;
-  for (int i = 0; th && i < nthreads; i++) {
-    if (pthread_create(&th[i], NULL, worker, &p) != 0) break;
-    started++;
+  pool_task *t = calloc((size_t)(2 * nrun + 1), sizeof *t);
+  task_arg *args = calloc((size_t)(2 * nrun + 1), sizeof *args);
+  int nt = 0;
+  if (!t || !args) {
+    /* no memory for the graph: the cases one after the other, here */
+    for (int i = 0; i < nrun; i++) run_case(o, runs[i], 0, RUN_NT);
+  } else {
+    add_case_tasks(o, NULL, runs, nrun, -1, t, args, &nt);
+    pool_run(t, nt, o->jobs);
   }
-  if (started == 0) worker(&p); /* no threads to be had: this one does it all */
-  for (int i = 0; i < started; i++) pthread_join(th[i], NULL);
-  free(th);
+  free(t);
+  free(args);
 }
 
 /* ------------------------------------------------------------ groups */
@@ -203,6 +300,70 @@ static int group_study(const pipe_opts *o, cp_report *rep, group_run *gr, char *
   int rc = study_write_table(gr, dir.s, 500, err, errsz);
   str_free(&dir);
   return rc < 0 ? -1 : 0;
+}
+
+/* The group stages in order, on a worker once every task of its cases is done. */
+static void task_group(void *arg) {
+  task_arg *a = arg;
+  group_run *gr = a->gr;
+  char err[1024];
+  for (size_t s = 0; s < sizeof group_stages / sizeof group_stages[0]; s++) {
+    const group_stage *st = &group_stages[s];
+    if (a->o->upto < st->upto) continue;
+    trace_span ts;
+    trace_begin(&ts, st->name, gr->g->name);
+    int bad = st->run(a->o, a->rep, gr, err, sizeof err) != 0;
+    trace_end(&ts);
+    if (!bad) continue;
+    if (st->on_fail == G_WARN) {
+      log_warn(st->name, "%s: %s", gr->g->name, err);
+      continue;
+    }
+    log_error(st->name, "%s: %s", gr->g->name, err);
+    gr->failed = 1;
+    a->nfail++;
+    if (st->on_fail == G_FAIL_STOP) break;
+  }
+}
+
+/* Expected seconds of a group's stages: its figures, when drawn. */
+static double cost_group(const cp_group *g) { return g->ncase > 0 && g->cases[0].plot.enabled ? 0.8 : 0.05; }
+
+/* Every case of the groups not reused and every group stage, on the pool;
+ * the index lists the pages in the order of the case files whatever order
+ * they were written in.  Returns the failures: cases and group stages;
+ * -1 when out of memory before anything ran. */
+static int run_all(const pipe_opts *o, cp_report *rep, group_run *grs, int ngroup, int nrun) {
+  pool_task *t = calloc((size_t)(2 * nrun + ngroup + 1), sizeof *t);
+  task_arg *args = calloc((size_t)(2 * nrun + ngroup + 1), sizeof *args);
+  const char **names = calloc((size_t)ngroup + 1, sizeof *names);
+  case_run **cases = calloc((size_t)nrun + 1, sizeof *cases);
+  int nt = 0, nfail = -1;
+  if (!t || !args || !names || !cases) goto done;
+  for (int i = 0; i < ngroup; i++) {
+    group_run *gr = &grs[i];
+    names[i] = gr->g->name;
+    if (gr->reused) continue;
+    int g = nt++;
+    args[g] = (task_arg){o, rep, NULL, gr, 0};
+    t[g] = (pool_task){task_group, &args[g], cost_group(gr->g), 0, -1, 0, 0, 0};
+    for (int k = 0; k < gr->g->ncase; k++) cases[k] = &gr->runs[k];
+    add_case_tasks(o, rep, cases, gr->g->ncase, g, t, args, &nt);
+  }
+  pool_run(t, nt, o->jobs);
+  if (rep) report_order(rep, names, ngroup);
+  nfail = 0;
+  for (int i = 0; i < nt; i++)
+    if (t[i].run == task_group) {
+      nfail += args[i].nfail;
+      for (int k = 0; k < args[i].gr->g->ncase; k++) nfail += args[i].gr->runs[k].failed;
+    }
+done:
+  free(t);
+  free(args);
+  free(names);
+  free(cases);
+  return nfail;
 }
 
 /* ------------------------------------------------------------ main */
@@ -262,7 +423,7 @@ int pipeline_main(pipe_opts *o, const char *const *paths, int npaths) {
   /* load everything first: one bad file means nothing is written */
   cp_group *groups = calloc((size_t)npaths, sizeof(cp_group));
   group_run *grs = calloc((size_t)npaths, sizeof(group_run));
-  case_run *runs = NULL, **queue = NULL;
+  case_run *runs = NULL;
   cp_report *rep = NULL;
   cp_str base = {0};
   char err[1024];
@@ -283,6 +444,13 @@ int pipeline_main(pipe_opts *o, const char *const *paths, int npaths) {
         log_warn("case", "%s: %s", groups[i].cases[k].name, groups[i].cases[k].warn[w]);
 
   double t0 = cp_now();
+  /* the timeline (CARTPEND_TRACE=FILE): written at the end, whatever the outcome */
+  if (trace_start(getenv("CARTPEND_TRACE"), o->jobs, err, sizeof err) != 0) {
+    fprintf(stderr, "cartpend: CARTPEND_TRACE: %s\n", err);
+    rc = 3;
+    goto done;
+  }
+  cores_init(o->jobs); /* -j N: the cores the workers and their helper threads share (cores.h) */
   if (o->shard_n > 0) {
     rc = shard_run(o, groups, npaths, nrun);
     goto done;
@@ -291,22 +459,25 @@ int pipeline_main(pipe_opts *o, const char *const *paths, int npaths) {
     /* two runs on one OUT: the second waits, so each swaps in a whole report */
     if (fs_lock_beside(o->outdir, err, sizeof err) == 0) rep = report_begin(o->outdir, NULL, err, sizeof err);
     /* first the theory document every page cites: without it there is no report */
-    if (!rep || report_write_theory(rep, NULL, err, sizeof err) != 0) {
+    trace_span ts;
+    trace_begin(&ts, "theory", NULL);
+    int bad = !rep || report_write_theory(rep, NULL, err, sizeof err) != 0;
+    trace_end(&ts);
+    if (bad) {
       fprintf(stderr, "cartpend: %s\n", err);
       rc = 3;
       goto done;
     }
   }
   runs = calloc((size_t)nrun + 1, sizeof(case_run));
-  queue = calloc((size_t)nrun + 1, sizeof(case_run *));
-  if (!runs || !queue || str_add(&base, rep ? report_staging_dir(rep) : o->outdir) != 0 ||
+  if (!runs || str_add(&base, rep ? report_staging_dir(rep) : o->outdir) != 0 ||
       (rep && str_add(&base, "/data") != 0) ||
       fs_confine(rep ? report_staging_dir(rep) : o->outdir) != 0) { /* no write through a link inside OUT */
     rc = 2;
     goto done;
   }
 
-  /* reused groups are linked in; the rest queued for the workers */
+  /* reused groups are linked in; the rest computed on the workers */
   int n = 0, nreused = 0, nqueued = 0;
   for (int i = 0; i < npaths; i++) {
     group_run *gr = &grs[i];
@@ -327,34 +498,21 @@ int pipeline_main(pipe_opts *o, const char *const *paths, int npaths) {
       rc = 2;
       goto done;
     }
+    trace_span ts;
+    trace_begin(&ts, "reuse check", groups[i].name);
     gr->reused = rep && !o->force && cache_group_reuse(o, rep, gr);
+    trace_end(&ts);
     if (gr->reused) {
       nreused += groups[i].ncase;
       log_info("cache", "%s: unchanged, reusing %d case(s)", groups[i].name, groups[i].ncase);
     } else {
-      for (int k = 0; k < groups[i].ncase; k++) queue[nqueued++] = &gr->runs[k];
+      nqueued += groups[i].ncase;
     }
   }
-  pipeline_run_cases(o, queue, nqueued);
-
-  /* the group stages, group by group */
-  int nfail = 0;
-  for (int i = 0; i < npaths; i++) {
-    group_run *gr = &grs[i];
-    if (gr->reused) continue;
-    for (int k = 0; k < gr->g->ncase; k++) nfail += gr->runs[k].failed;
-    for (size_t s = 0; s < sizeof group_stages / sizeof group_stages[0]; s++) {
-      const group_stage *st = &group_stages[s];
-      if (o->upto < st->upto || st->run(o, rep, gr, err, sizeof err) == 0) continue;
-      if (st->on_fail == G_WARN) {
-        log_warn(st->name, "%s: %s", gr->g->name, err);
-        continue;
-      }
-      log_error(st->name, "%s: %s", gr->g->name, err);
-      gr->failed = 1;
-      nfail++;
-      if (st->on_fail == G_FAIL_STOP) break;
-    }
+  int nfail = run_all(o, rep, grs, npaths, nqueued);
+  if (nfail < 0) {
+    rc = 2;
+    goto done;
   }
 
   report_timing tot[RUN_NT];
@@ -372,7 +530,11 @@ int pipeline_main(pipe_opts *o, const char *const *paths, int npaths) {
         .timings = tot,
         .ntiming = RUN_NT,
     };
-    if (report_write_index(rep, &s, err, sizeof err) != 0 || report_commit(rep, err, sizeof err) != 0) {
+    trace_span ts;
+    trace_begin(&ts, "index + commit", NULL);
+    int bad = report_write_index(rep, &s, err, sizeof err) != 0 || report_commit(rep, err, sizeof err) != 0;
+    trace_end(&ts);
+    if (bad) {
       log_error("report", "%s", err);
       rc = 3;
       goto done;
@@ -390,6 +552,10 @@ int pipeline_main(pipe_opts *o, const char *const *paths, int npaths) {
   rc = fs_output_failed(NULL, 0) ? 3 : nfail ? 1 : 0;
 
 done:
+  if (trace_finish(NULL, err, sizeof err) != 0) {
+    fprintf(stderr, "cartpend: CARTPEND_TRACE: %s\n", err);
+    if (rc == 0) rc = 3;
+  }
   report_destroy(rep);
   for (int i = 0; runs && i < nrun; i++) {
     traj_free(&runs[i].traj);
@@ -402,7 +568,6 @@ done:
     str_free(&grs[i].dir);
   }
   free(runs);
-  free(queue);
   free(grs);
   str_free(&base);
   for (int i = 0; groups && i < npaths; i++) group_free(&groups[i]);

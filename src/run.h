@@ -82,4 +82,9 @@ int stage_simulate(const pipe_opts *o, case_run *r);
 int stage_analysis(const pipe_opts *o, case_run *r);
 int stage_frames(const pipe_opts *o, case_run *r);
 
+/* 1 when the case's frames stage draws with GL (frames or the still), so
+ * runs as a task of its own, one at a time (pipeline.c); 0 when it only
+ * checks its options. */
+int stage_frames_renders(const pipe_opts *o, const cp_case *c);
+
 #endif

@@ -12,6 +12,7 @@
 #include "meta.h"
 #include "figtypes.h"
 #include "run.h"
+#include "trace.h"
 
 /* A file of the case's folder as a new string (NULL: out of memory, said in r->err). */
 static const char *case_file(case_run *r, cp_str *s, const char *name) {
@@ -123,6 +124,12 @@ done:
   return rc;
 }
 
+int stage_frames_renders(const pipe_opts *o, const cp_case *c) {
+  const cp_anim_opts *a = &c->anim;
+  return (case_sel_has(a->cases, c->index, c->ngroup) && !o->no_frames) ||
+         (a->still_at >= 0 && case_sel_has(c->plot.cases, c->index, c->ngroup));
+}
+
 /* frames: the group's animation (animation.cases, default the first case) and the still */
 int stage_frames(const pipe_opts *o, case_run *r) {
   const cp_case *c = r->c;
@@ -140,7 +147,10 @@ int stage_frames(const pipe_opts *o, case_run *r) {
   int rc = -1;
   cp_str p = {0};
   double tw = cp_now();
+  trace_span tsw;
+  trace_begin(&tsw, "wait for render", c->name);
   pthread_mutex_lock(&render_lock);
+  trace_end(&tsw);
   r->t_wait = cp_now() - tw; /* the stage's time excludes the wait for another case's frames */
   /* frames and the still only for the cases asked for (animation.cases, figures.cases) */
   if (case_sel_has(a.cases, c->index, c->ngroup) && !o->no_frames && write_animation(o, r, &a, &scene, unit, &p) != 0)

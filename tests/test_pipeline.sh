@@ -5,7 +5,8 @@
 #    failed loads or undecoded images, the player plays;
 #  - the cache: an unchanged re-run recomputes nothing, an edited case recomputes;
 #  - atomicity: a run killed with SIGKILL leaves the previous report byte-identical;
-#  - bad animation input: a clear error, non-zero exit, the previous report kept.
+#  - bad animation input: a clear error, non-zero exit, the previous report kept;
+#  - the timeline (CARTPEND_TRACE): valid trace-event JSON, balanced spans, every stage once.
 set -uo pipefail
 bin=$1
 src=$2
@@ -52,8 +53,16 @@ if ! "$bin" -q render "$t/probe.yaml" -o "$t/probe" 2> "$t/probe.log"; then
   fi
 fi
 
-# 1. a first run
-if "$bin" -q run "$t/cases/small.yaml" "$t/cases/sweep.yaml" -o "$out" 2> "$t/run1.log"; then ok; else bad "first run failed: $(tail -3 "$t/run1.log")"; fi
+# 1. a first run, its timeline traced (CARTPEND_TRACE)
+if CARTPEND_TRACE="$t/trace.json" "$bin" -q run -j2 "$t/cases/small.yaml" "$t/cases/sweep.yaml" -o "$out" 2> "$t/run1.log"; then ok; else bad "first run failed: $(tail -3 "$t/run1.log")"; fi
+# the trace: valid JSON, balanced and nested spans, each case's stages once, each group's stages once
+fr=""
+[ $gl = 1 ] && fr=",frames"
+if python3 "$src/tests/trace_check.py" "$t/trace.json" 2 "small:simulate,analysis,figures$fr,store put" \
+  "sweep-omega1=2.5:simulate,analysis,figures$fr" "sweep-omega1=2.7:simulate,analysis,figures$fr" \
+  "small:plot,report,cache" "sweep:plot,report,study,cache" > "$t/trace_check.log" 2>&1; then ok
+else bad "trace: $(head -5 "$t/trace_check.log")"; fi
+ls -a "$t" | grep -q '\.trace\.json\.tmp' && bad "trace: a temporary file left beside it" || ok
 stills=small/still.png
 [ $gl = 1 ] || stills=""
 for f in index.html small.html sweep.html style.css $stills; do
@@ -170,6 +179,15 @@ rc=$?
 grep -q "theory" "$t/nodoc.log" && ok || bad "no theory document: message lacks it: $(cat "$t/nodoc.log")"
 snap > "$t/after.txt"
 cmp -s "$t/before.txt" "$t/after.txt" && ok || bad "no theory document: the previous report changed"
+
+# 8. a trace file that cannot be written: exit 3 naming CARTPEND_TRACE before any work, the previous report kept
+snap > "$t/before.txt"
+CARTPEND_TRACE=/nonexistent/trace.json "$bin" -q run "$t/cases/small.yaml" -o "$out" 2> "$t/notrace.log"
+rc=$?
+[ $rc -eq 3 ] && ok || bad "unwritable trace: exit status $rc, not 3"
+grep -q "CARTPEND_TRACE" "$t/notrace.log" && ok || bad "unwritable trace: message lacks CARTPEND_TRACE: $(cat "$t/notrace.log")"
+snap > "$t/after.txt"
+cmp -s "$t/before.txt" "$t/after.txt" && ok || bad "unwritable trace: the previous report changed"
 
 echo "test_pipeline: $pass passed, $fails failed"
 [ $fails -eq 0 ]

@@ -346,11 +346,10 @@ int report_write_case(cp_report *r, const report_case *c, char *err, size_t errs
     return -1;
   }
   if (name_check(c->name, err, errsz) != 0) return -1;
-  for (size_t i = 0; i < r->nentry; i++)
-    if (strcmp(r->entries[i].name, c->name) == 0) {
-      snprintf(err, errsz, "report: page '%s' written twice", c->name);
-      return -1;
-    }
+  if (report_has_entry(r, c->name)) {
+    snprintf(err, errsz, "report: page '%s' written twice", c->name);
+    return -1;
+  }
   report_status st = c->status;
   if (st == REPORT_OK && c->nwarn > 0) st = REPORT_WARNINGS;
 

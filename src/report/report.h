@@ -19,6 +19,11 @@
  *   report_write_case(r, &page, err, sizeof err);    (once per page)
  *   report_write_index(r, &summary, err, sizeof err);
  *   report_commit(r, err, sizeof err);  report_destroy(r);
+ *
+ * Pages may be written from several threads at once (report_write_case,
+ * report_add_failed, report_save_entry/load_entry, report_fmt, report_alloc
+ * take the report's lock); begin, theory, index, commit and destroy are
+ * called by one thread while no page is being written.
  */
 #ifndef CP_REPORT_H
 #define CP_REPORT_H
@@ -170,7 +175,12 @@ int report_add_failed(cp_report *r, const char *name, const char *title, const c
 /* Save the index entry of page `name` (written by report_write_case or
  * report_add_failed) to path, so that a later run can reuse the page without
  * recomputing it.  Returns 0 or -1 with err. */
-int report_save_entry(const cp_report *r, const char *name, const char *path, char *err, size_t errsz);
+int report_save_entry(cp_report *r, const char *name, const char *path, char *err, size_t errsz);
+
+/* Put the index entries in the order of names[0..n-1] (the case files'
+ * order: pages written by several threads arrive in any order); entries
+ * not named keep their order after them. */
+void report_order(cp_report *r, const char *const *names, int n);
 
 /* Add an index entry saved by report_save_entry, marked as reused.  The
  * page's files must already be in the staging folder (the caller links them

@@ -23,9 +23,9 @@ void report_entry_free(report_entry *e) {
   free(e->values);
 }
 
-int report_entry_add(cp_report *r, const char *name, const char *title, report_status st, const char *message,
-                     int nwarn, const char *thumb, int linked, int reused, const report_kv *keys, int nkey, char *err,
-                     size_t errsz) {
+static int entry_add_locked(cp_report *r, const char *name, const char *title, report_status st, const char *message,
+                            int nwarn, const char *thumb, int linked, int reused, const report_kv *keys, int nkey,
+                            char *err, size_t errsz) {
   for (size_t i = 0; i < r->nentry; i++)
     if (strcmp(r->entries[i].name, name) == 0) {
       snprintf(err, errsz, "report: page '%s' written twice", name);
@@ -68,6 +68,42 @@ nomem:
   return -1;
 }
 
+int report_entry_add(cp_report *r, const char *name, const char *title, report_status st, const char *message,
+                     int nwarn, const char *thumb, int linked, int reused, const report_kv *keys, int nkey, char *err,
+                     size_t errsz) {
+  pthread_mutex_lock(&r->mu);
+  int rc = entry_add_locked(r, name, title, st, message, nwarn, thumb, linked, reused, keys, nkey, err, errsz);
+  pthread_mutex_unlock(&r->mu);
+  return rc;
+}
+
+int report_has_entry(cp_report *r, const char *name) {
+  pthread_mutex_lock(&r->mu);
+  int found = 0;
+  for (size_t i = 0; i < r->nentry && !found; i++) found = strcmp(r->entries[i].name, name) == 0;
+  pthread_mutex_unlock(&r->mu);
+  return found;
+}
+
+/* The position of name in names[0..n-1], n when absent (such entries go last). */
+static size_t rank_of(const char *name, const char *const *names, size_t n) {
+  for (size_t i = 0; i < n; i++)
+    if (names[i] && strcmp(names[i], name) == 0) return i;
+  return n;
+}
+
+void report_order(cp_report *r, const char *const *names, int n) {
+  pthread_mutex_lock(&r->mu);
+  /* insertion sort: stable, and the entries are few (one per page) */
+  for (size_t i = 1; i < r->nentry; i++) {
+    report_entry e = r->entries[i];
+    size_t k = rank_of(e.name, names, (size_t)n), j = i;
+    for (; j > 0 && rank_of(r->entries[j - 1].name, names, (size_t)n) > k; j--) r->entries[j] = r->entries[j - 1];
+    r->entries[j] = e;
+  }
+  pthread_mutex_unlock(&r->mu);
+}
+
 /* Entry files: one "field<TAB>value" per line; tabs, newlines and
  * backslashes in values escaped, so any title or message round-trips. */
 static void put_escaped(FILE *fp, const char *s) {
@@ -92,7 +128,8 @@ static void unescape(char *s) {
   *w = '\0';
 }
 
-int report_save_entry(const cp_report *r, const char *name, const char *path, char *err, size_t errsz) {
+/* An entry's lines (r->mu held: another thread may add an entry meanwhile). */
+static int save_entry_locked(const cp_report *r, const char *name, const char *path, char *err, size_t errsz) {
   const report_entry *e = NULL;
   for (size_t i = 0; i < r->nentry; i++)
     if (strcmp(r->entries[i].name, name) == 0) e = &r->entries[i];
@@ -118,6 +155,13 @@ int report_save_entry(const cp_report *r, const char *name, const char *path, ch
     fputc('\n', o.fp);
   }
   return ofile_commit(&o, err, errsz);
+}
+
+int report_save_entry(cp_report *r, const char *name, const char *path, char *err, size_t errsz) {
+  pthread_mutex_lock(&r->mu);
+  int rc = save_entry_locked(r, name, path, err, errsz);
+  pthread_mutex_unlock(&r->mu);
+  return rc;
 }
 
 int report_load_entry(cp_report *r, const char *path, char *err, size_t errsz) {

@@ -83,6 +83,7 @@ static void clean_leftovers(const char *parent, const char *base, const char *ou
 }
 
 static void report_free(cp_report *r) {
+  pthread_mutex_destroy(&r->mu);
   str_free(&r->out);
   str_free(&r->tmp);
   str_free(&r->tdir);
@@ -96,6 +97,7 @@ cp_report *report_begin(const char *out_dir, const char *templates_dir, char *er
     cp_errf(err, errsz, "report: out of memory");
     return NULL;
   }
+  pthread_mutex_init(&r->mu, NULL);
   size_t n = strlen(out_dir);
   while (n > 1 && out_dir[n - 1] == '/') n--;
   if (n == 0) {
@@ -151,8 +153,10 @@ const char *report_staging_dir(const cp_report *r) { return r->tmp.s; }
 void *report_alloc(cp_report *r, size_t n) {
   arena_str *s = calloc(1, sizeof *s + (n ? n : 1));
   if (!s) return NULL;
+  pthread_mutex_lock(&r->mu);
   s->next = r->strings;
   r->strings = s;
+  pthread_mutex_unlock(&r->mu);
   return s->s;
 }
 
@@ -167,8 +171,10 @@ const char *report_fmt(cp_report *r, const char *fmt, ...) {
   va_start(ap, fmt);
   vsnprintf(s->s, (size_t)n + 1, fmt, ap);
   va_end(ap);
+  pthread_mutex_lock(&r->mu);
   s->next = r->strings;
   r->strings = s;
+  pthread_mutex_unlock(&r->mu);
   return s->s;
 }
 

@@ -4,6 +4,8 @@
 #ifndef CP_REPORT_INT_H
 #define CP_REPORT_INT_H
 
+#include <pthread.h>
+
 #include "buf.h"
 #include "outpath.h"
 #include "report.h"
@@ -29,6 +31,7 @@ struct cp_report {
   cp_str out;          /* final folder */
   cp_str tmp;          /* folder being filled */
   cp_str tdir;         /* templates */
+  pthread_mutex_t mu;  /* entries and strings: pages are written from several threads */
   report_entry *entries;
   size_t nentry, capentry;
   arena_str *strings;
@@ -44,5 +47,8 @@ int report_entry_add(cp_report *r, const char *name, const char *title, report_s
                      int nwarn, const char *thumb, int linked, int reused, const report_kv *keys, int nkey, char *err,
                      size_t errsz);
 void report_entry_free(report_entry *e);
+
+/* 1 when page `name` has an index entry already. */
+int report_has_entry(cp_report *r, const char *name);
 
 #endif
