@@ -23,12 +23,15 @@ void mc_resp_free(mc_resp *r) {
   mc_resp_init(r);
 }
 
-/* golden-section search for the largest g(s) on [lo, hi] (g unimodal there) */
+/* golden-section search for the largest g(s) on [lo, hi] (g unimodal there),
+ * until the bracket is 1e-5 of its start (24 steps): at a smooth peak the
+ * value is then off by ~(1e-5 bracket / peak width)^2 ~ 1e-12 relative, below
+ * the orbit solves' own accuracy (40 steps changed it by < 1e-12) */
 typedef double (*peak_fn)(void *u, double s);
 static double golden_max(peak_fn g, void *u, double lo, double hi) {
-  const double r = 0.5 * (sqrt(5.0) - 1.0);
+  const double r = 0.5 * (sqrt(5.0) - 1.0), stop = 1e-5 * (hi - lo);
   double x1 = hi - r * (hi - lo), x2 = lo + r * (hi - lo), g1 = g(u, x1), g2 = g(u, x2);
-  for (int it = 0; it < 40; it++) {
+  for (int it = 0; it < 40 && hi - lo > stop; it++) {
     if (g1 >= g2) {
       hi = x2, x2 = x1, g2 = g1;
       x1 = hi - r * (hi - lo), g1 = g(u, x1);

@@ -360,8 +360,8 @@ int shoot_orbit_solve(shooter *s, double p, double y0[4], shoot_orbit *orb, char
   return shoot_describe(s, p, y0, orb, err, errsz);
 }
 
-int shoot_orbit_refine(shooter *s, double p, double y0[4], const double Mg[16], shoot_orbit *orb, char *err,
-                       size_t errsz) {
+int shoot_orbit_refine(shooter *s, double p, double y0[4], const double Mg[16], shoot_orbit *orb, double *dydp,
+                       char *err, size_t errsz) {
   double J[16], y[4], yT[4], F[4], Fo[4], dx[4] = {0}, ybest[4], tol = s->o.newton_tol, best = INFINITY;
   for (int i = 0; i < 16; i++) J[i] = Mg[i] - (i % 5 == 0 ? 1.0 : 0.0);
   memcpy(y, y0, sizeof y);
@@ -392,12 +392,15 @@ int shoot_orbit_refine(shooter *s, double p, double y0[4], const double Mg[16], 
   int ok = best <= tol;
   if (ok) {
     /* the described period (with the variational equations) is also the check */
-    if (flow_kept(s, p, ybest, yT, NULL, err, errsz) != 0) return -1;
+    if (flow_kept(s, p, ybest, yT, dydp, err, errsz) != 0) return -1;
     double fn = 0.0;
     for (int i = 0; i < 4; i++) fn = fmax(fn, fabs(yT[i] - ybest[i]));
     ok = fn <= tol;
   }
-  if (!ok) return shoot_orbit_solve(s, p, y0, orb, err, errsz);
+  if (!ok) {
+    for (int i = 0; dydp && i < 4; i++) dydp[i] = NAN;
+    return shoot_orbit_solve(s, p, y0, orb, err, errsz);
+  }
   memcpy(y0, ybest, sizeof ybest);
   return shoot_describe(s, p, y0, orb, err, errsz);
 }

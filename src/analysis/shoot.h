@@ -76,10 +76,11 @@ int shoot_orbit_solve(shooter *s, double p, double y0[4], shoot_orbit *orb, char
  * Mg of its monodromy matrix (a neighbouring orbit's): quasi-Newton on plain
  * periods (Broyden updates of Mg - I) to 1/100 of the Newton tolerance, or
  * as far as the integration's noise lets it below the tolerance, then one period with the variational equations that checks the residual
- * and describes the orbit into *orb.  Where that iteration does not contract
- * or its end fails the check, shoot_orbit_solve from y0.  Returns 0 or -1 + err. */
-int shoot_orbit_refine(shooter *s, double p, double y0[4], const double Mg[16], shoot_orbit *orb, char *err,
-                       size_t errsz);
+ * and describes the orbit into *orb (and dy(2 pi)/dp into dydp[4] if not
+ * NULL).  Where that iteration does not contract or its end fails the check,
+ * shoot_orbit_solve from y0 (dydp then NaN).  Returns 0 or -1 + err. */
+int shoot_orbit_refine(shooter *s, double p, double y0[4], const double Mg[16], shoot_orbit *orb, double *dydp,
+                       char *err, size_t errsz);
 
 /* Describe the orbit through y0 at p (assumed periodic): monodromy,
  * multipliers, harmonics, peak-to-peak.  Returns 0 or -1 + err. */

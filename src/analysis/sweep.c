@@ -80,6 +80,8 @@ typedef struct {
   double y[4], M[16]; /* the stable orbit and its monodromy */
   double P[16], lam;  /* Lyapunov matrix and the P-norm contraction */
   int passed;         /* consecutive steps that passed */
+  int have_dy;        /* dy: the orbit's slope dy0/dsigma1 = -(M - I)^-1 dy(2 pi)/dp */
+  double dy[4];
 } sweep_cand;
 
 static double pnorm(const double P[16], const double e[4]) {
@@ -118,12 +120,17 @@ static int cand_lyapunov(sweep_cand *c, double rho) {
 static void cand_find(shooter *s, double p, const double y[4], const double *Mg, sweep_cand *c) {
   shoot_orbit orb;
   char e2[256];
-  c->ok = c->passed = 0;
+  double dp[4] = {NAN, NAN, NAN, NAN}, A[16];
+  c->ok = c->passed = c->have_dy = 0;
   memcpy(c->y, y, sizeof c->y);
-  if ((Mg ? shoot_orbit_refine(s, p, c->y, Mg, &orb, e2, sizeof e2) : shoot_orbit_solve(s, p, c->y, &orb, e2, sizeof e2)) != 0 ||
+  if ((Mg ? shoot_orbit_refine(s, p, c->y, Mg, &orb, dp, e2, sizeof e2)
+          : shoot_orbit_solve(s, p, c->y, &orb, e2, sizeof e2)) != 0 ||
       orb.stable != 1)
     return;
   memcpy(c->M, orb.M, sizeof c->M);
+  for (int i = 0; i < 16; i++) A[i] = orb.M[i] - (i % 5 == 0 ? 1.0 : 0.0);
+  for (int i = 0; i < 4; i++) c->dy[i] = -dp[i];
+  c->have_dy = isfinite(dp[0]) && la_solve(4, A, c->dy) == 0;
   double rho = 0.0;
   for (int i = 0; i < 4; i++) rho = fmax(rho, hypot(orb.mult_re[i], orb.mult_im[i]));
   c->ok = rho < 1.0 && cand_lyapunov(c, rho) == 0;
@@ -152,8 +159,8 @@ int sweep_run(shooter *s, const sweep_opts *o, int dir, const double *y_start, s
     return -1;
   }
   r->dir = dir < 0 ? -1 : 1;
-  double t0 = cp_now(), y[4], yn[4], Mk[2][16] = {{0}};
-  int mok[2] = {0, 0};
+  double t0 = cp_now(), y[4], yn[4];
+  sweep_cand pc[2] = {{0}, {0}}; /* the last two candidates */
   for (int i = 0; i < n; i++) {
     int k = (r->dir > 0) ? i : n - 1 - i;
     double sig = o->sigma1_min + (o->sigma1_max - o->sigma1_min) * k / (n - 1), p = 1.0 + sig;
@@ -174,25 +181,28 @@ int sweep_run(shooter *s, const sweep_opts *o, int dir, const double *y_start, s
     int per = 0, conv = 0, unsettled = 0, flat = 0, tried = 0;
     double wmax = 0.0, wmax_prev = INFINITY, path = 0.0, ystart[4];
     memcpy(ystart, y, sizeof ystart);
-    /* the stable orbit Newton finds from the carried state, or from the
-     * line through the last two settled orbits (one Newton step fewer):
-     * where the iterates should go, taken once they are certified to (above) */
+    /* the stable orbit Newton finds from the carried state, or extrapolated
+     * from the last two settled orbits (their states and, where known, their
+     * slopes in sigma1: cubic Hermite), quasi-Newton from their monodromy
+     * matrices extrapolated: where the iterates should go, taken once they
+     * are certified to (above) */
     sweep_cand cand = {0};
     if (o->newton && o->certify) {
-      double yg[4], Mg[16];
+      double yg[4], Mg[16], h = sig - r->sigma1[i > 0 ? i - 1 : 0];
       memcpy(yg, y, sizeof yg);
-      int line = i >= 2 && r->converged[i - 1] && r->converged[i - 2] && mok[0] && mok[1];
+      int line = i >= 2 && r->converged[i - 1] && r->converged[i - 2] && pc[0].ok && pc[1].ok;
       if (line) {
-        for (int j = 0; j < 4; j++) yg[j] = 2.0 * r->y[4 * (i - 1) + j] - r->y[4 * (i - 2) + j];
-        for (int j = 0; j < 16; j++) Mg[j] = 2.0 * Mk[0][j] - Mk[1][j];
+        const double *y1 = r->y + 4 * (i - 1), *y0 = r->y + 4 * (i - 2);
+        for (int j = 0; j < 4; j++)
+          yg[j] = pc[0].have_dy && pc[1].have_dy
+                      ? 5.0 * y0[j] + 2.0 * h * pc[1].dy[j] - 4.0 * y1[j] + 4.0 * h * pc[0].dy[j]
+                      : 2.0 * y1[j] - y0[j];
+        for (int j = 0; j < 16; j++) Mg[j] = 2.0 * pc[0].M[j] - pc[1].M[j];
       }
       cand_find(s, p, yg, line ? Mg : NULL, &cand);
     }
-    /* the last two candidates' monodromy matrices (the next guess's) */
-    memcpy(Mk[1], Mk[0], sizeof Mk[0]);
-    memcpy(Mk[0], cand.M, sizeof Mk[0]);
-    mok[1] = mok[0];
-    mok[0] = cand.ok;
+    pc[1] = pc[0];
+    pc[0] = cand;
     while (per < o->max_periods) {
       if (shoot_flow(s, p, y, yn, NULL, NULL, NULL, err, errsz) != 0) {
         sweep_destroy(r);
