@@ -2,8 +2,9 @@
  * plain %.15g..%.17g loop (csv_fmt_ref), the previous csv_fmt (one %.16e
  * conversion and strtod checks, copied below as it was) and the current one
  * (shortest digits by double-conversion), on a trajectory-like set and on
- * random bit patterns; CPU time of this thread, best of 5.  The three agree
- * byte for byte (tests/test_csv.c; counted again here).  Not a test. */
+ * random bit patterns; and printf's %.17g against csv_fmt17 (trajectory.csv's
+ * state columns).  CPU time of this thread, best of 5.  Each pair agrees byte
+ * for byte (tests/test_csv.c; counted again here).  Not a test. */
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -170,6 +171,11 @@ static double ns_per(fmt_fn f, const double *v, int n) {
   return best / n * 1e9;
 }
 
+static char *printf17(char *out, size_t n, double v) {
+  snprintf(out, n, "%.17g", v);
+  return out;
+}
+
 static void row(const char *label, const double *v, int n) {
   fmt_fn fn[3] = {csv_fmt_ref, old_fmt, csv_fmt};
   double ns[3];
@@ -182,6 +188,13 @@ static void row(const char *label, const double *v, int n) {
   }
   printf("%-30s %8.1f %8.1f %8.1f   %6.2fx %6.2fx   %d\n", label, ns[0], ns[1], ns[2], ns[0] / ns[2], ns[1] / ns[2],
          differ);
+  double p = ns_per(printf17, v, n), q = ns_per(csv_fmt17, v, n);
+  differ = 0;
+  for (int i = 0; i < n; i++) {
+    char a[40], b[40];
+    differ += strcmp(printf17(a, sizeof a, v[i]), csv_fmt17(b, sizeof b, v[i])) != 0;
+  }
+  printf("%-30s %8.1f %8s %8.1f   %6.2fx %7s   %d\n", "  %.17g: printf, csv_fmt17", p, "", q, p / q, "", differ);
 }
 
 int main(void) {

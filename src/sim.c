@@ -140,8 +140,8 @@ int sim_write_csv(const cp_case *c, const cp_traj *tr, const char *path, char *e
   for (size_t i = 0; i < tr->n; i++) {
     const double *y = tr->y + 4 * i;
     csv_num(o.fp, tr->tau[i]); /* shortest round trip: 0.05, not 0.050000000000000003 */
-    fprintf(o.fp, ",%.17g,%.17g,%.17g,%.17g", y[0], y[1], y[2], y[3]);
-    if (c->physical) fprintf(o.fp, ",%.17g,%.17g", tr->tau[i] / c->phys.omega1, y[0] * c->phys.l);
+    csv_nums17(o.fp, y, 4); /* %.17g's text without printf */
+    if (c->physical) csv_nums17(o.fp, (double[]){tr->tau[i] / c->phys.omega1, y[0] * c->phys.l}, 2);
     fputc('\n', o.fp);
   }
   return ofile_commit(&o, err, errsz);

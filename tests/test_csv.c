@@ -4,7 +4,8 @@
  * part -- powers of 2 (the read-back interval narrower below), exact ties of
  * the 16th and 17th digit, subnormals -- and those near the layout's
  * switches (exponent form, leading zeros); csv_num and csv_nums write the
- * same text. */
+ * same text.  csv_fmt17 and csv_nums17 against printf's %.17g, on the same
+ * values. */
 #include <float.h>
 #include <math.h>
 #include <stdint.h>
@@ -28,15 +29,21 @@ static double from_bits(uint64_t b) {
   return v;
 }
 
-static long compared, differ;
+static long compared, differ, compared17, differ17;
+static int with17 = 1; /* csv_fmt17 checked too */
 
-/* csv_fmt(v) = csv_fmt_ref(v) */
+/* csv_fmt(v) = csv_fmt_ref(v); csv_fmt17(v) = %.17g */
 static void same(double v) {
   char a[40], r[40];
   csv_fmt(a, sizeof a, v);
   csv_fmt_ref(r, sizeof r, v);
   compared++;
   if (strcmp(a, r) != 0 && differ++ < 10) fprintf(stderr, "csv_fmt(%a) = %s, reference %s\n", v, a, r);
+  if (!with17) return;
+  csv_fmt17(a, sizeof a, v);
+  snprintf(r, sizeof r, "%.17g", v);
+  compared17++;
+  if (strcmp(a, r) != 0 && differ17++ < 10) fprintf(stderr, "csv_fmt17(%a) = %s, printf %s\n", v, a, r);
 }
 
 /* v and its neighbours either side, each of either sign */
@@ -72,9 +79,11 @@ int main(void) {
   CHECK(!strcmp(csv_fmt(b, sizeof b, NAN), "nan") && !strcmp(csv_fmt(b, sizeof b, -NAN), "nan"));
   CHECK(!strcmp(csv_fmt(b, 4, 0.1 + 0.2), "0.3")); /* a short buffer gets a cut, terminated text */
 
-  /* 10^6 random bit patterns (every exponent, subnormals); the 15-, 16- and 17-digit cases all met */
+  /* 10^6 random bit patterns (every exponent, subnormals; csv_fmt17 on the first 3 10^5); the 15-,
+   * 16- and 17-digit cases all met */
   int len_seen[18] = {0};
   for (int i = 0; i < 1000000; i++) {
+    with17 = i < 300000;
     double v = from_bits(next());
     if (!isfinite(v)) continue;
     csv_fmt(b, sizeof b, v);
@@ -84,6 +93,7 @@ int main(void) {
   }
   CHECK_MSG(len_seen[15] > 0 && len_seen[16] > 0 && len_seen[17] > 0, "digits 15/16/17: %d %d %d", len_seen[15],
             len_seen[16], len_seen[17]);
+  with17 = 1;
 
   /* zeros, subnormals, the ends of the range */
   same(0.0);
@@ -147,6 +157,10 @@ int main(void) {
   }
   CHECK_MSG(ties > 50000, "%d exact ties", ties);
   CHECK_MSG(differ == 0, "%ld of %ld values formatted unlike the reference loop", differ, compared);
+  CHECK_MSG(differ17 == 0, "%ld of %ld values formatted unlike %%.17g", differ17, compared17);
+  /* NaN's sign as printf shows it; the text a reader sees */
+  CHECK(!strcmp(csv_fmt17(b, sizeof b, -NAN), "-nan") && !strcmp(csv_fmt17(b, sizeof b, NAN), "nan"));
+  CHECK(!strcmp(csv_fmt17(b, sizeof b, 0.1), "0.10000000000000001") && !strcmp(csv_fmt17(b, sizeof b, 0.5), "0.5"));
 
   /* csv_num and csv_nums: the same numbers; a row longer than csv_nums' buffer */
   double row[40];
@@ -160,16 +174,18 @@ int main(void) {
     fputc('\n', fp);
     for (int i = 0; i < 40; i++) csv_num(fp, row[i]), fputc(i < 39 ? ',' : '\n', fp);
     csv_nums(fp, row, 0);
+    csv_nums17(fp, row, 40);
     CHECK(fclose(fp) == 0);
-    char *want = calloc(40 * 33 * 2 + 4, 1);
+    char *want = calloc(40 * 33 * 3 + 4, 1);
     size_t j = 0;
     for (int i = 0; i < 40; i++) j += (size_t)sprintf(want + j, ",%s", csv_fmt_ref(b, sizeof b, row[i]));
     want[j++] = '\n';
     for (int i = 0; i < 40; i++) j += (size_t)sprintf(want + j, "%s%c", csv_fmt_ref(b, sizeof b, row[i]), i < 39 ? ',' : '\n');
+    for (int i = 0; i < 40; i++) j += (size_t)sprintf(want + j, ",%.17g", row[i]);
     CHECK_MSG(want && msz == j && !memcmp(mem, want, j), "rows written:\n%.*s\nwanted:\n%s", (int)msz, mem, want);
     free(want);
     free(mem);
   }
-  printf("%ld values compared with the reference loop (%d exact ties)\n", compared, ties);
+  printf("%ld values compared with the reference loop, %ld with %%.17g (%d exact ties)\n", compared, compared17, ties);
   CHECK_DONE();
 }

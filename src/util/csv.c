@@ -78,11 +78,24 @@ static int pow2(double v) {
   return (bits & ((UINT64_C(1) << 52) - 1)) == 0;
 }
 
+/* the text of the values both formats print without digits: NaN (with its
+ * sign bit as printf shows it, or without), the infinities, the zeros, at
+ * b; returns the length, or -1 for any other value */
+static int special(char *b, double v, int nan_sign) {
+  const char *t = isnan(v) ? (nan_sign && signbit(v) ? "-nan" : "nan")
+                  : isinf(v) ? (v > 0 ? "inf" : "-inf")
+                  : v == 0.0 ? (signbit(v) ? "-0" : "0")
+                             : NULL;
+  if (!t) return -1;
+  size_t len = strlen(t);
+  memcpy(b, t, len + 1);
+  return (int)len;
+}
+
 /* csv_fmt into b (32 bytes); returns the length */
 static int fmt(char *b, double v) {
-  if (isnan(v)) return (int)(memcpy(b, "nan", 4), 3);
-  if (isinf(v)) return v > 0 ? (int)(memcpy(b, "inf", 4), 3) : (int)(memcpy(b, "-inf", 5), 4);
-  if (v == 0.0) return signbit(v) ? (int)(memcpy(b, "-0", 3), 2) : (int)(memcpy(b, "0", 2), 1);
+  int len = special(b, v, 0);
+  if (len >= 0) return len;
   if (fpclassify(v) == FP_SUBNORMAL) return (int)strlen(csv_fmt_ref(b, 32, v));
   char d[20];
   int x, k = cp_dtoa_shortest(v, d, &x);
@@ -90,13 +103,32 @@ static int fmt(char *b, double v) {
   return layout(b, signbit(v) != 0, d, k, x, k <= 15 ? 15 : k);
 }
 
-char *csv_fmt(char *out, size_t n, double v) {
-  char b[32];
-  size_t len = (size_t)fmt(b, v);
+/* csv_fmt17 into b (32 bytes); returns the length */
+static int fmt17(char *b, double v) {
+  int len = special(b, v, 1);
+  if (len >= 0) return len;
+  char d[20];
+  int x;
+  cp_dtoa_prec(v, 17, d, &x);
+  return layout(b, signbit(v) != 0, d, 17, x, 17);
+}
+
+/* b[0..len) as a C string into out[0..n) (cut to fit) */
+static char *copy_out(char *out, size_t n, const char *b, size_t len) {
   if (len >= n) len = n ? n - 1 : 0;
   memcpy(out, b, len);
   if (n) out[len] = '\0';
   return out;
+}
+
+char *csv_fmt(char *out, size_t n, double v) {
+  char b[32];
+  return copy_out(out, n, b, (size_t)fmt(b, v));
+}
+
+char *csv_fmt17(char *out, size_t n, double v) {
+  char b[32];
+  return copy_out(out, n, b, (size_t)fmt17(b, v));
 }
 
 void csv_num(FILE *fp, double v) {
@@ -104,8 +136,8 @@ void csv_num(FILE *fp, double v) {
   fwrite(b, 1, (size_t)fmt(b, v), fp);
 }
 
-void csv_nums(FILE *fp, const double *v, int n) {
-  /* the whole row (up to 16 numbers at a time) in one write */
+/* ",v[0],v[1],..." by f, the whole row (up to 16 numbers at a time) in one write */
+static void row(FILE *fp, const double *v, int n, int (*f)(char *, double)) {
   char b[16 * 33];
   size_t j = 0;
   for (int i = 0; i < n; i++) {
@@ -114,7 +146,11 @@ void csv_nums(FILE *fp, const double *v, int n) {
       j = 0;
     }
     b[j++] = ',';
-    j += (size_t)fmt(b + j, v[i]);
+    j += (size_t)f(b + j, v[i]);
   }
   fwrite(b, 1, j, fp);
 }
+
+void csv_nums(FILE *fp, const double *v, int n) { row(fp, v, n, fmt); }
+
+void csv_nums17(FILE *fp, const double *v, int n) { row(fp, v, n, fmt17); }

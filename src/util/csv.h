@@ -22,4 +22,13 @@ void csv_num(FILE *fp, double v);
 /* The rest of a row: ",v[0],v[1],...", each at full precision. */
 void csv_nums(FILE *fp, const double *v, int n);
 
+/* v as printf("%.17g", v) prints it, byte for byte, into out (n >= 32);
+ * returns out.  Digits by std::to_chars (dtoa.h), ~4x less CPU than
+ * printf: for the files whose columns have always been %.17g
+ * (trajectory.csv's states), kept identical. */
+char *csv_fmt17(char *out, size_t n, double v);
+
+/* The rest of a row: ",v[0],v[1],...", each as %.17g prints it. */
+void csv_nums17(FILE *fp, const double *v, int n);
+
 #endif
