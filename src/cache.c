@@ -1,15 +1,17 @@
 /* cache.c: entry manifests (key, files with sizes and SHA-256), lookup, reuse by hard links. */
+#define _GNU_SOURCE /* dladdr: the module this code runs from (program_id_once) */
 #include "cache.h"
 
 #include <dirent.h>
+#include <dlfcn.h>
 #include <errno.h>
 #include <inttypes.h>
 #include <nettle/sha2.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <search.h>
 #include <string.h>
-#include <pthread.h>
 #include <sys/stat.h>
 
 #include "buf.h"
@@ -19,14 +21,37 @@
 
 static char program_id[CACHE_HEX];
 
-static void program_id_once(void) {
+/* Add a file's bytes to h; 0, or -1 when it cannot be read. */
+static int hash_file(struct sha256_ctx *h, const char *path) {
   char *bin = NULL, err[256];
   size_t n = 0;
-  if (fs_read_all("/proc/self/exe", &bin, &n, err, sizeof err) == 0)
-    fs_sha256_hex(bin, n, program_id);
-  else
-    snprintf(program_id, sizeof program_id, "%s-%s", CP_VERSION, CP_GIT_COMMIT);
+  if (fs_read_all(path, &bin, &n, err, sizeof err) != 0) return -1;
+  sha256_update(h, n, (const uint8_t *)bin);
   free(bin);
+  return 0;
+}
+
+/* The program is the executable and, where the code runs from a module
+ * (the engine, cartpend-engine.so, dlopen'd by the front end: engine.h),
+ * that module too: a rebuild that changes either changes the id. */
+static void program_id_once(void) {
+  struct sha256_ctx h;
+  sha256_init(&h);
+  int ok = hash_file(&h, "/proc/self/exe") == 0;
+  Dl_info info;
+  char *exe = realpath("/proc/self/exe", NULL), *mod = NULL;
+  if (ok && dladdr(program_id, &info) != 0 && info.dli_fname && info.dli_fname[0])
+    mod = realpath(info.dli_fname, NULL);
+  if (ok && mod && (!exe || strcmp(mod, exe) != 0)) ok = hash_file(&h, mod) == 0;
+  free(exe);
+  free(mod);
+  if (!ok) {
+    snprintf(program_id, sizeof program_id, "%s-%s", CP_VERSION, CP_GIT_COMMIT);
+    return;
+  }
+  uint8_t d[SHA256_DIGEST_SIZE];
+  sha256_digest(&h, sizeof d, d);
+  for (size_t i = 0; i < sizeof d; i++) snprintf(program_id + 2 * i, 3, "%02x", d[i]);
 }
 
 const char *cache_program_id(void) {

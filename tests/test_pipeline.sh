@@ -189,5 +189,22 @@ grep -q "CARTPEND_TRACE" "$t/notrace.log" && ok || bad "unwritable trace: messag
 snap > "$t/after.txt"
 cmp -s "$t/before.txt" "$t/after.txt" && ok || bad "unwritable trace: the previous report changed"
 
+# 9. the program id of the cache covers the engine module: a changed module (a
+# rebuild of the stages alone) recomputes instead of reusing the old results
+eng="$(dirname "$bin")/cartpend-engine.so"
+if [ -f "$eng" ]; then
+  mkdir -p "$t/bin"
+  cp "$bin" "$eng" "$t/bin/"
+  printf 'name: probe\nparameters: {mu: 0.05, alpha: 1, K: 1.4}\ntime: {tau_end: 2}\nanalysis: {enabled: false}\nfigures: {enabled: false}\nanimation: {enabled: false}\n' > "$t/probe2.yaml"
+  "$t/bin/$(basename "$bin")" -q run "$t/probe2.yaml" -o "$t/eng_out" 2> /dev/null
+  "$t/bin/$(basename "$bin")" run "$t/probe2.yaml" -o "$t/eng_out" 2> "$t/eng1.log"
+  grep -q '1 case(s): 0 computed, 0 from the result store, 1 reused' "$t/eng1.log" && ok || bad "same module: $(grep 'case(s)' "$t/eng1.log")"
+  printf '\0' >> "$t/bin/cartpend-engine.so" # still loads; other bytes
+  "$t/bin/$(basename "$bin")" run "$t/probe2.yaml" -o "$t/eng_out" 2> "$t/eng2.log"
+  grep -q '1 case(s): 1 computed, 0 from the result store, 0 reused' "$t/eng2.log" && ok || bad "changed module reused old results: $(grep 'case(s)' "$t/eng2.log")"
+else
+  bad "no engine module beside $bin"
+fi
+
 echo "test_pipeline: $pass passed, $fails failed"
 [ $fails -eq 0 ]
