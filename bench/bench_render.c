@@ -52,10 +52,11 @@ int main(int argc, char **argv) {
   cp_frame *frames;
   cp_render *r;
   cp_post *post;
-  uint8_t *raw, *out;
+  cp_raw raw = {0};
+  uint8_t *out;
   char err[2048], dir[] = "/tmp/cartpend-bench-XXXXXX", path[1200];
   long n = 300;
-  double draw = 0, read = 0, t0, post_s, enc_s, nd, c0, cpu_render, cpu_post, cpu_enc, cpu_e2e;
+  double draw = 0, read = 0, area = 0, t0, post_s, enc_s, nd, c0, cpu_render, cpu_post, cpu_enc, cpu_e2e;
   int c;
   cp_png_opts po;
   cp_png_enc *enc;
@@ -81,9 +82,9 @@ int main(int argc, char **argv) {
   render_scene_defaults(&s, 0.5);
   s.x_scale = 2.0;
   frames = calloc((size_t)n, sizeof *frames);
-  raw = malloc((size_t)o.width * (size_t)o.height * CP_RAW_BPP);
+  raw.rgba = malloc((size_t)o.width * (size_t)o.height * CP_RAW_BPP);
   out = malloc((size_t)o.width * (size_t)o.height * 3);
-  if (!frames || !raw || !out) {
+  if (!frames || !raw.rgba || !out) {
     fprintf(stderr, "bench_render: out of memory\n");
     return 1;
   }
@@ -97,7 +98,7 @@ int main(int argc, char **argv) {
          render_backend(r), render_gl_renderer(r));
   /* warm-up: llvmpipe compiles its shader variants on first use */
   for (int i = 0; i < 3; i++)
-    if (render_frame_raw(r, &frames[i], raw, err, sizeof err) != 0) {
+    if (render_frame_raw(r, &frames[i], &raw, err, sizeof err) != 0) {
       fprintf(stderr, "bench_render: %s\n", err);
       return 1;
     }
@@ -105,11 +106,12 @@ int main(int argc, char **argv) {
   c0 = cpu_now();
   for (long i = 0; i < n; i++) {
     cp_render_times t;
-    if (render_frame_raw(r, &frames[i], raw, err, sizeof err) != 0) {
+    if (render_frame_raw(r, &frames[i], &raw, err, sizeof err) != 0) {
       fprintf(stderr, "bench_render: %s\n", err);
       return 1;
     }
     t = render_last_times(r);
+    area += (double)raw.box[2] * (double)raw.box[3];
     draw += t.draw_s;
     read += t.readback_s;
   }
@@ -123,7 +125,7 @@ int main(int argc, char **argv) {
   t0 = cp_now();
   c0 = cpu_now();
   for (long i = 0; i < n; i++)
-    if (render_post_apply(post, &frames[n - 1], raw, out, 0, err, sizeof err) != 0) {
+    if (render_post_apply(post, &frames[n - 1], &raw, out, 0, err, sizeof err) != 0) {
       fprintf(stderr, "bench_render: %s\n", err);
       return 1;
     }
@@ -165,7 +167,8 @@ int main(int argc, char **argv) {
   cpu_e2e = cpu_now() - c0;
   fs_remove_tree(dir);
   nd = (double)n;
-  printf("  %-34s %8.2f ms/frame %8.1f frames/s\n", "draw (incl. MSAA resolve)", 1e3 * draw / nd, nd / draw);
+  printf("  %-34s %8.2f ms/frame %8.1f frames/s  (drawn rectangle %.0f %% of the frame)\n", "draw (incl. MSAA resolve)",
+         1e3 * draw / nd, nd / draw, 100 * area / (nd * (double)o.width * (double)o.height));
   printf("  %-34s %8.2f ms/frame %8.1f frames/s\n", "read-back (glReadPixels)", 1e3 * read / nd, nd / read);
   printf("  %-34s %8.2f ms/frame %8.1f frames/s\n", "render only (draw + read-back)", 1e3 * (draw + read) / nd,
          nd / (draw + read));
@@ -180,7 +183,7 @@ int main(int argc, char **argv) {
          1e3 * cpu_render / nd, 1e3 * cpu_post / nd, 1e3 * cpu_enc / nd, 1e3 * cpu_e2e / nd);
   printf("  2-core bound (2 CPU-s per s / end-to-end CPU per frame): %.1f frames/s\n", 2.0 * nd / cpu_e2e);
   free(frames);
-  free(raw);
+  free(raw.rgba);
   free(out);
   return 0;
 }

@@ -133,7 +133,7 @@ int anim_check(const cp_anim_opts *o, long n, const char *outdir, char *err, siz
 /* ---- the pipeline ---------------------------------------------------------- */
 
 typedef struct {
-  uint8_t *raw;     /* read-back, w*h*CP_RAW_BPP */
+  cp_raw raw;       /* read-back, w*h*CP_RAW_BPP, and the renderer's note of it */
   long index;       /* frame number, 0-based */
 } slot;
 
@@ -220,7 +220,7 @@ static void *worker_main(void *arg) {
     i = p->slots[s].index;
     /* post-process into our own buffer, then hand the slot back at once */
     t0 = cp_now();
-    if (render_post_apply(post, &p->frames[i], p->slots[s].raw, out, stride, err, sizeof err) != 0) {
+    if (render_post_apply(post, &p->frames[i], &p->slots[s].raw, out, stride, err, sizeof err) != 0) {
       pthread_mutex_lock(&p->mu);
       fail_locked(p, err);
       pthread_mutex_unlock(&p->mu);
@@ -315,7 +315,7 @@ int anim_write_frames(const cp_anim_opts *o, const cp_scene *s, const cp_frame *
     goto cleanup;
   }
   for (int i = 0; i < p.nslots; i++) {
-    if (!(p.slots[i].raw = malloc(p.npix * CP_RAW_BPP))) {
+    if (!(p.slots[i].raw.rgba = malloc(p.npix * CP_RAW_BPP))) {
       snprintf(err, errsz, "animation: out of memory for %d frame buffers", p.nslots);
       goto cleanup;
     }
@@ -345,7 +345,7 @@ int anim_write_frames(const cp_anim_opts *o, const cp_scene *s, const cp_frame *
     }
     sl = p.freelist[--p.nfree];
     pthread_mutex_unlock(&p.mu);
-    if (render_frame_raw(r, &frames[i], p.slots[sl].raw, rerr, sizeof rerr) != 0) {
+    if (render_frame_raw(r, &frames[i], &p.slots[sl].raw, rerr, sizeof rerr) != 0) {
       char msg[1100];
       snprintf(msg, sizeof msg, "frame %ld: %.1000s", i + 1, rerr);
       pthread_mutex_lock(&p.mu);
@@ -422,7 +422,7 @@ cleanup:
   }
   render_destroy(r);
   if (p.slots)
-    for (int i = 0; i < p.nslots; i++) free(p.slots[i].raw);
+    for (int i = 0; i < p.nslots; i++) free(p.slots[i].raw.rgba);
   free(p.slots);
   free(p.freelist);
   free(p.ready);

@@ -281,6 +281,72 @@ static void test_determinism(const char *self, const char *dir) {
   free(c);
 }
 
+/* Frames are read back only inside their rectangle, and post-processed
+ * (FXAA, overlay) from its background outside it: the same RGBA bytes and
+ * the same RGB output as whole frames, for swings over the top, strong
+ * forces, no arrow, the test mode's other background between them (one
+ * buffer throughout, so the background refill of the last rectangle is
+ * exercised), and a camera between the wall and the cart, where corners
+ * lie behind the eye and the whole frame is drawn. */
+static void test_clip(const cp_scene *s) {
+  static const double st[][3] = {{0, 0, 0.3}, {0.09, 0.9, 1.4}, {-0.12, -2.0, -0.8}, {0.02, 3.14159, 0},
+                                 {0.15, -3.0, -1.3}, {-0.2, 1.57, 0.6}, {0.0, 0.2, 0.05}};
+  cp_anim_opts o;
+  cp_scene sc = *s;
+  char err[1024];
+  size_t bytes = (size_t)W * H * CP_RAW_BPP;
+  cp_raw a = {0}, b = {0};
+  uint8_t *pa = malloc((size_t)W * H * 3), *pb = malloc((size_t)W * H * 3);
+  cp_post *post;
+  long clipped = 0;
+  sc.x_scale = 2.0;
+  render_opts_defaults(&o);
+  o.width = W;
+  o.height = H;
+  a.rgba = malloc(bytes);
+  b.rgba = malloc(bytes);
+  post = render_post_create(&o, err, sizeof err);
+  CHECK_MSG(post != NULL, "%s", err);
+  CHECK(a.rgba && b.rgba && pa && pb);
+  for (int cam = 0; cam < 2 && a.rgba && b.rgba && pa && pb && post; cam++) {
+    cp_render *r;
+    if (cam == 1) {
+      /* inside the scene: looking at the cart from just right of the wall */
+      o.cam_eye[0] = -0.4; o.cam_eye[1] = 0.7; o.cam_eye[2] = 0.05;
+      o.cam_target[0] = 0; o.cam_target[1] = 0.6; o.cam_target[2] = 0;
+    }
+    r = render_create(NULL, &o, &sc, err, sizeof err);
+    CHECK_MSG(r != NULL, "%s", err);
+    if (!r) break;
+    a.known = 0;
+    for (size_t k = 0; k < sizeof st / sizeof st[0]; k++) {
+      cp_frame f = frame(st[k][0], st[k][1], st[k][2]);
+      int id = k == 4;
+      if (k == 6) f.force_max_N = 0;
+      render_set_id_mode(r, id);
+      render_set_clip(r, 1);
+      CHECK(render_frame_raw(r, &f, &a, err, sizeof err) == 0);
+      if (cam == 0 && a.box[2] * a.box[3] < W * H * 3 / 4) clipped++;
+      render_set_clip(r, 0);
+      b.known = 0;
+      CHECK(render_frame_raw(r, &f, &b, err, sizeof err) == 0);
+      CHECK_MSG(memcmp(a.rgba, b.rgba, bytes) == 0, "camera %d, frame %zu: rectangle %d,%d %dx%d differs from the whole frame",
+                cam, k, a.box[0], a.box[1], a.box[2], a.box[3]);
+      CHECK(render_post_apply(post, &f, &a, pa, 0, err, sizeof err) == 0);
+      CHECK(render_post_apply(post, &f, &b, pb, 0, err, sizeof err) == 0);
+      CHECK_MSG(memcmp(pa, pb, (size_t)W * H * 3) == 0, "camera %d, frame %zu: post-processing differs", cam, k);
+    }
+    render_destroy(r);
+  }
+  /* the default camera's frames did use a rectangle, and a small one */
+  CHECK_MSG(clipped >= 7, "only %ld of the frames were clipped", clipped);
+  render_post_destroy(post);
+  free(pa);
+  free(pb);
+  free(a.rgba);
+  free(b.rgba);
+}
+
 static void test_size(const cp_scene *s) {
   cp_anim_opts o;
   cp_render *r;
@@ -428,6 +494,7 @@ int main(int argc, char **argv) {
   }
   test_overlay(&s);
   test_determinism(argv[0], dir);
+  test_clip(&s);
   test_size(&s);
   test_shader_errors(&s, dir);
   test_bad_inputs(&s);

@@ -150,16 +150,17 @@ static int contrast(int mx, int mn) {
   return r >= EDGE_MIN && EDGE_REL * r >= mx ? r : 0;
 }
 
-/* the edges of row y (1 <= y <= h - 2) */
-static void edge_row(const frame *f, int y) {
+/* the edges of row y (1 <= y <= h - 2) in columns xa..xe - 1 (1 <= xa,
+ * xe <= w - 1) */
+static void edge_row(const frame *f, int y, int xa, int xe) {
   const int w = f->w;
   const uint8_t *c = f->luma + (size_t)y * (size_t)w;
-  int x = 1;
+  int x = xa;
 #if defined(__SSE2__)
   /* the test on 16 pixels at once, a bit mask of those that pass: most
    * of an illustration is flat, and a row with none costs a few loads */
   const __m128i seven = _mm_set1_epi8(7), one = _mm_set1_epi8(1), low5 = _mm_set1_epi8(0x1f);
-  for (; x + 16 <= w - 1; x += 16) {
+  for (; x + 16 <= xe; x += 16) {
     __m128i m = _mm_loadu_si128((const __m128i *)(const void *)(c + x));
     __m128i l = _mm_loadu_si128((const __m128i *)(const void *)(c + x - 1));
     __m128i r = _mm_loadu_si128((const __m128i *)(const void *)(c + x + 1));
@@ -182,7 +183,7 @@ static void edge_row(const frame *f, int y) {
     }
   }
 #endif
-  for (; x < w - 1; x++) {
+  for (; x < xe; x++) {
     int m = c[x], no = c[x - w], so = c[x + w], we = c[x - 1], ea = c[x + 1];
     int mx = m, mn = m, r;
     mx = no > mx ? no : mx, mn = no < mn ? no : mn;
@@ -193,17 +194,69 @@ static void edge_row(const frame *f, int y) {
   }
 }
 
+/* n RGB pixels of the colour of RGBA pixel v (bytes R, G, B, A in memory) */
+static void fill_rgb(uint8_t *d, int n, uint32_t v) {
+  uint8_t pat[48], px[4];
+  int i = 0;
+  memcpy(px, &v, 4);
+  for (int k = 0; k < 16; k++) memcpy(pat + 3 * k, px, 3);
+  for (; i + 16 <= n; i += 16) memcpy(d + 3 * i, pat, 48);
+  if (i < n) memcpy(d + 3 * i, pat, 3 * (size_t)(n - i));
+}
+
+/* The box x0..x1 - 1 by y0..y1 - 1 (NULL: the whole frame; empty: all 0). */
+typedef struct {
+  int x0, x1, y0, y1;
+} rect;
+
+static rect rect_of(const int *box, int w, int h) {
+  rect b = {0, w, 0, h};
+  if (box) {
+    b.x0 = box[0], b.x1 = box[0] + box[2], b.y0 = box[1], b.y1 = box[1] + box[3];
+    if (box[2] <= 0 || box[3] <= 0) b.x0 = b.x1 = b.y0 = b.y1 = 0;
+  }
+  return b;
+}
+
+/* Output row y (and its luma into l unless NULL): the background bg (luma
+ * bl) outside the box, src converted inside. */
+static void out_row(const uint8_t *src, uint8_t *d, uint8_t *l, int y, int w, rect b, uint32_t bg, uint8_t bl) {
+  const uint8_t *s = src + ((size_t)y * (size_t)w + (size_t)b.x0) * 4;
+  if (y < b.y0 || y >= b.y1) {
+    fill_rgb(d, w, bg);
+    if (l) memset(l, bl, (size_t)w);
+    return;
+  }
+  fill_rgb(d, b.x0, bg);
+  aa_rgba_to_rgb(s, d + 3 * (size_t)b.x0, (size_t)(b.x1 - b.x0));
+  fill_rgb(d + 3 * (size_t)b.x1, w - b.x1, bg);
+  if (l) {
+    memset(l, bl, (size_t)b.x0);
+    row_luma(s, l + b.x0, b.x1 - b.x0);
+    memset(l + b.x1, bl, (size_t)(w - b.x1));
+  }
+}
+
+void aa_rgb_copy(const uint8_t *src, uint8_t *dst, size_t dst_stride, int w, int h, const int *box, uint32_t bg) {
+  rect b = rect_of(box, w, h);
+  for (int y = 0; y < h; y++) out_row(src, dst + (size_t)y * dst_stride, NULL, y, w, b, bg, 0);
+}
+
 void aa_fxaa_rgba(const uint8_t *restrict src, uint8_t *restrict dst, size_t dst_stride, uint8_t *restrict luma, int w,
-                  int h) {
+                  int h, const int *box, uint32_t bg) {
   int aa = w >= 3 && h >= 3 && w <= CP_AA_MAX_W;
+  rect b = rect_of(box, w, h);
+  uint8_t px[4], bl;
   frame f = {src, dst, dst_stride, luma, w, h};
+  memcpy(px, &bg, 4);
+  bl = (uint8_t)((77u * px[0] + 150u * px[1] + 29u * px[2]) >> 8);
   for (int y = 0; y < h + SEARCH; y++) {
-    if (y < h) {
-      const uint8_t *s = src + (size_t)y * (size_t)w * 4;
-      aa_rgba_to_rgb(s, dst + (size_t)y * dst_stride, (size_t)w);
-      if (aa) row_luma(s, luma + (size_t)y * (size_t)w, w);
-    }
-    /* row y - SEARCH: every luma row its search can reach is in place */
-    if (aa && y - SEARCH >= 1 && y - SEARCH <= h - 2) edge_row(&f, y - SEARCH);
+    int ye = y - SEARCH;
+    if (y < h) out_row(src, dst + (size_t)y * dst_stride, aa ? luma + (size_t)y * (size_t)w : NULL, y, w, b, bg, bl);
+    /* row y - SEARCH: every luma row its search can reach is in place.
+     * Beyond one pixel around the box every pixel and its neighbours are
+     * background: no contrast, nothing to do. */
+    if (aa && ye >= 1 && ye <= h - 2 && ye >= b.y0 - 1 && ye <= b.y1 && b.x1 > b.x0)
+      edge_row(&f, ye, b.x0 > 1 ? b.x0 - 1 : 1, b.x1 < w - 2 ? b.x1 + 1 : w - 1);
   }
 }

@@ -22,14 +22,21 @@
 
 /* Anti-alias src (w*h*4 RGBA, alpha ignored, top row first) into dst (RGB
  * rows of w*3 bytes, dst_stride bytes apart, e.g. a PNG scanline buffer;
- * must not overlap src).  luma: scratch of w*h bytes.  Border
+ * must not overlap src).  luma: scratch of w*h bytes.  box (x, y, w, h;
+ * NULL: the whole frame): outside it src holds the RGBA pixel bg (as in
+ * memory: R, G, B, A), read only next to the box; the output is that of
+ * the whole frame (render.h, cp_raw).  Border
  * pixels are copied unchanged; w must not exceed CP_AA_MAX_W (wider frames
  * are copied unchanged).  Reading RGBA keeps glReadPixels a plain copy (no
  * conversion to 3-byte pixels in the driver): the conversion is this pass's
  * copy, which it makes anyway. */
-void aa_fxaa_rgba(const uint8_t *src, uint8_t *dst, size_t dst_stride, uint8_t *luma, int w, int h);
+void aa_fxaa_rgba(const uint8_t *src, uint8_t *dst, size_t dst_stride, uint8_t *luma, int w, int h, const int *box,
+                  uint32_t bg);
 
-/* RGBA -> RGB copy (n pixels), the same copy without anti-aliasing. */
+/* The same without anti-aliasing: src -> dst rows, bg outside box. */
+void aa_rgb_copy(const uint8_t *src, uint8_t *dst, size_t dst_stride, int w, int h, const int *box, uint32_t bg);
+
+/* RGBA -> RGB copy (n pixels). */
 void aa_rgba_to_rgb(const uint8_t *src, uint8_t *dst, size_t n);
 
 #endif

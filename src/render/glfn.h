@@ -23,7 +23,6 @@ typedef cp_glproc (*cp_getproc_fn)(const char *name);
   X(PFNGLGETINTEGERVPROC, GetIntegerv)                                   \
   X(PFNGLGETERRORPROC, GetError)                                         \
   X(PFNGLVIEWPORTPROC, Viewport)                                         \
-  X(PFNGLSCISSORPROC, Scissor)                                           \
   X(PFNGLCLEARCOLORPROC, ClearColor)                                     \
   X(PFNGLCLEARPROC, Clear)                                               \
   X(PFNGLENABLEPROC, Enable)                                             \

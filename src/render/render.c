@@ -206,8 +206,10 @@ cp_render *render_create(const char *backend, const cp_anim_opts *opts, const cp
     goto fail;
   if (r->aa == AA_MSAA && make_fbo(r, &r->fbo_res, &r->rb_res, NULL, 1, err, errsz) != 0) goto fail;
   if (upload_static(r, err, errsz) != 0) goto fail;
-  if (!(r->raw = malloc((size_t)r->w * (size_t)r->h * 4)) || !(r->post = render_post_create(opts, err, errsz))) {
-    if (!r->raw) snprintf(err, errsz, "render: out of memory for a %dx%d frame", r->w, r->h);
+  r->clip = 1;
+  if (!(r->raw.rgba = malloc((size_t)r->w * (size_t)r->h * CP_RAW_BPP)) ||
+      !(r->post = render_post_create(opts, err, errsz))) {
+    if (!r->raw.rgba) snprintf(err, errsz, "render: out of memory for a %dx%d frame", r->w, r->h);
     goto fail;
   }
   {
@@ -235,6 +237,8 @@ int render_probe(const char *backend, char *err, size_t errsz) {
 }
 
 void render_set_id_mode(cp_render *r, int on) { r->id_mode = on; }
+
+void render_set_clip(cp_render *r, int on) { r->clip = on; }
 
 cp_render_times render_last_times(const cp_render *r) { return r->times; }
 
@@ -363,10 +367,129 @@ static void draw_scene(cp_render *r, const item *it, int n) {
   }
 }
 
-int render_frame_raw(cp_render *r, const cp_frame *f, uint8_t *rgba_out, char *err, size_t errsz) {
+/* ---- the frame's rectangle --------------------------------------------- */
+
+/* Grow the pixel bounds b (min x, min y, max x, max y) by the corners of
+ * the box lo..hi placed by m.  -1 when a corner is behind the eye (its
+ * projection bounds nothing) or not finite. */
+static int grow_bounds(const cp_render *r, const cp_m4 m, const double lo[3], const double hi[3], double b[4]) {
+  cp_m4 c;
+  m4_mul(c, r->viewproj, m);
+  for (int k = 0; k < 8; k++) {
+    double p[3] = {k & 1 ? hi[0] : lo[0], k & 2 ? hi[1] : lo[1], k & 4 ? hi[2] : lo[2]}, q[4], x, y;
+    for (int i = 0; i < 4; i++) q[i] = c[i] * p[0] + c[4 + i] * p[1] + c[8 + i] * p[2] + c[12 + i];
+    if (!(q[3] > 0)) return -1;
+    x = (q[0] / q[3] * 0.5 + 0.5) * r->w;
+    y = (q[1] / q[3] * 0.5 + 0.5) * r->h;
+    if (!isfinite(x) || !isfinite(y)) return -1;
+    b[0] = fmin(b[0], x), b[1] = fmin(b[1], y), b[2] = fmax(b[2], x), b[3] = fmax(b[3], y);
+  }
+  return 0;
+}
+
+/* The rectangle (x, y, w, h; rows top first, which are GL's rows too: the
+ * projection flips y) that holds every pixel the items (and their shadows)
+ * can cover: the bounds of their boxes' projected corners, 2 pixels wider
+ * than the pixel centres inside need.  -1: draw the whole frame. */
+static int frame_box(const cp_render *r, const item *it, int n, int box[4]) {
+  static const double cube_lo[3] = {-0.5, -0.5, -0.5}, cube_hi[3] = {0.5, 0.5, 0.5};
+  static const double cyl_lo[3] = {0, -1, -1}, cyl_hi[3] = {1, 1, 1};
+  double hlo[3] = {HUGE_VAL, HUGE_VAL, HUGE_VAL}, hhi[3] = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
+  double b[4] = {HUGE_VAL, HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
+  cp_m4 sh, m;
+  int x0, y0, x1, y1;
+  for (size_t v = 0; v < r->helix.n; v++)
+    for (int i = 0; i < 3; i++) {
+      hlo[i] = fmin(hlo[i], r->helix.v[6 * v + (size_t)i]);
+      hhi[i] = fmax(hhi[i], r->helix.v[6 * v + (size_t)i]);
+    }
+  m4_shadow(sh, r->light, 0.0);
+  for (int i = 0; i < n; i++) {
+    const double *lo = it[i].shape == SH_CUBE ? cube_lo : it[i].shape == SH_HELIX ? hlo : cyl_lo;
+    const double *hi = it[i].shape == SH_CUBE ? cube_hi : it[i].shape == SH_HELIX ? hhi : cyl_hi;
+    if (it[i].shape == SH_HELIX && !r->helix.n) continue;
+    if (grow_bounds(r, it[i].model, lo, hi, b) != 0) return -1;
+    if (it[i].shadow && !r->id_mode) {
+      m4_mul(m, sh, it[i].model);
+      if (grow_bounds(r, m, lo, hi, b) != 0) return -1;
+    }
+  }
+  /* nothing to draw: an empty rectangle */
+  if (!(b[0] <= b[2])) {
+    box[0] = box[1] = box[2] = box[3] = 0;
+    return 0;
+  }
+  x0 = b[0] < 2 ? 0 : b[0] - 2 > r->w ? r->w : (int)floor(b[0] - 2);
+  y0 = b[1] < 2 ? 0 : b[1] - 2 > r->h ? r->h : (int)floor(b[1] - 2);
+  x1 = b[2] > r->w - 2 ? r->w : b[2] + 2 < 0 ? 0 : (int)ceil(b[2] + 2);
+  y1 = b[3] > r->h - 2 ? r->h : b[3] + 2 < 0 ? 0 : (int)ceil(b[3] + 2);
+  box[0] = x0, box[1] = y0;
+  box[2] = x1 > x0 ? x1 - x0 : 0, box[3] = y1 > y0 ? y1 - y0 : 0;
+  return 0;
+}
+
+static void set_clear_color(const cp_render *r) {
+  if (r->id_mode)
+    r->gl.ClearColor(1, 1, 1, 1);
+  else
+    r->gl.ClearColor((GLfloat)r->o.bg[0], (GLfloat)r->o.bg[1], (GLfloat)r->o.bg[2], 1);
+}
+
+/* The background pixel of the current mode as GL stores it: one whole clear
+ * and a one-pixel read, the first time (the draw framebuffer is bound). */
+static int bg_pixel(cp_render *r, uint32_t *px, char *err, size_t errsz) {
+  int m = r->id_mode != 0;
+  if (!r->bgpx_known[m]) {
+    uint8_t b[4];
+    set_clear_color(r);
+    r->gl.Clear(GL_COLOR_BUFFER_BIT);
+    r->gl.BindFramebuffer(GL_READ_FRAMEBUFFER, r->fbo_draw);
+    r->gl.ReadBuffer(GL_COLOR_ATTACHMENT0);
+    r->gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
+    r->gl.ReadPixels(0, 0, 1, 1, GL_RGBA, GL_UNSIGNED_BYTE, b);
+    if (gl_check(r, "glReadPixels (background)", err, errsz) != 0) return -1;
+    memcpy(&r->bgpx[m], b, 4);
+    r->bgpx_known[m] = 1;
+  }
+  *px = r->bgpx[m];
+  return 0;
+}
+
+/* n pixels of value v from p */
+static void fill_px(uint8_t *p, size_t n, uint32_t v) {
+  for (size_t i = 0; i < n; i++) memcpy(p + 4 * i, &v, 4);
+}
+
+/* Background into out where its last frame reached and box does not (all
+ * of it when nothing is known or the background changed). */
+static void fill_background(const cp_render *r, cp_raw *out, const int box[4], uint32_t bg) {
+  const size_t w = (size_t)r->w;
+  const int *o = out->box;
+  if (!out->known || out->bg != bg) {
+    fill_px(out->rgba, w * (size_t)r->h, bg);
+    return;
+  }
+  for (int y = o[1]; y < o[1] + o[3]; y++) {
+    uint8_t *row = out->rgba + 4 * (size_t)y * w;
+    int a = o[0], e = o[0] + o[2];
+    if (y < box[1] || y >= box[1] + box[3] || box[2] == 0) {
+      fill_px(row + 4 * (size_t)a, (size_t)(e - a), bg);
+      continue;
+    }
+    /* left and right of the new rectangle */
+    if (a < box[0]) fill_px(row + 4 * (size_t)a, (size_t)((e < box[0] ? e : box[0]) - a), bg);
+    if (e > box[0] + box[2]) {
+      int s = a > box[0] + box[2] ? a : box[0] + box[2];
+      fill_px(row + 4 * (size_t)s, (size_t)(e - s), bg);
+    }
+  }
+}
+
+int render_frame_raw(cp_render *r, const cp_frame *f, cp_raw *out, char *err, size_t errsz) {
   const cp_gl *gl = &r->gl;
   item it[MAX_ITEMS];
-  int n;
+  int n, clip, box[4] = {0, 0, r->w, r->h};
+  uint32_t bg = 0;
   double t0, t1;
   if (!isfinite(f->X_m) || !isfinite(f->theta)) {
     snprintf(err, errsz, "render: non-finite frame state (X = %g m, theta = %g rad)", f->X_m, f->theta);
@@ -393,10 +516,15 @@ int render_frame_raw(cp_render *r, const cp_frame *f, uint8_t *rgba_out, char *e
   }
   gl->BindFramebuffer(GL_FRAMEBUFFER, r->fbo_draw);
   gl->Viewport(0, 0, r->w, r->h);
-  if (r->id_mode)
-    gl->ClearColor(1, 1, 1, 1);
-  else
-    gl->ClearColor((GLfloat)r->o.bg[0], (GLfloat)r->o.bg[1], (GLfloat)r->o.bg[2], 1);
+  /* only the frame's rectangle is read (not with MSAA: the resolve is whole) */
+  clip = r->clip && r->aa != AA_MSAA;
+  if (clip && bg_pixel(r, &bg, err, errsz) != 0) return -1;
+  if (clip && frame_box(r, it, n, box) != 0) {
+    box[0] = box[1] = 0, box[2] = r->w, box[3] = r->h;
+  }
+  /* the whole frame is cleared and drawn: a scissored clear costs llvmpipe
+   * a drawn quad, more than its tile clears (bench: +0.7 ms a frame) */
+  set_clear_color(r);
   gl->StencilMask(0xff);
   gl->Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
   draw_scene(r, it, n);
@@ -409,11 +537,19 @@ int render_frame_raw(cp_render *r, const cp_frame *f, uint8_t *rgba_out, char *e
   gl->Finish();
   if (gl_check(r, "drawing the scene (glDrawArrays/glBlitFramebuffer)", err, errsz) != 0) return -1;
   t1 = cp_now();
+  if (clip) fill_background(r, out, box, bg);
   gl->BindFramebuffer(GL_READ_FRAMEBUFFER, r->aa == AA_MSAA ? r->fbo_res : r->fbo_draw);
   gl->ReadBuffer(GL_COLOR_ATTACHMENT0);
   gl->PixelStorei(GL_PACK_ALIGNMENT, 1);
-  gl->ReadPixels(0, 0, r->w, r->h, GL_RGBA, GL_UNSIGNED_BYTE, rgba_out);
+  gl->PixelStorei(GL_PACK_ROW_LENGTH, r->w);
+  if (box[2] > 0 && box[3] > 0)
+    gl->ReadPixels(box[0], box[1], box[2], box[3], GL_RGBA, GL_UNSIGNED_BYTE,
+                   out->rgba + CP_RAW_BPP * ((size_t)box[1] * (size_t)r->w + (size_t)box[0]));
+  gl->PixelStorei(GL_PACK_ROW_LENGTH, 0);
   if (gl_check(r, "glReadPixels", err, errsz) != 0) return -1;
+  memcpy(out->box, box, sizeof out->box);
+  out->known = clip;
+  out->bg = bg;
   r->times.draw_s = t1 - t0;
   r->times.readback_s = cp_now() - t1;
   r->times.post_s = 0;
@@ -422,14 +558,14 @@ int render_frame_raw(cp_render *r, const cp_frame *f, uint8_t *rgba_out, char *e
 
 int render_frame(cp_render *r, const cp_frame *f, uint8_t *rgb_out, char *err, size_t errsz) {
   double t0;
-  if (render_frame_raw(r, f, r->raw, err, errsz) != 0) return -1;
+  if (render_frame_raw(r, f, &r->raw, err, errsz) != 0) return -1;
   t0 = cp_now();
   /* the test mode keeps its flat colours: no anti-aliasing, no text */
   if (r->id_mode) {
-    aa_rgba_to_rgb(r->raw, rgb_out, (size_t)r->w * (size_t)r->h);
+    aa_rgb_copy(r->raw.rgba, rgb_out, (size_t)r->w * 3, r->w, r->h, NULL, 0);
     return 0;
   }
-  if (render_post_apply(r->post, f, r->raw, rgb_out, 0, err, errsz) != 0) return -1;
+  if (render_post_apply(r->post, f, &r->raw, rgb_out, 0, err, errsz) != 0) return -1;
   r->times.post_s = cp_now() - t0;
   return 0;
 }
@@ -458,7 +594,7 @@ void render_destroy(cp_render *r) {
   /* whatever was current on this thread is not any more */
   tl_current = NULL;
   render_post_destroy(r->post);
-  free(r->raw);
+  free(r->raw.rgba);
   mesh_free(&r->helix);
   free(r);
 }

@@ -100,22 +100,43 @@ int render_probe(const char *backend, char *err, size_t errsz);
  * failing call in err. */
 int render_frame(cp_render *r, const cp_frame *f, uint8_t *rgb_out, char *err, size_t errsz);
 
-/* As render_frame but without the CPU post-processing (GL work and the
- * read-back only) into rgba_out: width*height*CP_RAW_BPP bytes, RGBA (alpha
- * unspecified), top row first; finish with render_post_apply. */
+/* A read-back frame: width*height*CP_RAW_BPP bytes, RGBA (alpha
+ * unspecified), top row first, and what the renderer knows of them.  A
+ * frame is read back only inside the rectangle its geometry (shadows
+ * included) can cover, box, about half the picture; the rest of the
+ * buffer holds the background, which the renderer writes only where the
+ * previous frame in this buffer reached, and the post-processing writes
+ * there from its value without reading.  The pixels are those of a whole
+ * frame (test_render).  Zero-initialise the bookkeeping with rgba set
+ * (known = 0: the whole buffer is filled the first time); one cp_raw per
+ * buffer and renderer. */
 #define CP_RAW_BPP 4
-int render_frame_raw(cp_render *r, const cp_frame *f, uint8_t *rgba_out, char *err, size_t errsz);
+typedef struct {
+  uint8_t *rgba;    /* the pixels */
+  int box[4];       /* x, y, w, h, pixels from the top-left: the part that may differ from the background */
+  int known;        /* box and bg describe rgba (0: nothing known) */
+  uint32_t bg;      /* the background pixel outside box, as read back */
+} cp_raw;
+
+/* As render_frame but without the CPU post-processing (GL work and the
+ * read-back only) into out; finish with render_post_apply. */
+int render_frame_raw(cp_render *r, const cp_frame *f, cp_raw *out, char *err, size_t errsz);
+
+/* Test switch: 0 reads back whole frames (known = 0), 1 (the default)
+ * only the frame's rectangle. */
+void render_set_clip(cp_render *r, int on);
 
 /* Post-processing state for frames of opts' size.  NULL + err on failure.
  * Caller owns it; free with render_post_destroy.  Not shared between threads. */
 cp_post *render_post_create(const cp_anim_opts *opts, char *err, size_t errsz);
 
-/* raw (RGBA from render_frame_raw) -> rgb_out (height rows of width*3
- * bytes, out_stride bytes apart; 0 for width*3): anti-alias, then draw the
- * overlay text of f.  A stride lets the frame land straight in a PNG
+/* raw (from render_frame_raw; known = 0 for any whole RGBA frame) -> rgb_out
+ * (height rows of width*3 bytes, out_stride bytes apart; 0 for width*3):
+ * anti-alias, then draw the overlay text of f.  Outside raw's box only the
+ * background is written, from its value.  A stride lets the frame land straight in a PNG
  * scanline buffer (cp_png_enc_rows).  raw and rgb_out must not overlap.
  * 0 or -1 + err. */
-int render_post_apply(cp_post *p, const cp_frame *f, const uint8_t *raw, uint8_t *rgb_out, size_t out_stride,
+int render_post_apply(cp_post *p, const cp_frame *f, const cp_raw *raw, uint8_t *rgb_out, size_t out_stride,
                       char *err, size_t errsz);
 
 /* Free (accepts NULL). */

@@ -49,7 +49,10 @@ struct cp_render {
   int samples;                    /* MSAA samples actually used (1 = none) */
   GLuint fbo_draw, rb_color, rb_depth;  /* drawn into (multisampled with AA_MSAA) */
   GLuint fbo_res, rb_res;         /* single-sample result of the MSAA resolve */
-  uint8_t *raw;                   /* read-back before post-processing (w*h*4 RGBA) */
+  cp_raw raw;                      /* read-back of render_frame before post-processing */
+  int clip;                       /* clear, draw and read only the frame's rectangle (render_set_clip) */
+  uint32_t bgpx[2];               /* background pixel as read back, normal and test mode */
+  int bgpx_known[2];
   cp_post *post;                  /* CPU anti-aliasing and overlay of render_frame */
   cp_prog lit, flat;              /* scene.frag, flat.frag */
   GLuint vao, vbo_static, vbo_dyn;

@@ -50,15 +50,15 @@ static void overlay_text(const cp_post *p, const cp_frame *f, char *out, size_t 
            f->label && f->label[0] ? "\n" : "", f->label ? f->label : "");
 }
 
-int render_post_apply(cp_post *p, const cp_frame *f, const uint8_t *raw, uint8_t *rgb_out, size_t out_stride,
+int render_post_apply(cp_post *p, const cp_frame *f, const cp_raw *raw, uint8_t *rgb_out, size_t out_stride,
                       char *err, size_t errsz) {
   size_t row = (size_t)p->w * 3;
+  const int *box = raw->known ? raw->box : NULL;
   if (!out_stride) out_stride = row;
   if (p->luma)
-    aa_fxaa_rgba(raw, rgb_out, out_stride, p->luma, p->w, p->h);
+    aa_fxaa_rgba(raw->rgba, rgb_out, out_stride, p->luma, p->w, p->h, box, raw->bg);
   else
-    for (int y = 0; y < p->h; y++)
-      aa_rgba_to_rgb(raw + (size_t)y * (size_t)p->w * 4, rgb_out + (size_t)y * out_stride, (size_t)p->w);
+    aa_rgb_copy(raw->rgba, rgb_out, out_stride, p->w, p->h, box, raw->bg);
   if (p->ov) {
     char text[512];
     overlay_text(p, f, text, sizeof text);
