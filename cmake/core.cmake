@@ -20,6 +20,7 @@ target_compile_options(cp_dtoa PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconve
 target_link_options(cp_dtoa INTERFACE -static-libstdc++ -static-libgcc
   LINKER:--exclude-libs,libstdc++.a:libgcc.a:libgcc_eh.a)
 target_link_libraries(cp_util PUBLIC cp_dtoa)
+target_sources(cp_util PRIVATE src/util/trace.c src/util/cores.c src/util/pool.c) # CARTPEND_TRACE timeline; the shared core budget; the task graph of a run
 
 add_library(cp_ode STATIC src/ode.c)
 target_link_libraries(cp_ode PUBLIC cp_util cp_sundials)

@@ -5,7 +5,8 @@
 #    failed loads or undecoded images, the player plays;
 #  - the cache: an unchanged re-run recomputes nothing, an edited case recomputes;
 #  - atomicity: a run killed with SIGKILL leaves the previous report byte-identical;
-#  - bad animation input: a clear error, non-zero exit, the previous report kept.
+#  - bad animation input: a clear error, non-zero exit, the previous report kept;
+#  - the timeline (CARTPEND_TRACE): valid trace-event JSON, balanced spans, every stage once.
 set -uo pipefail
 bin=$1
 src=$2
@@ -52,8 +53,16 @@ if ! "$bin" -q render "$t/probe.yaml" -o "$t/probe" 2> "$t/probe.log"; then
   fi
 fi
 
-# 1. a first run
-if "$bin" -q run "$t/cases/small.yaml" "$t/cases/sweep.yaml" -o "$out" 2> "$t/run1.log"; then ok; else bad "first run failed: $(tail -3 "$t/run1.log")"; fi
+# 1. a first run, its timeline traced (CARTPEND_TRACE)
+if CARTPEND_TRACE="$t/trace.json" "$bin" -q run -j2 "$t/cases/small.yaml" "$t/cases/sweep.yaml" -o "$out" 2> "$t/run1.log"; then ok; else bad "first run failed: $(tail -3 "$t/run1.log")"; fi
+# the trace: valid JSON, balanced and nested spans, each case's stages once, each group's stages once
+fr=""
+[ $gl = 1 ] && fr=",frames"
+if python3 "$src/tests/trace_check.py" "$t/trace.json" 2 "small:simulate,analysis,figures$fr,store put" \
+  "sweep-omega1=2.5:simulate,analysis,figures$fr" "sweep-omega1=2.7:simulate,analysis,figures$fr" \
+  "small:plot,report,cache" "sweep:plot,report,study,cache" > "$t/trace_check.log" 2>&1; then ok
+else bad "trace: $(head -5 "$t/trace_check.log")"; fi
+ls -a "$t" | grep -q '\.trace\.json\.tmp' && bad "trace: a temporary file left beside it" || ok
 stills=small/still.png
 [ $gl = 1 ] || stills=""
 for f in index.html small.html sweep.html style.css $stills; do
@@ -170,6 +179,32 @@ rc=$?
 grep -q "theory" "$t/nodoc.log" && ok || bad "no theory document: message lacks it: $(cat "$t/nodoc.log")"
 snap > "$t/after.txt"
 cmp -s "$t/before.txt" "$t/after.txt" && ok || bad "no theory document: the previous report changed"
+
+# 8. a trace file that cannot be written: exit 3 naming CARTPEND_TRACE before any work, the previous report kept
+snap > "$t/before.txt"
+CARTPEND_TRACE=/nonexistent/trace.json "$bin" -q run "$t/cases/small.yaml" -o "$out" 2> "$t/notrace.log"
+rc=$?
+[ $rc -eq 3 ] && ok || bad "unwritable trace: exit status $rc, not 3"
+grep -q "CARTPEND_TRACE" "$t/notrace.log" && ok || bad "unwritable trace: message lacks CARTPEND_TRACE: $(cat "$t/notrace.log")"
+snap > "$t/after.txt"
+cmp -s "$t/before.txt" "$t/after.txt" && ok || bad "unwritable trace: the previous report changed"
+
+# 9. the program id of the cache covers the engine module: a changed module (a
+# rebuild of the stages alone) recomputes instead of reusing the old results
+eng="$(dirname "$bin")/cartpend-engine.so"
+if [ -f "$eng" ]; then
+  mkdir -p "$t/bin"
+  cp "$bin" "$eng" "$t/bin/"
+  printf 'name: probe\nparameters: {mu: 0.05, alpha: 1, K: 1.4}\ntime: {tau_end: 2}\nanalysis: {enabled: false}\nfigures: {enabled: false}\nanimation: {enabled: false}\n' > "$t/probe2.yaml"
+  "$t/bin/$(basename "$bin")" -q run "$t/probe2.yaml" -o "$t/eng_out" 2> /dev/null
+  "$t/bin/$(basename "$bin")" run "$t/probe2.yaml" -o "$t/eng_out" 2> "$t/eng1.log"
+  grep -q '1 case(s): 0 computed, 0 from the result store, 1 reused' "$t/eng1.log" && ok || bad "same module: $(grep 'case(s)' "$t/eng1.log")"
+  printf '\0' >> "$t/bin/cartpend-engine.so" # still loads; other bytes
+  "$t/bin/$(basename "$bin")" run "$t/probe2.yaml" -o "$t/eng_out" 2> "$t/eng2.log"
+  grep -q '1 case(s): 1 computed, 0 from the result store, 0 reused' "$t/eng2.log" && ok || bad "changed module reused old results: $(grep 'case(s)' "$t/eng2.log")"
+else
+  bad "no engine module beside $bin"
+fi
 
 echo "test_pipeline: $pass passed, $fails failed"
 [ $fails -eq 0 ]
