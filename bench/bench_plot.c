@@ -3,7 +3,7 @@
  * and in total.  Also the demo: the figures it writes (default
  * build/demo/) are the ones to look at.
  *
- * usage: bench_plot [outdir] [dpi]
+ * usage: bench_plot [outdir] [dpi] [reps]   (reps: the least of that many runs each)
  *        bench_plot --job NEW OLD CASE.yaml [runs]
  *
  * --job: issue 12's one-figure job, `PROG -q plot CASE --formats png,pdf
@@ -136,6 +136,8 @@ int main(int argc, char **argv) {
   }
   const char *outdir = argc > 1 ? argv[1] : CP_BENCH_DEMO_DIR;
   double dpi = argc > 2 ? atof(argv[2]) : 300.0;
+  int reps = argc > 3 ? atoi(argv[3]) : 1; /* the least time of reps runs of each */
+  if (reps < 1) reps = 1;
   char err[1024], base[1100];
   if (fs_mkdirs(outdir, err, sizeof err)) {
     fprintf(stderr, "bench_plot: %s\n", err);
@@ -210,19 +212,23 @@ int main(int argc, char **argv) {
     double t, cpu;
   } res[8];
   int nres = 0, rc = 0;
-  double t_all = cp_now(), c_all = cpu_seconds(RUSAGE_SELF), t0, c0;
+  double t0, c0;
 #define RUN(NAME, CALL)                                                   \
   do {                                                                    \
     if (fs_join(base, sizeof base, outdir, NAME)) return 1;               \
-    t0 = cp_now();                                                        \
-    c0 = cpu_seconds(RUSAGE_SELF);                                        \
-    if (CALL) {                                                           \
-      fprintf(stderr, "bench_plot: %s: %s\n", NAME, err);                 \
-      rc = 1;                                                             \
-    }                                                                     \
     res[nres].name = NAME;                                                \
-    res[nres].cpu = cpu_seconds(RUSAGE_SELF) - c0;                        \
-    res[nres++].t = cp_now() - t0;                                        \
+    res[nres].t = res[nres].cpu = INFINITY;                               \
+    for (int rep = 0; rep < reps; rep++) {                                \
+      t0 = cp_now();                                                      \
+      c0 = cpu_seconds(RUSAGE_SELF);                                      \
+      if (CALL) {                                                         \
+        fprintf(stderr, "bench_plot: %s: %s\n", NAME, err);               \
+        rc = 1;                                                           \
+      }                                                                   \
+      res[nres].cpu = fmin(res[nres].cpu, cpu_seconds(RUSAGE_SELF) - c0); \
+      res[nres].t = fmin(res[nres].t, cp_now() - t0);                     \
+    }                                                                     \
+    nres++;                                                               \
   } while (0)
   RUN("time_history", fig_time_history(th, NCASE, 100, 200, &o, base, err, sizeof err));
   RUN("modulation_amp", fig_modulation(md, NCASE, FIG_MOD_AMPLITUDES, "paper eq. (34)", &o, base, err, sizeof err));
@@ -230,7 +236,8 @@ int main(int argc, char **argv) {
   RUN("frc", fig_frc(fc, NCASE, "paper eq. (34)", &o, base, err, sizeof err));
   RUN("compare_log", fig_compare(&cd, 1, &o, base, err, sizeof err));
   RUN("compare_lin", fig_compare(&cd, 0, &o, base, err, sizeof err));
-  double total = cp_now() - t_all, ctotal = cpu_seconds(RUSAGE_SELF) - c_all;
+  double total = 0.0, ctotal = 0.0; /* of the six types */
+  for (int i = 0; i < nres; i++) total += res[i].t, ctotal += res[i].cpu;
 
   /* a 10^6-point series, decimated for drawing */
   size_t big = 1000000;
@@ -244,8 +251,8 @@ int main(int argc, char **argv) {
   fig_th_case bc = {"10<sup>6</sup> points", big, bt, bt + big, bt + 2 * big};
   RUN("time_history_1e6", fig_time_history(&bc, 1, 100, 200, &o, base, err, sizeof err));
 
-  printf("bench_plot: %d figure types x (png@%.0fdpi, svg, pdf) + csv into %s\n", nres - 1, dpi,
-         outdir);
+  printf("bench_plot: %d figure types x (png@%.0fdpi, svg, pdf) + csv into %s, least of %d run(s)\n", nres - 1,
+         dpi, outdir, reps);
   for (int i = 0; i < nres; i++) printf("  %-18s %8.3f s wall %8.3f s cpu\n", res[i].name, res[i].t, res[i].cpu);
   printf("  %-18s %8.3f s wall %8.3f s cpu (all figure types, 3 cases each)\n", "total", total, ctotal);
   free(bt);

@@ -244,7 +244,8 @@ int pl_axes_vline_label_boxes(const pl_axes *a, double (*r)[4], int max);
  * arrows. */
 int pl_axes_vline_labelled(const pl_axes *a, int k);
 
-/* Release the private font set (end of program; optional). */
+/* Stop the helper threads and release the calling thread's font map and
+ * PNG buffers (end of program, or of a thread that drew; optional). */
 void pl_shutdown(void);
 
 #endif

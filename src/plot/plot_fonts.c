@@ -84,6 +84,7 @@ int pl_font_private(void) {
 
 void pl_shutdown(void) {
   pli_save_shutdown();
+  pli_save_thread_end();
   if (!font_ready) return; /* nothing was drawn: nothing to free */
   PangoFontMap *m = pthread_getspecific(map_key);
   if (m) {

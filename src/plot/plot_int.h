@@ -240,5 +240,7 @@ int pli_cbar_draw(textctx *tc, cairo_t *cr, pl_figure *f);
 /* Stop and join the helper threads that draw formats side by side (each
  * frees its font map as it ends); pl_shutdown calls it. */
 void pli_save_shutdown(void);
+/* Free the calling thread's PNG buffers (kept between figures); pl_shutdown calls it. */
+void pli_save_thread_end(void);
 
 #endif

@@ -252,6 +252,56 @@ static void layout_free(pl_figure *c) {
 
 /* ---- output --------------------------------------------------------------- */
 
+/* ---- per-thread buffers ------------------------------------------------------ */
+
+/* A PNG's pixels (a band's surface) and its encoder (scanlines, compressor,
+ * file buffer) stay allocated per thread from one figure to the next: fresh
+ * ones were some 20 MB of new pages, zeroed by the kernel, per 300-dpi
+ * figure.  Freed when the thread ends, or by pl_shutdown for its caller. */
+typedef struct {
+  unsigned char *px;
+  size_t pxcap;
+  int px_busy;
+  cp_png_enc *enc;
+  int enc_busy;
+} thread_bufs;
+
+static pthread_key_t bufs_key;
+static pthread_once_t bufs_once = PTHREAD_ONCE_INIT;
+static int bufs_ok;
+
+static void bufs_free(void *p) {
+  thread_bufs *b = p;
+  if (!b) return;
+  cp_png_enc_destroy(b->enc);
+  free(b->px);
+  free(b);
+}
+
+static void bufs_init(void) { bufs_ok = pthread_key_create(&bufs_key, bufs_free) == 0; }
+
+/* This thread's buffers, NULL when none can be had (then allocate afresh). */
+static thread_bufs *my_bufs(void) {
+  pthread_once(&bufs_once, bufs_init);
+  if (!bufs_ok) return NULL;
+  thread_bufs *b = pthread_getspecific(bufs_key);
+  if (b) return b;
+  if (!(b = calloc(1, sizeof *b))) return NULL;
+  if (pthread_setspecific(bufs_key, b) != 0) {
+    free(b);
+    return NULL;
+  }
+  return b;
+}
+
+void pli_save_thread_end(void) {
+  pthread_once(&bufs_once, bufs_init);
+  if (!bufs_ok) return;
+  thread_bufs *b = pthread_getspecific(bufs_key);
+  pthread_setspecific(bufs_key, NULL);
+  bufs_free(b);
+}
+
 /* A drawing context on a new surface of kind what ("image", "svg", "pdf"):
  * NULL + err when either failed (the caller still destroys sf). */
 static cairo_t *context_for(cairo_surface_t *sf, const char *what, char *err, size_t errsz) {
@@ -276,7 +326,18 @@ static cairo_t *context_for(cairo_surface_t *sf, const char *what, char *err, si
  * picture; cairo skips what lies outside it. */
 static int draw_band(pl_figure *f, double dpi, int wpx, int y0, int y1, uint8_t *rows, size_t stride, char *err,
                      size_t errsz) {
-  cairo_surface_t *sf = cairo_image_surface_create(CAIRO_FORMAT_RGB24, wpx, y1 - y0);
+  /* the thread's pixel buffer when free (not zeroed: the drawing paints it white first) */
+  thread_bufs *b = my_bufs();
+  int sst = cairo_format_stride_for_width(CAIRO_FORMAT_RGB24, wpx);
+  size_t need = (size_t)sst * (size_t)(y1 - y0);
+  cairo_surface_t *sf;
+  if (b && !b->px_busy && sst > 0 && buf_grow((void **)&b->px, &b->pxcap, need, 1) == 0) {
+    b->px_busy = 1;
+    sf = cairo_image_surface_create_for_data(b->px, CAIRO_FORMAT_RGB24, wpx, y1 - y0, sst);
+  } else {
+    b = NULL;
+    sf = cairo_image_surface_create(CAIRO_FORMAT_RGB24, wpx, y1 - y0);
+  }
   cairo_t *cr = context_for(sf, "image", err, errsz);
   int rc = -1;
   if (!cr) goto done;
@@ -285,7 +346,7 @@ static int draw_band(pl_figure *f, double dpi, int wpx, int y0, int y1, uint8_t 
   if (render(f, cr, 72.0 / dpi, f->exact_paths ? 0.0 : SIMP_TOL_PX * 72.0 / dpi, err, errsz)) goto done;
   cairo_surface_flush(sf);
   /* cairo's native-endian xRGB words -> RGB bytes */
-  int sst = cairo_image_surface_get_stride(sf);
+  sst = cairo_image_surface_get_stride(sf);
   const unsigned char *px = cairo_image_surface_get_data(sf);
   for (int y = y0; y < y1; y++) {
     const unsigned char *s = px + (size_t)(y - y0) * (size_t)sst;
@@ -302,6 +363,7 @@ static int draw_band(pl_figure *f, double dpi, int wpx, int y0, int y1, uint8_t 
 done:
   if (cr) cairo_destroy(cr);
   cairo_surface_destroy(sf);
+  if (b) b->px_busy = 0;
   return rc;
 }
 
@@ -317,9 +379,13 @@ static int run_band(save_job *j) {
  * plot_int.h). */
 static int save_png(pl_figure *f, const char *path, double dpi, int wpx, int hpx, const void *owner, char *err,
                     size_t errsz) {
+  /* the thread's encoder when free, else a fresh one */
   cp_png_opts po = {PL_PNG_LEVEL, PL_PNG_FILTER};
-  cp_png_enc *e = cp_png_enc_create(&po, err, errsz);
+  thread_bufs *b = my_bufs();
+  if (b && !b->enc_busy && !b->enc) b->enc = cp_png_enc_create(&po, err, errsz);
+  cp_png_enc *e = b && !b->enc_busy && b->enc ? b->enc : cp_png_enc_create(&po, err, errsz);
   if (!e) return -1;
+  if (b && e == b->enc) b->enc_busy = 1;
   size_t stride = 0;
   uint8_t *rows = cp_png_enc_rows(e, wpx, hpx, &stride);
   int rc = -1, half = hpx / 2;
@@ -358,7 +424,8 @@ static int save_png(pl_figure *f, const char *path, double dpi, int wpx, int hpx
   }
   if (rc == 0) rc = cp_png_enc_write_rows(e, path, wpx, hpx, err, errsz);
 done:
-  cp_png_enc_destroy(e);
+  if (b && e == b->enc) b->enc_busy = 0;
+  else cp_png_enc_destroy(e);
   return rc;
 }
 
