@@ -184,90 +184,106 @@ static int frame_path(cp_str *out, const char *dir, long i) {
   return str_path(out, dir, name);
 }
 
+/* One encoder: post-processing state, PNG writer and its scanlines. */
+typedef struct {
+  cp_post *post;
+  cp_png_enc *enc;
+  uint8_t *out;           /* the frame is post-processed straight into the PNG scanlines */
+  size_t stride;
+  cp_str path;
+  char err[1024];
+} encoder;
+
+static void encoder_free(encoder *e) {
+  render_post_destroy(e->post);
+  cp_png_enc_destroy(e->enc);
+  str_free(&e->path);
+  memset(e, 0, sizeof *e);
+}
+
+/* 0, or -1 with the pipeline failed */
+static int encoder_init(encoder *e, pipeline *p) {
+  cp_png_opts po = {p->o->png_level, p->o->png_filter};
+  memset(e, 0, sizeof *e);
+  e->post = render_post_create(p->o, e->err, sizeof e->err);
+  e->enc = e->post ? cp_png_enc_create(&po, e->err, sizeof e->err) : NULL;
+  e->out = e->enc ? cp_png_enc_rows(e->enc, p->o->width, p->o->height, &e->stride) : NULL;
+  if (e->out) return 0;
+  pthread_mutex_lock(&p->mu);
+  fail_locked(p, e->post && e->enc ? "animation: out of memory for an encoder buffer" : e->err);
+  pthread_mutex_unlock(&p->mu);
+  encoder_free(e);
+  return -1;
+}
+
+/* the oldest filled slot, taken off the queue (lock held; nready > 0) */
+static int take_ready_locked(pipeline *p) {
+  int s = p->ready[p->rhead];
+  p->rhead = (p->rhead + 1) % p->nslots;
+  p->nready--;
+  return s;
+}
+
+/* Post-process and write the frame in slot s, handing the slot back as
+ * soon as it has been read.  0, or -1 with the pipeline failed. */
+static int encode_slot(pipeline *p, encoder *e, int s) {
+  long i = p->slots[s].index;
+  double t0 = cp_now(), t1, t2;
+  int rc = render_post_apply(e->post, &p->frames[i], &p->slots[s].raw, e->out, e->stride, e->err, sizeof e->err);
+  t1 = cp_now();
+  pthread_mutex_lock(&p->mu);
+  p->freelist[p->nfree++] = s;
+  pthread_cond_broadcast(&p->cv);
+  pthread_mutex_unlock(&p->mu);
+  if (rc == 0 && frame_path(&e->path, p->outdir, i) != 0) {
+    snprintf(e->err, sizeof e->err, "animation: out of memory for a frame path in %s", p->outdir);
+    rc = -1;
+  }
+  if (rc == 0) rc = cp_png_enc_write_rows(e->enc, e->path.s, p->o->width, p->o->height, e->err, sizeof e->err);
+  t2 = cp_now();
+  pthread_mutex_lock(&p->mu);
+  if (rc != 0) {
+    fail_locked(p, e->err);
+  } else {
+    p->written[i] = 1;
+    p->completed++;
+    p->post_s += t1 - t0;
+    p->encode_s += t2 - t1;
+    p->bytes += (double)cp_png_enc_bytes(e->enc);
+    pthread_cond_broadcast(&p->cv);
+  }
+  pthread_mutex_unlock(&p->mu);
+  return rc;
+}
+
 static void *worker_main(void *arg) {
   pipeline *p = arg;
-  char err[1024];
-  cp_png_opts po = {p->o->png_level, p->o->png_filter};
-  cp_post *post = render_post_create(p->o, err, sizeof err);
-  cp_png_enc *enc = post ? cp_png_enc_create(&po, err, sizeof err) : NULL;
-  size_t stride = 0;
-  /* the frame is post-processed straight into the PNG scanlines: no copy */
-  uint8_t *out = enc ? cp_png_enc_rows(enc, p->o->width, p->o->height, &stride) : NULL;
-  if (!post || !enc || !out) {
-    pthread_mutex_lock(&p->mu);
-    fail_locked(p, post && enc ? "animation: out of memory for an encoder buffer" : err);
-    pthread_mutex_unlock(&p->mu);
-    render_post_destroy(post);
-    cp_png_enc_destroy(enc);
-    return NULL;
-  }
-  cp_str path = {0};
+  encoder e;
+  if (encoder_init(&e, p) != 0) return NULL;
   for (;;) {
     int s;
-    long i;
-    double t0, t1, t2;
-    /* take the oldest filled slot */
     pthread_mutex_lock(&p->mu);
     while (!p->nready && !p->done && !p->failed) pthread_cond_wait(&p->cv, &p->mu);
     if (p->failed || !p->nready) {
       pthread_mutex_unlock(&p->mu);
       break;
     }
-    s = p->ready[p->rhead];
-    p->rhead = (p->rhead + 1) % p->nslots;
-    p->nready--;
+    s = take_ready_locked(p);
     pthread_mutex_unlock(&p->mu);
-    i = p->slots[s].index;
-    /* post-process into our own buffer, then hand the slot back at once */
-    t0 = cp_now();
-    if (render_post_apply(post, &p->frames[i], &p->slots[s].raw, out, stride, err, sizeof err) != 0) {
-      pthread_mutex_lock(&p->mu);
-      fail_locked(p, err);
-      pthread_mutex_unlock(&p->mu);
-      break;
-    }
-    t1 = cp_now();
-    pthread_mutex_lock(&p->mu);
-    p->freelist[p->nfree++] = s;
-    pthread_cond_broadcast(&p->cv);
-    pthread_mutex_unlock(&p->mu);
-    if (frame_path(&path, p->outdir, i) != 0) {
-      snprintf(err, sizeof err, "animation: out of memory for a frame path in %s", p->outdir);
-      pthread_mutex_lock(&p->mu);
-      fail_locked(p, err);
-      pthread_mutex_unlock(&p->mu);
-      break;
-    }
-    if (cp_png_enc_write_rows(enc, path.s, p->o->width, p->o->height, err, sizeof err) != 0) {
-      pthread_mutex_lock(&p->mu);
-      fail_locked(p, err);
-      pthread_mutex_unlock(&p->mu);
-      break;
-    }
-    t2 = cp_now();
-    pthread_mutex_lock(&p->mu);
-    p->written[i] = 1;
-    p->completed++;
-    p->post_s += t1 - t0;
-    p->encode_s += t2 - t1;
-    p->bytes += (double)cp_png_enc_bytes(enc);
-    pthread_cond_broadcast(&p->cv);
-    pthread_mutex_unlock(&p->mu);
+    if (encode_slot(p, &e, s) != 0) break;
   }
-  str_free(&path);
-  render_post_destroy(post);
-  cp_png_enc_destroy(enc);
+  encoder_free(&e);
   return NULL;
 }
 
-/* Encoder threads: one per online CPU (at least 1, at most 8), or
- * $CARTPEND_ENCODERS.  With 2 cores two encoders beat one (bench_render at
- * 1280x720: 128 against 115 frames/s): llvmpipe's rasteriser threads idle
- * while the render thread reads back and builds the next frame, and the
- * encoders fill those gaps. */
+/* Encoder threads: one per online CPU but the render thread's (at least 1,
+ * at most 8), or $CARTPEND_ENCODERS.  The render thread rasterises itself
+ * (glctx.c) and, whenever no buffer is free, encodes a frame too: so 2
+ * cores run 2 threads, both busy, without the time slicing (and the cache
+ * refills) of a third. */
 static int encoder_count(void) {
   const char *e = getenv("CARTPEND_ENCODERS");
-  long n = e && e[0] ? strtol(e, NULL, 10) : sysconf(_SC_NPROCESSORS_ONLN);
+  long n = e && e[0] ? strtol(e, NULL, 10) : sysconf(_SC_NPROCESSORS_ONLN) - 1;
   if (n < 1) n = 1;
   if (n > 8) n = 8;
   return (int)n;
@@ -284,6 +300,7 @@ static void progress(long done, long total, double t0, int final) {
 int anim_write_frames(const cp_anim_opts *o, const cp_scene *s, const cp_frame *frames, long n,
                       const char *outdir, cp_anim_stats *stats, char *err, size_t errsz) {
   pipeline p;
+  encoder helper;         /* the render thread's, made when first needed */
   worker *w = NULL;
   cp_render *r = NULL;
   int nw = encoder_count(), rc = -1, tty = isatty(2);
@@ -298,6 +315,7 @@ int anim_write_frames(const cp_anim_opts *o, const cp_scene *s, const cp_frame *
   if (anim_check(o, n, outdir, err, errsz) != 0) return -1;
   if (fs_mkdirs(outdir, err, errsz) != 0) return -1;
   memset(&p, 0, sizeof p);
+  memset(&helper, 0, sizeof helper);
   p.o = o;
   p.frames = frames;
   p.outdir = outdir;
@@ -338,7 +356,18 @@ int anim_write_frames(const cp_anim_opts *o, const cp_scene *s, const cp_frame *
     int sl;
     char rerr[1024];
     pthread_mutex_lock(&p.mu);
-    while (!p.nfree && !p.failed) pthread_cond_wait(&p.cv, &p.mu);
+    while (!p.nfree && !p.failed) {
+      /* no buffer to draw into: encode the oldest drawn frame meanwhile */
+      if (p.nready) {
+        int s2 = take_ready_locked(&p);
+        pthread_mutex_unlock(&p.mu);
+        /* either failing fails the pipeline, which ends this loop */
+        if (helper.out || encoder_init(&helper, &p) == 0) encode_slot(&p, &helper, s2);
+        pthread_mutex_lock(&p.mu);
+        continue;
+      }
+      pthread_cond_wait(&p.cv, &p.mu);
+    }
     if (p.failed) {
       pthread_mutex_unlock(&p.mu);
       break;
@@ -421,6 +450,7 @@ cleanup:
     if (removed) log_warn("render", "removed the %ld frames written before the failure", removed);
   }
   render_destroy(r);
+  encoder_free(&helper);
   if (p.slots)
     for (int i = 0; i < p.nslots; i++) free(p.slots[i].raw.rgba);
   free(p.slots);

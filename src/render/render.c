@@ -382,7 +382,8 @@ static int grow_bounds(const cp_render *r, const cp_m4 m, const double lo[3], co
     x = (q[0] / q[3] * 0.5 + 0.5) * r->w;
     y = (q[1] / q[3] * 0.5 + 0.5) * r->h;
     if (!isfinite(x) || !isfinite(y)) return -1;
-    b[0] = fmin(b[0], x), b[1] = fmin(b[1], y), b[2] = fmax(b[2], x), b[3] = fmax(b[3], y);
+    b[0] = x < b[0] ? x : b[0], b[1] = y < b[1] ? y : b[1];
+    b[2] = x > b[2] ? x : b[2], b[3] = y > b[3] ? y : b[3];
   }
   return 0;
 }
@@ -400,8 +401,9 @@ static int frame_box(const cp_render *r, const item *it, int n, int box[4]) {
   int x0, y0, x1, y1;
   for (size_t v = 0; v < r->helix.n; v++)
     for (int i = 0; i < 3; i++) {
-      hlo[i] = fmin(hlo[i], r->helix.v[6 * v + (size_t)i]);
-      hhi[i] = fmax(hhi[i], r->helix.v[6 * v + (size_t)i]);
+      double c = r->helix.v[6 * v + (size_t)i];
+      hlo[i] = c < hlo[i] ? c : hlo[i];
+      hhi[i] = c > hhi[i] ? c : hhi[i];
     }
   m4_shadow(sh, r->light, 0.0);
   for (int i = 0; i < n; i++) {
