@@ -342,6 +342,34 @@ done:
   return nfail;
 }
 
+/* The reuse check of one group (cache_run.h). */
+static void task_reuse(void *arg) {
+  task_arg *a = arg;
+  trace_span ts;
+  trace_begin(&ts, "reuse check", a->gr->g->name);
+  a->gr->reused = cache_group_reuse(a->o, a->rep, a->gr);
+  trace_end(&ts);
+}
+
+/* Which groups are unchanged since the previous report, their checks side by
+ * side on the pool: each verifies and links its files (a warm run is little
+ * else).  Sets gr->reused. */
+static void reuse_groups(const pipe_opts *o, cp_report *rep, group_run *grs, int ngroup) {
+  pool_task *t = calloc((size_t)ngroup + 1, sizeof *t);
+  task_arg *args = calloc((size_t)ngroup + 1, sizeof *args);
+  for (int i = 0; i < ngroup; i++) {
+    if (t && args) {
+      args[i] = (task_arg){o, rep, NULL, &grs[i], 0};
+      t[i] = (pool_task){task_reuse, &args[i], (double)grs[i].g->ncase, 0, -1, 0, 0, 0};
+    } else {
+      grs[i].reused = cache_group_reuse(o, rep, &grs[i]); /* no memory for tasks: one after the other */
+    }
+  }
+  if (t && args) pool_run(t, ngroup, o->jobs);
+  free(t);
+  free(args);
+}
+
 /* ------------------------------------------------------------ main */
 
 /* Stage totals over every case and group (the index, the last log line). */
@@ -427,11 +455,10 @@ int pipeline_main(pipe_opts *o, const char *const *paths, int npaths) {
       rc = 2;
       goto done;
     }
-    trace_span ts;
-    trace_begin(&ts, "reuse check", groups[i].name);
-    gr->reused = rep && !o->force && cache_group_reuse(o, rep, gr);
-    trace_end(&ts);
-    if (gr->reused) {
+  }
+  if (rep && !o->force) reuse_groups(o, rep, grs, npaths);
+  for (int i = 0; i < npaths; i++) {
+    if (grs[i].reused) {
       nreused += groups[i].ncase;
       log_info("cache", "%s: unchanged, reusing %d case(s)", groups[i].name, groups[i].ncase);
     } else {

@@ -173,7 +173,8 @@ int report_load_entry(cp_report *r, const char *path, char *err, size_t errsz) {
   report_kv *keys = NULL;
   size_t capk = 0;
   int nomem = 0;
-  for (char *line = strtok(text, "\n"); line; line = strtok(NULL, "\n")) {
+  char *save = NULL; /* strtok_r: entries are loaded by several threads at once */
+  for (char *line = strtok_r(text, "\n", &save); line; line = strtok_r(NULL, "\n", &save)) {
     char *tab = strchr(line, '\t');
     if (!tab) continue;
     *tab = '\0';
