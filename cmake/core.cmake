@@ -17,8 +17,15 @@ set_target_properties(cp_dtoa PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED O
   CXX_VISIBILITY_PRESET hidden)
 target_compile_options(cp_dtoa PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wsign-conversion -Wundef
   -Wcast-qual -Wold-style-cast -fno-exceptions -fno-rtti $<$<BOOL:${CARTPEND_WERROR}>:-Werror>)
-target_link_options(cp_dtoa INTERFACE -static-libstdc++ -static-libgcc
-  LINKER:--exclude-libs,libstdc++.a:libgcc.a:libgcc_eh.a)
+if(CARTPEND_SANITIZE) # the digits land in csv.c's buffers: checked too (vptr needs RTTI)
+  target_compile_options(cp_dtoa PRIVATE -fsanitize=address,undefined -fno-sanitize=vptr -fno-sanitize-recover=all)
+endif()
+include(CheckLinkerFlag)
+check_linker_flag(CXX -static-libstdc++ CP_HAVE_STATIC_LIBSTDCXX) # a system without libstdc++.a links it dynamically
+if(CP_HAVE_STATIC_LIBSTDCXX)
+  target_link_options(cp_dtoa INTERFACE -static-libstdc++ -static-libgcc
+    LINKER:--exclude-libs,libstdc++.a:libgcc.a:libgcc_eh.a)
+endif()
 target_link_libraries(cp_util PUBLIC cp_dtoa)
 target_sources(cp_util PRIVATE src/util/trace.c src/util/cores.c src/util/pool.c) # CARTPEND_TRACE timeline; the shared core budget; the task graph of a run
 
