@@ -3,7 +3,7 @@
  * The result is what the loop
  *     for (p = 15; p <= 17; p++) { snprintf(out, n, "%.*g", p, v); if (strtod(out, NULL) == v) break; }
  * gives (csv_fmt_ref), from the shortest round-trip digits (dtoa.h) laid out
- * as %g lays them out: no printf, no strtod, ~8x less CPU than the loop.  Why
+ * as %g lays them out: no printf, no strtod, ~12x less CPU than the loop.  Why
  * that is the loop's answer, for a normal double v with L shortest digits
  * (its read-back interval is under 2.3e-16 v wide):
  *   - L <= 15: %.15g reads back, and no other 15-digit decimal lies within
@@ -14,9 +14,10 @@
  *     to even) -- unless v is a power of 2: its interval is half as wide
  *     below v as above, so the nearest L-digit decimal may lie below, outside
  *     it, while a farther one above reads back (then the loop takes L + 1).
- * Powers of 2 with L >= 16, and subnormals (a wider interval), take the
- * loop itself: ~2 000 doubles of 2^64.  tests/test_csv.c checks the whole
- * against the loop; bench/bench_csv.c times it. */
+ * Those powers of 2 (L >= 16; of the 4 092 normal +-2^e) and subnormals
+ * (|v| < 2.2e-308: a wider interval) take the loop itself; computed values
+ * are rarely either.  tests/test_csv.c checks the whole against the loop;
+ * bench/bench_csv.c times it. */
 #include "csv.h"
 
 #include "dtoa.h"
