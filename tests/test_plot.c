@@ -265,8 +265,8 @@ static void test_vector(void) {
 
 static void test_determinism(void) {
   char err[512];
-  unsigned char *buf[2] = {NULL, NULL};
-  size_t len[2] = {0, 0};
+  unsigned char *buf[2] = {NULL, NULL}, *svg[2] = {NULL, NULL};
+  size_t len[2] = {0, 0}, slen[2] = {0, 0};
   for (int k = 0; k < 2; k++) {
     pl_figure *f = fig(85.0, 70.0, 2, 1);
     for (int r = 0; r < 2; r++) {
@@ -284,11 +284,20 @@ static void test_determinism(void) {
     const char *path = out(k ? "det1.png" : "det0.png");
     CHECK_MSG(pl_figure_save(f, path, PL_PNG, 200, err, sizeof err) == 0, "%s", err);
     CHECK(fs_read_all(path, (char **)&buf[k], &len[k], err, sizeof err) == 0);
+    /* cairo numbers an SVG's drawing after the surfaces made so far in the
+     * process (more by the second time round): plot_save.c renumbers them */
+    path = out(k ? "det1.svg" : "det0.svg");
+    CHECK_MSG(pl_figure_save(f, path, PL_SVG, 0, err, sizeof err) == 0, "%s", err);
+    CHECK(fs_read_all(path, (char **)&svg[k], &slen[k], err, sizeof err) == 0);
     pl_figure_destroy(f);
   }
   CHECK(len[0] > 1000 && len[0] == len[1] && memcmp(buf[0], buf[1], len[0]) == 0);
+  CHECK(slen[0] > 1000 && slen[0] == slen[1] && memcmp(svg[0], svg[1], slen[0]) == 0);
+  CHECK(svg[0] && strstr((const char *)svg[0], "id=\"surface1\""));
   free(buf[0]);
   free(buf[1]);
+  free(svg[0]);
+  free(svg[1]);
 }
 
 /* No stray temporaries (".name.tmp.*") left in the output folder. */
