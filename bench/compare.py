@@ -358,16 +358,23 @@ for k, _ in (steps if args.stages else ()):
 
 # ---- frames ------------------------------------------------------------------------
 fps = {}
+fcpu = {}  # end-to-end CPU ms per frame, all threads: the load-independent figure
 for w in ("old", "new"):
-    vals = []
+    vals, cvals = [], []
     for i in range(SLOW):
         _, _, text = run_rss(w, ["bench_render", "-n", "300"], cwd=tmp)
         m = re.search(r"end to end\s+[0-9.]+ ms/frame\s+([0-9.]+) frames/s", text)
         if m:
             vals.append(float(m.group(1)))
+        m = re.search(r"CPU time.*end to end ([0-9.]+) ms", text)
+        if m:
+            cvals.append(float(m.group(1)))
     fps[w] = statistics.median(vals) if vals else float("nan")
+    fcpu[w] = statistics.median(cvals) if cvals else float("nan")
 add("frames/s end to end 1280x720 (bench_render)", fps["new"], fps["old"], "1/s", ">= 150 frames/s",
     fps["new"] >= 150)
+add("  end-to-end CPU per frame, all threads (2 cores: <= 13.3 ms for 150/s)", fcpu["new"], fcpu["old"], "ms",
+    "<= 13.3 ms", fcpu["new"] <= 2000.0 / 150)
 add("frames/s: against the 2D matplotlib peer (48.5 frames/s)", fps["new"], 0.0, "1/s", ">= 3 x peer",
     fps["new"] >= 3 * 48.5, peer=("matplotlib", 48.5))
 rssf = {}
