@@ -144,6 +144,8 @@ int stage_frames(const pipe_opts *o, case_run *r) {
   cp_scene scene;
   render_scene_defaults(&scene, c->physical ? c->phys.l : 1.0);
   scene.x_scale = a.x_scale;
+  /* nothing to draw (not among animation.cases, no still): no wait for the GL lock either */
+  if (!stage_frames_renders(o, c)) return 0;
   int rc = -1;
   cp_str p = {0};
   double tw = cp_now();
