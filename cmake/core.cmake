@@ -52,3 +52,4 @@ add_executable(bench_csv bench/bench_csv.c) # ns per CSV number: loop, previous,
 target_link_libraries(bench_csv PRIVATE cp_util cp_warnings)
 cp_add_test(test_case cp_core)
 cp_add_test(test_sim cp_core)
+cp_add_test(test_pool cp_util) # the task graph and the core budget (src/util/pool.h, cores.h)

@@ -24,13 +24,14 @@ typedef struct {
 /* The task to start now, or NULL (mu held).  The exclusive tasks form one
  * lane that must not stand idle while work for it is left (frames: the
  * longest serial chain of a run): a ready exclusive task goes first, and
- * while none is ready or running the cheapest task that unblocks one feeds
- * the lane; otherwise the highest prio. */
+ * while none is ready or running, nor a task that readies one, the cheapest
+ * task that unblocks one feeds the lane; otherwise the highest prio. */
 static pool_task *pick_locked(pool *s) {
   pool_task *best = NULL, *lane = NULL, *feed = NULL;
   int lane_busy = s->exclusive_running;
   for (int i = 0; i < s->n; i++) {
     pool_task *t = &s->t[i];
+    if (t->state == 1 && t->then >= 0 && s->t[t->then].exclusive) lane_busy = 1; /* being fed */
     if (t->state != 0 || t->waits > 0) continue;
     if (t->exclusive) {
       lane_busy = 1;
