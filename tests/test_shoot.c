@@ -12,8 +12,10 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "check.h"
+#include "linalg.h"
 #include "shoot.h"
 
 static const double PI2 = 6.283185307179586;
@@ -57,17 +59,26 @@ static void check_monodromy_fd(void) {
   shoot_destroy(s);
 }
 
+/* A shooter for P and its exact response over [lo, hi] into *frc (NULL after a failed check). */
+static shooter *traced(const cp_params *P, double lo, double hi, shoot_frc *frc) {
+  shooter *s = NULL;
+  char err[256];
+  memset(frc, 0, sizeof *frc);
+  CHECK_MSG(shoot_create(P, CP_MODEL_FULL, NULL, &s, err, sizeof err) == 0, "%s", err);
+  if (!s) return NULL;
+  shoot_frc_opts fo;
+  shoot_frc_opts_default(&fo);
+  fo.sigma1_min = lo, fo.sigma1_max = hi;
+  CHECK_MSG(shoot_frc_trace(s, &fo, frc, err, sizeof err) == 0, "%s", err);
+  return s;
+}
+
 static void check_mu0(void) {
   /* K = 0.75 keeps the pendulum resonance p = K outside the range */
   cp_params P = {0.0, 15.0, 0.75, 0.05, 0.04, 0.002, 1.0};
-  shooter *s = NULL;
-  char err[256];
-  CHECK_MSG(shoot_create(&P, CP_MODEL_FULL, NULL, &s, err, sizeof err) == 0, "%s", err);
-  if (!s) return;
-  shoot_frc_opts fo;
-  shoot_frc_opts_default(&fo);
   shoot_frc frc;
-  CHECK_MSG(shoot_frc_trace(s, &fo, &frc, err, sizeof err) == 0, "%s", err);
+  shooter *s = traced(&P, -0.1, 0.1, &frc);
+  if (!s) return;
   CHECK(frc.nbranch == 1);
   if (frc.nbranch >= 1) {
     const cont_branch *b = frc.br[0];
@@ -131,7 +142,53 @@ static void check_small_forcing(void) {
   CHECK(prev < 1e-3);
 }
 
+/* symmetric orbits from their first half (shoot.c, docs/theory.md §4):
+ * along the hysteresis example's exact response (folds, Neimark-Sacker
+ * points), every point's stored description equals that of the whole period
+ * with the variational equations (shoot_flow: monodromy, samples) */
+static void check_half_period(void) {
+  cp_params P = {0.1, 15.0, 0.9, 0.05, 0.04, 0.01, 1.0};
+  shoot_frc frc;
+  shooter *s = traced(&P, -0.45, -0.2, &frc);
+  if (!s) return;
+  char err[256];
+  long nh = shoot_nhalf(s), npt = 0;
+  double damp = 0.0, dmult = 0.0, samp[128 * 4];
+  for (int k = 0; k < frc.nbranch; k++) {
+    const cont_branch *b = frc.br[k];
+    for (int i = 0; i < b->np; i++, npt++) {
+      double p = 1.0 + b->lam[i], yT[4], M[16], dp[4], wr[4], wi[4];
+      const double *y0 = b->x + 4 * i, *aux = b->aux + (size_t)i * (size_t)b->naux;
+      CHECK_MSG(shoot_flow(s, p, y0, yT, M, dp, samp, err, sizeof err) == 0, "%s", err);
+      /* first harmonics of xi and theta (the periodic trapezoid rule, as shoot.c) */
+      for (int v = 0; v < 2; v++) {
+        double re = 0.0, im = 0.0;
+        for (int j = 0; j < 128; j++) {
+          re += samp[4 * j + 2 * v] * cos(PI2 * j / 128);
+          im -= samp[4 * j + 2 * v] * sin(PI2 * j / 128);
+        }
+        damp = fmax(damp, fabs(hypot(re, im) / 64.0 - aux[v ? SHOOT_AUX_AMP_TH : SHOOT_AUX_AMP_XI]));
+      }
+      if (la_eig(4, M, wr, wi) != 0) continue;
+      /* each stored multiplier has a whole-period one next to it */
+      for (int j = 0; j < 4; j++) {
+        double best = INFINITY;
+        for (int q = 0; q < 4; q++) best = fmin(best, hypot(wr[q] - b->wr[4 * i + j], wi[q] - b->wi[4 * i + j]));
+        dmult = fmax(dmult, best);
+      }
+    }
+  }
+  printf("half periods: %ld variational periods for %ld points; |amp - whole period| <= %.2g, "
+         "|multiplier - whole period| <= %.2g\n", nh, npt, damp, dmult);
+  CHECK(nh >= npt / 2); /* most converged points are symmetric orbits */
+  CHECK_MSG(damp <= 1e-9, "amplitudes of half and whole periods differ by %.3g", damp);
+  CHECK_MSG(dmult <= 1e-7, "multipliers of half and whole periods differ by %.3g", dmult);
+  shoot_frc_free(&frc);
+  shoot_destroy(s);
+}
+
 int main(void) {
+  check_half_period();
   check_monodromy_fd();
   check_mu0();
   check_small_forcing();

@@ -31,6 +31,7 @@ struct shooter {
   double kept_p, kept_y0[4], kept_M[16];
   double *kept_samp;   /* nsamples x 4 */
   long nperiods;
+  long nhalf;          /* of them: symmetric orbits integrated over their first half */
   char err[256];       /* last failure, for the continuation callbacks */
 };
 
@@ -53,6 +54,8 @@ void shoot_frc_opts_default(shoot_frc_opts *o) {
 }
 
 long shoot_nperiods(const shooter *s) { return s ? s->nperiods : 0; }
+
+long shoot_nhalf(const shooter *s) { return s ? s->nhalf : 0; }
 
 const cp_params *shoot_params(const shooter *s) { return &s->P; }
 
@@ -155,8 +158,50 @@ void shoot_destroy(shooter *s) {
   free(s);
 }
 
-int shoot_flow(shooter *s, double p, const double y0[4], double yT[4], double *M, double *dydp, double *samp,
-               char *err, size_t errsz) {
+/* The orbit's second half from its first, when it is symmetric.  The
+ * equations are invariant under y -> -y with the forcing shifted by pi, so
+ * with H(y) = -y(pi; y) the period map is P = H o H.  Where y(pi) = -y0 to
+ * within tol (a symmetric periodic orbit), the half period gives the whole
+ * one: Phi = dy(pi)/dy0 and q = dy(pi)/dp at y0 make M = Phi^2,
+ * dP/dp = (Phi - I) q and P(y0) = w - Phi (w - y0) with w = H(y0) (error
+ * O(|w - y0|^2)), the second half's samples -(the first's).  u: the state
+ * and its variational columns at s = pi.  Returns 1 when taken, else 0. */
+static int second_half(const double *u, const double y0[4], double tol, double yT[4], double *M, double *dydp,
+                       double *samp, int ns) {
+  double w[4], Phi[16], d = 0.0, sc = 0.0;
+  for (int i = 0; i < 4; i++) {
+    w[i] = -u[i];
+    d = fmax(d, fabs(w[i] - y0[i]));
+    sc = fmax(sc, fabs(y0[i]));
+  }
+  if (!(d <= tol * (1.0 + sc))) return 0;
+  for (int k = 0; k < 4; k++)
+    for (int i = 0; i < 4; i++) Phi[i * 4 + k] = u[4 + 4 * k + i];
+  for (int i = 0; i < 4; i++) {
+    yT[i] = w[i];
+    for (int j = 0; j < 4; j++) yT[i] -= Phi[i * 4 + j] * (w[j] - y0[j]);
+  }
+  for (int i = 0; M && i < 4; i++)
+    for (int j = 0; j < 4; j++) {
+      double acc = 0.0;
+      for (int k = 0; k < 4; k++) acc += Phi[i * 4 + k] * Phi[k * 4 + j];
+      M[i * 4 + j] = acc;
+    }
+  const double *q = u + 4 + 4 * 4;
+  for (int i = 0; dydp && i < 4; i++) {
+    dydp[i] = -q[i];
+    for (int j = 0; j < 4; j++) dydp[i] += Phi[i * 4 + j] * q[j];
+  }
+  for (int k = ns / 2; samp && k < ns; k++)
+    for (int i = 0; i < 4; i++) samp[k * 4 + i] = -samp[(k - ns / 2) * 4 + i];
+  return 1;
+}
+
+/* shoot_flow; sym_tol > 0 (with M and an even sample count): a symmetric
+ * orbit's second half from its first (second_half), else the whole period
+ * as with sym_tol = 0 (the same steps: the check is at a sample time). */
+static int flow(shooter *s, double p, const double y0[4], double yT[4], double *M, double *dydp, double *samp,
+                double sym_tol, char *err, size_t errsz) {
   int want_sens = (M || dydp);
   if (!(p > 0.0) || !isfinite(p)) {
     cp_errf(err, errsz, "shoot_flow: forcing frequency p=%g not positive", p);
@@ -171,7 +216,7 @@ int shoot_flow(shooter *s, double p, const double y0[4], double yT[4], double *M
   if (ode_restart(o, 0.0, u, err, errsz) != 0) return -1;
   if (ode_stop_at(o, TWO_PI, err, errsz) != 0) return -1;
   s->nperiods++;
-  int ns = samp ? s->o.nsamples : 1;
+  int ns = samp ? s->o.nsamples : 1, half = sym_tol > 0.0 && want_sens && samp && ns % 2 == 0;
   double t = 0.0;
   if (samp)
     for (int i = 0; i < 4; i++) samp[i] = y0[i];
@@ -180,6 +225,10 @@ int shoot_flow(shooter *s, double p, const double y0[4], double yT[4], double *M
     if (ode_advance(o, tout, u, &t, err, errsz) != 0) return -1;
     if (samp && k < ns)
       for (int i = 0; i < 4; i++) samp[k * 4 + i] = u[i];
+    if (half && 2 * k == ns && second_half(u, y0, sym_tol, yT, M, dydp, samp, ns)) {
+      s->nhalf++;
+      return 0;
+    }
   }
   for (int i = 0; i < 4; i++) yT[i] = u[i];
   for (int k = 0; want_sens && k < NS; k++)
@@ -188,6 +237,11 @@ int shoot_flow(shooter *s, double p, const double y0[4], double yT[4], double *M
       if (k == 4 && dydp) dydp[i] = u[4 + 4 * k + i];
     }
   return 0;
+}
+
+int shoot_flow(shooter *s, double p, const double y0[4], double yT[4], double *M, double *dydp, double *samp,
+               char *err, size_t errsz) {
+  return flow(s, p, y0, yT, M, dydp, samp, 0.0, err, errsz);
 }
 
 void shoot_linear_guess(const cp_params *P, double p, double y0[4]) {
@@ -208,7 +262,8 @@ void shoot_linear_guess(const cp_params *P, double p, double y0[4]) {
 static int flow_kept(shooter *s, double p, const double y0[4], double yT[4], double *dydp, char *err,
                      size_t errsz) {
   s->kept = 0;
-  if (shoot_flow(s, p, y0, yT, s->kept_M, dydp, s->kept_samp, err, errsz) != 0) return -1;
+  /* symmetric to the Newton tolerance: the orbit's first half suffices */
+  if (flow(s, p, y0, yT, s->kept_M, dydp, s->kept_samp, s->o.newton_tol, err, errsz) != 0) return -1;
   s->kept = 1;
   s->kept_p = p;
   memcpy(s->kept_y0, y0, sizeof s->kept_y0);

@@ -137,6 +137,12 @@ void shoot_frc_free(shoot_frc *out);
 /* Periods integrated so far by this shooter (for benchmarks). */
 long shoot_nperiods(const shooter *s);
 
+/* Of them, periods with the variational equations of a symmetric orbit
+ * (y(s + pi) = -y(s)) taken from its first half (the monodromy matrix of the
+ * corrector, shoot_describe and shoot_orbit_refine; shoot_flow integrates
+ * whole periods). */
+long shoot_nhalf(const shooter *s);
+
 /* The shooter's parameter set (its p is that of the last call). */
 const cp_params *shoot_params(const shooter *s);
 
