@@ -33,10 +33,13 @@
 #define MAX_PIXELS 1.2e8   /* refuse PNGs above this many pixels */
 #define CB_GAP 8.0         /* pt between the panels and the colour bar */
 #define SAMPLE_LEN 16.0    /* pt, the line sample of a legend entry */
-/* Figure PNGs (pngio.h): measured on the paper's 300 dpi figures, against
- * cairo's zlib writer: see plot_save.c */
+/* Figure PNGs (pngio.h), measured on the paper's 300 dpi figures: level 2
+ * beats 1 in time and size; no row filter beats "up" by 10-17 % in time and
+ * is 20 % smaller for the frequency responses and slow flows (the time
+ * histories the same, the MMS comparisons 7-11 % larger).  The same pixels
+ * either way. */
 #define PL_PNG_LEVEL 2
-#define PL_PNG_FILTER CP_PNG_FILTER_UP
+#define PL_PNG_FILTER CP_PNG_FILTER_NONE
 
 /* ---- model -------------------------------------------------------------- */
 
