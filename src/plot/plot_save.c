@@ -16,6 +16,7 @@
 #include "fs.h"
 #include "log.h"
 #include "pngio.h"
+#include "trace.h"
 
 /* Lay out and draw the whole figure on cr (user units: pt); colw: the
  * decimation column width, tol: the curves' simplification tolerance (pt). */
@@ -121,8 +122,12 @@ static void run_locked(save_job *j) {
   pthread_cond_broadcast(&pool.done);
 }
 
+/* A helper: runs queued jobs until shut down.  In a CARTPEND_TRACE timeline
+ * each job is a "figures" span of its own row, so the figure stage's CPU
+ * time includes what the helpers drew. */
 static void *helper_main(void *arg) {
   (void)arg;
+  trace_thread_name("plot helper");
   pthread_mutex_lock(&pool.mu);
   for (;;) {
     while (!pool.head && !pool.quit) pthread_cond_wait(&pool.work, &pool.mu);
@@ -130,7 +135,15 @@ static void *helper_main(void *arg) {
     save_job *j = pool.head;
     pool.head = j->next;
     if (!pool.head) pool.tail = NULL;
-    run_locked(j);
+    j->state = JOB_RUNNING;
+    pthread_mutex_unlock(&pool.mu);
+    trace_span ts; /* ended before the job is done: its owner may free the path then */
+    trace_begin(&ts, "figures", j->path ? j->path : "half a PNG");
+    j->rc = j->run(j);
+    trace_end(&ts);
+    pthread_mutex_lock(&pool.mu);
+    j->state = JOB_DONE;
+    pthread_cond_broadcast(&pool.done);
   }
   pthread_mutex_unlock(&pool.mu);
   return NULL;
