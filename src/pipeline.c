@@ -436,6 +436,8 @@ int pipeline_main(pipe_opts *o, const char *const *paths, int npaths) {
 
   /* reused groups are linked in; the rest computed on the workers */
   int n = 0, nreused = 0, nqueued = 0;
+  trace_span tset;
+  trace_begin(&tset, "setup", NULL); /* folders and result-store keys of every case */
   for (int i = 0; i < npaths; i++) {
     group_run *gr = &grs[i];
     gr->g = &groups[i];
@@ -452,10 +454,12 @@ int pipeline_main(pipe_opts *o, const char *const *paths, int npaths) {
       }
     }
     if (nomem) {
+      trace_end(&tset);
       rc = 2;
       goto done;
     }
   }
+  trace_end(&tset);
   if (rep && !o->force) reuse_groups(o, rep, grs, npaths);
   for (int i = 0; i < npaths; i++) {
     if (grs[i].reused) {
