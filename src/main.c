@@ -73,6 +73,14 @@ static int run_command(pipe_opts *o, const char *const *cases, int ncases) {
     pipeline_cases_free(&pc);
     return rc;
   }
+  /* glctx.c asks llvmpipe to rasterise on the calling thread (unless the
+   * user set LP_NUM_THREADS); set it here too, while this is the only
+   * thread, so the render stage's own setenv (no overwrite) never changes
+   * the environment while worker threads may read it. */
+  if (setenv("LP_NUM_THREADS", "0", 0) != 0) {
+    fprintf(stderr, "cartpend: setenv(LP_NUM_THREADS): out of memory\n");
+    return 1;
+  }
   const cp_engine *e;
   char err[1024];
   if (engine_open(&e, err, sizeof err) != 0) {
