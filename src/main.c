@@ -49,7 +49,7 @@ static void usage(FILE *fp) {
       "      --shard I/N      run: compute only part I of N of the cases into OUT/.results\n"
       "                       (N shards may run at once, on machines sharing OUT); a plain\n"
       "                       run afterwards reuses them and writes the report\n"
-      "  -q, --quiet          errors only\n"
+      "  -q, --quiet          warnings and errors only\n"
       "  -v, --verbose        more detail\n"
       "  -h, --help           this help\n"
       "      --version        print the version\n"
