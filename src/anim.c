@@ -27,6 +27,7 @@
 #include <unistd.h>
 
 #include "buf.h"
+#include "cores.h"
 #include "fs.h"
 #include "log.h"
 #include "pngio.h"
@@ -276,14 +277,15 @@ static void *worker_main(void *arg) {
   return NULL;
 }
 
-/* Encoder threads: one per online CPU but the render thread's (at least 1,
- * at most 8), or $CARTPEND_ENCODERS.  The render thread rasterises itself
+/* Encoder threads: one per core of the run's budget (cores.h: -j N, else
+ * the online CPUs) but the render thread's (at least 1, at most 8), or
+ * $CARTPEND_ENCODERS.  The render thread rasterises itself
  * (glctx.c) and, whenever no buffer is free, encodes a frame too: so 2
  * cores run 2 threads, both busy, without the time slicing (and the cache
  * refills) of a third. */
 static int encoder_count(void) {
   const char *e = getenv("CARTPEND_ENCODERS");
-  long n = e && e[0] ? strtol(e, NULL, 10) : sysconf(_SC_NPROCESSORS_ONLN) - 1;
+  long n = e && e[0] ? strtol(e, NULL, 10) : cores_total() - 1;
   if (n < 1) n = 1;
   if (n > 8) n = 8;
   return (int)n;

@@ -1,8 +1,8 @@
 /* test_plot_threads.c: figures drawn from several threads at once (the
  * pipeline draws the figures of different cases in parallel) come out
  * byte-identical to the same figure drawn alone, without crashes or Pango
- * font errors (each thread gets its own font map); a PNG drawn in two
- * halves by two threads is byte-identical to one drawn whole. */
+ * font errors (each thread gets its own font map); a PNG drawn with the
+ * helper threads is byte-identical to one drawn with them stopped. */
 #include <pthread.h>
 #include <stdlib.h>
 
@@ -71,14 +71,14 @@ int main(void) {
       free(got);
       got = NULL;
     }
-  /* with the helper threads stopped a PNG is drawn whole, not in two halves
-   * at once as "alone" was (where there is a second core): same bytes */
+  /* with the helper threads stopped every format is drawn on the caller,
+   * not side by side as "alone" was (where there is a second core): same bytes */
   pl_shutdown();
   snprintf(base, sizeof base, "%s/whole", dir);
   CHECK_MSG(draw(base, err, sizeof err) == 0, "%s", err);
   snprintf(path, sizeof path, "%s/whole.png", dir);
   CHECK_MSG(fs_read_all(path, &got, &ngot, err, sizeof err) == 0, "%s", err);
-  CHECK_MSG(got && ngot == nref && memcmp(got, ref, nref) == 0, "%s differs from the figure drawn in halves", path);
+  CHECK_MSG(got && ngot == nref && memcmp(got, ref, nref) == 0, "%s differs from the figure drawn with the helper threads", path);
   free(got);
   free(ref);
   pl_shutdown();

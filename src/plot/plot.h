@@ -208,8 +208,8 @@ int pl_figure_save(pl_figure *f, const char *path, pl_format fmt, double dpi, ch
                    size_t errsz);
 
 /* pl_figure_save for each format in the mask, to outbase.png/.svg/.pdf,
- * drawn side by side by helper threads where there are spare cores (a PNG
- * in two halves).  Returns 0 or -1 + err (none requested, or the failed
+ * drawn side by side by helper threads where there are spare cores (each
+ * format whole, so the bytes do not depend on the cores).  Returns 0 or -1 + err (none requested, or the failed
  * save: the first in format order). */
 int pl_figure_save_formats(pl_figure *f, unsigned formats, double dpi, const char *outbase,
                            char *err, size_t errsz);

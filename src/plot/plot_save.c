@@ -1,6 +1,7 @@
 /* plot_save.c: one figure -> files: lay out and draw on a cairo surface per
  * format; PNG through pngio (libdeflate), SVG and PDF through cairo. */
 #include "plot_int.h"
+#include "cores.h"
 
 #include <cairo-pdf.h>
 #include <cairo-svg.h>
@@ -74,8 +75,7 @@ done:
 
 /* ---- the helper threads ---------------------------------------------------- */
 
-/* The formats of one figure, and the two halves of a PNG, are drawn at the
- * same time: each on its own layout copy of the figure (render() writes only
+/* The formats of one figure are drawn at the same time: each on its own layout copy of the figure (render() writes only
  * the layout fields, held in the struct, and the marker lines' flags, copied
  * too; series, labels and styles are shared and only read), by helper
  * threads that live as long as the process, each with its own Pango font
@@ -94,10 +94,6 @@ struct save_job {
   const char *path;
   pl_format fmt;
   double dpi;
-  /* a PNG band: rows y0..y1-1 of a wpx-wide picture into rows */
-  int wpx, y0, y1;
-  uint8_t *rows;
-  size_t stride;
   int state, rc;
   char err[512];
   save_job *next;         /* the helpers' queue */
@@ -138,7 +134,7 @@ static void *helper_main(void *arg) {
     j->state = JOB_RUNNING;
     pthread_mutex_unlock(&pool.mu);
     trace_span ts; /* ended before the job is done: its owner may free the path then */
-    trace_begin(&ts, "figures", j->path ? j->path : "half a PNG");
+    trace_begin(&ts, "figures", j->path);
     j->rc = j->run(j);
     trace_end(&ts);
     pthread_mutex_lock(&pool.mu);
@@ -149,11 +145,12 @@ static void *helper_main(void *arg) {
   return NULL;
 }
 
-/* One helper per core beyond the first, at most 3 (three formats, a PNG in
- * halves); none on one core or when no thread can be started (then the
+/* One helper per core of the run's budget (cores.h: -j N, else the online
+ * CPUs) beyond the first, at most 3 (three formats); none
+ * on one core or when no thread can be started (then the
  * caller draws everything itself, in turn). */
 static void pool_start(void) {
-  long ncpu = sysconf(_SC_NPROCESSORS_ONLN);
+  long ncpu = cores_total();
   int want = ncpu > 4 ? 3 : (int)(ncpu > 1 ? ncpu - 1 : 0);
   if (want == 0 || !(pool.tid = calloc((size_t)want, sizeof *pool.tid))) return;
   for (int i = 0; i < want; i++) {
@@ -380,18 +377,15 @@ done:
   return rc;
 }
 
-static int run_band(save_job *j) {
-  return draw_band(j->fig, j->dpi, j->wpx, j->y0, j->y1, j->rows, j->stride, j->err, sizeof j->err);
-}
-
-/* PNG: drawn in two halves at once when a helper thread exists (the lower
- * half by a helper, on a layout copy; the upper here, on f), then the RGB
- * scanlines compressed by pngio (libdeflate).  cairo's own writer goes
- * through libpng and zlib at its default level, which was half of a
- * figure's time; the pixels are the same (level and filter: PL_PNG_* in
- * plot_int.h). */
-static int save_png(pl_figure *f, const char *path, double dpi, int wpx, int hpx, const void *owner, char *err,
-                    size_t errsz) {
+/* PNG: drawn whole on one thread (its formats run side by side), then the
+ * RGB scanlines compressed by pngio (libdeflate).  Not in bands on several
+ * threads: a band's clipped strokes and gradients come out up to 7/255 off
+ * the whole picture's, so a figure's bytes would depend on the machine's
+ * cores (test_slurm compares a 1-CPU shard run with a plain run).  cairo's
+ * own writer goes through libpng and zlib at its default level, which was
+ * half of a figure's time; the pixels are the same (level and filter:
+ * PL_PNG_* in plot_int.h). */
+static int save_png(pl_figure *f, const char *path, double dpi, int wpx, int hpx, char *err, size_t errsz) {
   /* the thread's encoder when free, else a fresh one */
   cp_png_opts po = {PL_PNG_LEVEL, PL_PNG_FILTER};
   thread_bufs *b = my_bufs();
@@ -401,40 +395,12 @@ static int save_png(pl_figure *f, const char *path, double dpi, int wpx, int hpx
   if (b && e == b->enc) b->enc_busy = 1;
   size_t stride = 0;
   uint8_t *rows = cp_png_enc_rows(e, wpx, hpx, &stride);
-  int rc = -1, half = hpx / 2;
+  int rc = -1;
   if (!rows) {
     cp_errf(err, errsz, "%s: out of memory for a %d x %d PNG", path, wpx, hpx);
     goto done;
   }
-  pthread_once(&pool_once, pool_start);
-  save_job lower;
-  memset(&lower, 0, sizeof lower);
-  if (half >= 16 && (lower.fig = layout_copy(f))) {
-    lower.owner = owner;
-    lower.run = run_band;
-    lower.dpi = dpi;
-    lower.wpx = wpx;
-    lower.y0 = half;
-    lower.y1 = hpx;
-    lower.rows = rows;
-    lower.stride = stride;
-    if (!push_if_helpers(&lower, 1)) {
-      layout_free(lower.fig);
-      lower.fig = NULL;
-    }
-  }
-  if (!lower.fig) half = hpx;
-  rc = draw_band(f, dpi, wpx, 0, half, rows, stride, err, errsz);
-  if (lower.fig) {
-    pthread_mutex_lock(&pool.mu);
-    wait_locked(&lower);
-    pthread_mutex_unlock(&pool.mu);
-    layout_free(lower.fig);
-    if (rc == 0 && lower.rc != 0) {
-      cp_errf(err, errsz, "%s", lower.err);
-      rc = -1;
-    }
-  }
+  rc = draw_band(f, dpi, wpx, 0, hpx, rows, stride, err, errsz);
   if (rc == 0) rc = cp_png_enc_write_rows(e, path, wpx, hpx, err, errsz);
 done:
   if (b && e == b->enc) b->enc_busy = 0;
@@ -568,9 +534,8 @@ fail:
   return -1;
 }
 
-/* pl_figure_save for a job owner (whose pending jobs a wait here may run). */
-static int save_one(pl_figure *f, const char *path, pl_format fmt, double dpi, const void *owner, char *err,
-                    size_t errsz) {
+/* pl_figure_save of one format. */
+static int save_one(pl_figure *f, const char *path, pl_format fmt, double dpi, char *err, size_t errsz) {
   if (!f || !path) {
     cp_errf(err, errsz, "pl_figure_save: no figure or path");
     return -1;
@@ -588,7 +553,7 @@ static int save_one(pl_figure *f, const char *path, pl_format fmt, double dpi, c
               "lower the dpi or the size", path, wpx, hpx, MAX_PIXELS / 1e6);
       return -1;
     }
-    rc = save_png(f, path, dpi, wpx, hpx, owner, tmp, sizeof tmp);
+    rc = save_png(f, path, dpi, wpx, hpx, tmp, sizeof tmp);
   } else if (fmt == PL_SVG || fmt == PL_PDF) {
     rc = save_vector(f, path, fmt, tmp, sizeof tmp);
   } else {
@@ -604,8 +569,7 @@ static int save_one(pl_figure *f, const char *path, pl_format fmt, double dpi, c
 }
 
 int pl_figure_save(pl_figure *f, const char *path, pl_format fmt, double dpi, char *err, size_t errsz) {
-  char me = 0; /* its address names this save's jobs */
-  return save_one(f, path, fmt, dpi, &me, err, errsz);
+  return save_one(f, path, fmt, dpi, err, errsz);
 }
 
 /* ---- several formats at once ----------------------------------------------- */
@@ -621,7 +585,7 @@ struct pl_saving {
 };
 
 static int run_format(save_job *j) {
-  return save_one(j->fig, j->path, j->fmt, j->dpi, j->owner, j->err, sizeof j->err);
+  return save_one(j->fig, j->path, j->fmt, j->dpi, j->err, sizeof j->err);
 }
 
 pl_saving *pl_figure_save_start(pl_figure *f, unsigned formats, double dpi, const char *outbase, char *err,
@@ -676,13 +640,13 @@ pl_saving *pl_figure_save_start(pl_figure *f, unsigned formats, double dpi, cons
 int pl_figure_save_finish(pl_saving *s, char *err, size_t errsz) {
   if (!s) return -1;
   int rc = 0;
-  /* what no helper has started (a format, half a PNG) first: those hold up
+  /* what no helper has started (a format) first: those hold up
    * the helpers' jobs; then the formats not queued, in order */
   pthread_mutex_lock(&pool.mu);
   help_locked(s);
   pthread_mutex_unlock(&pool.mu);
   for (int k = s->queued; k < s->nf && rc == 0; k++)
-    rc = save_one(s->f, s->path[k].s, s->fmt[k], s->dpi, s, err, errsz);
+    rc = save_one(s->f, s->path[k].s, s->fmt[k], s->dpi, err, errsz);
   pthread_mutex_lock(&pool.mu);
   for (int k = 0; k < s->queued; k++) wait_locked(&s->job[k]);
   pthread_mutex_unlock(&pool.mu);
